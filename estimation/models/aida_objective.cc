@@ -1,0 +1,193 @@
+#include "models/aida_objective.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.h"
+
+namespace aida::models {
+
+AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices) {
+  AidaBatch batch;
+  batch.episodes = indices;
+  std::stable_sort(batch.episodes.begin(), batch.episodes.end(),
+                   [&](int a, int b) { return sequences[a].num_steps() > sequences[b].num_steps(); });
+  const int longest = batch.episodes.empty() ? 0 : sequences[batch.episodes.front()].num_steps();
+  const Eigen::Index D = batch.episodes.empty() ? 0 : sequences[batch.episodes.front()].observations.rows();
+  Eigen::Index columns = 0;
+  for (int e : batch.episodes) columns += sequences[e].num_steps();
+  batch.observations.resize(D, columns);
+  batch.actions.resize(columns);
+  batch.offsets.assign(1, 0);
+  Eigen::Index c = 0;
+  for (int t = 0; t < longest; ++t) {
+    for (int e : batch.episodes) {
+      if (t >= sequences[e].num_steps()) break;  // sorted: the rest are shorter
+      batch.observations.col(c) = sequences[e].observations.col(t);
+      batch.actions[c] = sequences[e].actions[t];
+      ++c;
+    }
+    batch.offsets.push_back(c);
+  }
+  return batch;
+}
+
+AidaObjective::AidaObjective(AidaLayout layout, double lambda) : layout_(layout), lambda_(lambda) {}
+
+void AidaObjective::Reserve(Eigen::Index columns) {
+  columns_ = columns;
+  if (belief_.cols() >= columns) return;
+  const Eigen::Index S = layout_.num_states, A = layout_.num_actions, D = layout_.obs_dim;
+  const Eigen::Index F = NumQuadraticFeatures(layout_.obs_dim);
+  x_.resize(D, columns);
+  phi_.resize(F, columns);
+  loglik_.resize(S, columns);
+  scaled_.resize(S, columns);
+  belief_.resize(S, columns);
+  log_policy_.resize(A, columns);
+  belief_bar_.resize(S, columns);
+  work_.resize(std::max(F, 2 * D), columns);
+}
+
+void AidaObjective::FlowForward(const AidaBatch& batch) {
+  const Eigen::Index N = columns_, D = layout_.obs_dim;
+  MlpForward<double>(layout_.flow_layout(), plan_.masked_flow.data(), batch.observations.transpose(), flow_out_,
+                     &flow_activations_);
+  // x_i = (o_i - m_i) exp(-alpha_i); log|det dx/do| = -sum_i alpha_i, added to every state's log-likelihood.
+  x_.leftCols(N) = ((batch.observations - flow_out_.leftCols(D).transpose()).array() *
+                    (-flow_out_.rightCols(D).transpose()).array().exp()).matrix();
+}
+
+void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
+  const Eigen::Index N = columns_;
+  if (layout_.has_flow()) {
+    FlowForward(batch);
+  } else {
+    x_.leftCols(N) = batch.observations;
+  }
+  for (Eigen::Index j = 0; j < N; ++j) QuadraticFeatures(x_.col(j), phi_.col(j));
+  loglik_.leftCols(N).noalias() = plan_.quadratic * phi_.leftCols(N);
+  if (layout_.has_flow()) loglik_.leftCols(N).rowwise() -= flow_out_.rightCols(layout_.obs_dim).rowwise().sum().transpose();
+
+  double observation_ll = 0;
+  for (int t = 0; t < batch.num_times(); ++t) {
+    const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
+    for (Eigen::Index i = 0; i < live; ++i) {
+      const Eigen::Index j = begin + i;
+      auto b = belief_.col(j);
+      if (t == 0) {
+        b = plan_.initial;
+      } else {
+        const Eigen::Index jp = batch.offsets[t - 1] + i;
+        b.noalias() = plan_.transition[batch.actions[jp]].transpose() * belief_.col(jp);
+      }
+      const double m = loglik_.col(j).maxCoeff();
+      auto e = scaled_.col(j);
+      e = (loglik_.col(j).array() - m).exp().matrix();
+      b.array() *= e.array();
+      const double z = b.sum();
+      b /= z;
+      e /= z;
+      if (t > 0) observation_ll += m + std::log(z);
+    }
+  }
+
+  log_policy_.leftCols(N).noalias() = plan_.q1().transpose() * belief_.leftCols(N);
+  double policy_ll = 0;
+  for (Eigen::Index j = 0; j < N; ++j) {
+    auto q = log_policy_.col(j);
+    const double m = q.maxCoeff();
+    q.array() -= m + std::log((q.array() - m).exp().sum());
+    policy_ll += q[batch.actions[j]];
+  }
+  value.policy_log_likelihood = policy_ll;
+  value.observation_log_likelihood = observation_ll;
+  value.num_steps = N;
+}
+
+void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& theta, double* gradient) {
+  const Eigen::Index N = columns_, S = layout_.num_states;
+  adjoint_.Reset(layout_);
+  // Policy: dJ/dQ(b_t, a) = e_{a_t} - pi(.|b_t), stored over log_policy_.
+  auto q_bar = log_policy_.leftCols(N);
+  q_bar = q_bar.array().exp().matrix();
+  q_bar = -q_bar;
+  for (Eigen::Index j = 0; j < N; ++j) q_bar(batch.actions[j], j) += 1.0;
+  adjoint_.q1.noalias() = belief_.leftCols(N) * q_bar.transpose();
+  belief_bar_.leftCols(N).noalias() = plan_.q1() * q_bar;
+
+  // Filter, backwards in time (see the header for the step adjoint). loglik_ becomes dJ/dl_t.
+  p_bar_.resize(S);
+  for (int t = batch.num_times() - 1; t >= 0; --t) {
+    const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
+    const double k_t = t > 0 ? lambda_ : 0.0;
+    for (Eigen::Index i = 0; i < live; ++i) {
+      const Eigen::Index j = begin + i;
+      const auto b = belief_.col(j);
+      auto b_bar = belief_bar_.col(j);
+      b_bar.array() += k_t - b_bar.dot(b);
+      loglik_.col(j) = b_bar.cwiseProduct(b);
+      p_bar_ = b_bar.cwiseProduct(scaled_.col(j));
+      if (t == 0) {
+        adjoint_.initial += p_bar_;
+      } else {
+        const Eigen::Index jp = batch.offsets[t - 1] + i;
+        const int a = batch.actions[jp];
+        adjoint_.transition[a].noalias() += belief_.col(jp) * p_bar_.transpose();
+        belief_bar_.col(jp).noalias() += plan_.transition[a] * p_bar_;
+      }
+    }
+  }
+  const auto l_bar = loglik_.leftCols(N);
+  adjoint_.quadratic.noalias() = l_bar * phi_.leftCols(N).transpose();
+  if (layout_.has_flow()) FlowBackward(gradient);
+  PlanBackward(layout_, theta.data(), plan_, adjoint_, gradient);
+}
+
+void AidaObjective::FlowBackward(double* gradient) {
+  const Eigen::Index N = columns_, D = layout_.obs_dim, F = NumQuadraticFeatures(layout_.obs_dim);
+  // dJ/dphi_t = C^T dJ/dl_t, then dJ/dx_t through phi's Jacobian.
+  auto phi_bar = work_.topLeftCorner(F, N);
+  phi_bar.noalias() = plan_.quadratic.transpose() * loglik_.leftCols(N);
+  flow_out_bar_.resize(N, 2 * D);
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const auto x = x_.col(j);
+    Eigen::Index k = 0;
+    double x_bar[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    AIDA_ASSERT(D <= 8, "flow observation dimension above 8");
+    for (Eigen::Index i = 0; i < D; ++i) {
+      for (Eigen::Index m = i; m < D; ++m, ++k) {
+        x_bar[i] += phi_bar(k, j) * x[m];
+        x_bar[m] += phi_bar(k, j) * x[i];
+      }
+    }
+    for (Eigen::Index i = 0; i < D; ++i) x_bar[i] += phi_bar(k + i, j);
+    // x_i = (o_i - m_i) exp(-alpha_i) and the log-determinant -sum_i alpha_i enters every state's l_t(s).
+    const double det_bar = loglik_.col(j).sum();
+    for (Eigen::Index i = 0; i < D; ++i) {
+      const double scale = std::exp(-flow_out_(j, D + i));
+      flow_out_bar_(j, i) = -x_bar[i] * scale;
+      flow_out_bar_(j, D + i) = -x_bar[i] * x[i] - det_bar;
+    }
+  }
+  flow_gradient_.setZero(layout_.num_flow());
+  MlpBackward(layout_.flow_layout(), plan_.masked_flow.data(), flow_activations_, flow_out_bar_, flow_gradient_.data());
+  Eigen::Map<Eigen::VectorXd>(gradient + layout_.flow_offset(), layout_.num_flow()) += flow_gradient_.cwiseProduct(plan_.flow_mask);
+}
+
+AidaObjectiveValue AidaObjective::Evaluate(const Eigen::VectorXd& theta, const AidaBatch& batch, Eigen::VectorXd* gradient) {
+  AIDA_ASSERT(theta.size() == layout_.num_parameters(), "theta size");
+  AIDA_ASSERT(batch.observations.rows() == layout_.obs_dim, "observation dimension");
+  ComputePlan(layout_, theta.data(), plan_);
+  Reserve(batch.num_columns());
+  AidaObjectiveValue value;
+  Forward(batch, value);
+  if (gradient) {
+    AIDA_ASSERT(gradient->size() == theta.size(), "gradient size");
+    Backward(batch, theta, gradient->data());
+  }
+  return value;
+}
+
+}  // namespace aida::models

@@ -1,0 +1,85 @@
+// The bi-level MAP objective of AIDA on a batch of demonstrations, with its exact gradient by hand-derived
+// adjoints (DESIGN.md sec. 4):
+//   J = sum_episodes [ sum_t log pi(a_t|b_t) + lambda sum_{t>=1} log sigma(o_t|b_{t-1},a_{t-1}) ].
+//
+// The filter runs in scaled linear space, which is the log-space recursion of belief_filter.h with every
+// exponential shifted by the step's maximum log-likelihood:
+//   w = exp(l_t - max l_t) * p_t,  b_t = w / sum w,  log sigma_t = max l_t + log sum w,  p_t = T[a_{t-1}]^T b_{t-1}.
+// Adjoint of one step, with bbar = dJ/db_t and k_t = lambda (t >= 1) or 0:
+//   dJ/dl_t = (bbar - <bbar, b_t> + k_t) * b_t,   dJ/dp_t = (bbar - <bbar, b_t> + k_t) * exp(l_t - max) / sum w,
+//   dJ/db_{t-1} += T[a_{t-1}] dJ/dp_t,   dJ/dT[a_{t-1}] += b_{t-1} (dJ/dp_t)^T.
+// The batch is time-major with episodes sorted by length, so the live episodes at step t are a prefix and
+// each step of the filter is a loop over contiguous columns. Workspaces grow to the largest batch and are
+// reused; after that, Evaluate allocates only in ComputePlan (once per call, not per step).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "models/aida_layout.h"
+#include "models/aida_plan.h"
+#include "models/aida_reference.h"
+
+namespace aida::models {
+
+struct AidaBatch {
+  Eigen::MatrixXd observations;       // D x N; column offsets[t] + i is step t of the i-th longest episode
+  std::vector<int> actions;           // N
+  std::vector<Eigen::Index> offsets;  // T_max + 1 column offsets
+  std::vector<int> episodes;          // sequence index of each batch slot (longest first)
+  int num_times() const { return static_cast<int>(offsets.size()) - 1; }
+  Eigen::Index num_live(int t) const { return offsets[t + 1] - offsets[t]; }
+  Eigen::Index num_columns() const { return offsets.back(); }
+};
+
+// Time-major batch of `sequences[indices]`.
+AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices);
+
+struct AidaObjectiveValue {
+  double policy_log_likelihood = 0;       // sum_t log pi(a_t|b_t)
+  double observation_log_likelihood = 0;  // sum_{t>=1} log sigma(o_t|b_{t-1},a_{t-1})
+  Eigen::Index num_steps = 0;
+  double objective(double lambda) const { return policy_log_likelihood + lambda * observation_log_likelihood; }
+};
+
+class AidaObjective {
+ public:
+  AidaObjective(AidaLayout layout, double lambda);
+
+  // J on `batch`; adds dJ/dtheta to `gradient` (size num_parameters) when non-null.
+  AidaObjectiveValue Evaluate(const Eigen::VectorXd& theta, const AidaBatch& batch, Eigen::VectorXd* gradient);
+
+  // After Evaluate: b_t (S x N) and log pi(.|b_t) (A x N) in the batch's column order.
+  Eigen::Block<const Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, true> beliefs() const { return belief_.leftCols(columns_); }
+  Eigen::Block<const Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, true> log_policies() const { return log_policy_.leftCols(columns_); }
+  const AidaPlan& plan() const { return plan_; }
+
+ private:
+  void Reserve(Eigen::Index columns);
+  void Forward(const AidaBatch& batch, AidaObjectiveValue& value);
+  void Backward(const AidaBatch& batch, const Eigen::VectorXd& theta, double* gradient);
+  void FlowForward(const AidaBatch& batch);
+  void FlowBackward(double* gradient);
+
+  AidaLayout layout_;
+  double lambda_;
+  AidaPlan plan_;
+  PlanAdjoint adjoint_;
+  Eigen::Index columns_ = 0;
+  // Workspaces (capacity columns; the first columns_ are live).
+  Eigen::MatrixXd x_;           // D x N flow output (observations when there is no flow)
+  Eigen::MatrixXd phi_;         // F x N quadratic features of x
+  Eigen::MatrixXd loglik_;      // S x N log O(o_t|s); reused for dJ/dl_t in the backward pass
+  Eigen::MatrixXd scaled_;      // S x N exp(l_t - max) / sum w
+  Eigen::MatrixXd belief_;      // S x N b_t
+  Eigen::MatrixXd log_policy_;  // A x N log pi(.|b_t); reused for dJ/dQ(b_t,.) in the backward pass
+  Eigen::MatrixXd belief_bar_;  // S x N dJ/db_t
+  Eigen::MatrixXd work_;        // F x N or 2D x N scratch
+  Eigen::VectorXd p_bar_;       // S
+  // Flow buffers: MLP activations (rows = samples) and the output gradient.
+  std::vector<MatrixX<double>> flow_activations_;
+  MatrixX<double> flow_out_, flow_out_bar_;
+  Eigen::VectorXd flow_gradient_;
+};
+
+}  // namespace aida::models
