@@ -30,7 +30,7 @@ target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features nl
 
 # Model maths (Eigen only): shared with the closed loop.
 add_library(aida_models models/action_gmm.cc models/mlp.cc models/gru.cc models/bc_rnn.cc models/agent.cc
-                        models/aida_plan.cc models/aida_objective.cc)
+                        models/aida_plan.cc models/aida_objective.cc models/aida_agent.cc)
 add_library(aida::models ALIAS aida_models)
 target_include_directories(aida_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_models PUBLIC Eigen3::Eigen aida::features PRIVATE aida::compile_options)
@@ -41,6 +41,7 @@ add_library(aida::model_io ALIAS aida_model_io)
 target_link_libraries(aida_model_io PUBLIC aida::models aida::core PRIVATE aida::compile_options)
 
 # Fitting and training (Ceres, optimisers).
-add_library(aida_training training/idm_fit.cc training/training_data.cc training/bc_mlp_trainer.cc)
+add_library(aida_training training/idm_fit.cc training/training_data.cc training/bc_mlp_trainer.cc
+                          training/aida_trainer.cc)
 add_library(aida::training ALIAS aida_training)
 target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess PRIVATE Ceres::ceres aida::compile_options)

@@ -1,10 +1,51 @@
 #include "model_io/agent_factory.h"
 
 #include "core/error.h"
+#include "models/aida_agent.h"
 
 namespace aida::model_io {
 
-std::unique_ptr<models::DriverAgent> MakeAgent(const ModelFile& model, const std::string& source) {
+models::AidaLayout AidaLayoutOf(const nlohmann::json& hp, int num_actions, const std::string& source) {
+  models::AidaLayout layout;
+  try {
+    layout.num_states = hp.at("num_states").get<int>();
+    layout.horizon = hp.at("horizon").get<int>();
+    layout.flow_hidden = hp.at("flow_hidden").get<int>();
+    const std::string covariance = hp.at("covariance").get<std::string>();
+    if (covariance == "full") {
+      layout.covariance = models::CovarianceType::kFull;
+    } else if (covariance == "diagonal") {
+      layout.covariance = models::CovarianceType::kDiagonal;
+    } else if (covariance == "tied") {
+      layout.covariance = models::CovarianceType::kTied;
+    } else {
+      throw InputError({source, 0, "hyperparameters.covariance"}, "unknown covariance '" + covariance + "' (full, diagonal, tied)");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError({source, 0, "hyperparameters"}, std::string("invalid AIDA hyperparameters: ") + e.what());
+  }
+  if (layout.num_states < 1 || layout.horizon < 1 || layout.flow_hidden < 0) {
+    throw InputError({source, 0, "hyperparameters"}, "AIDA needs num_states >= 1, horizon >= 1, flow_hidden >= 0");
+  }
+  layout.num_actions = num_actions;
+  layout.obs_dim = kNumBcFeatures;
+  return layout;
+}
+
+AgentFactory::AgentFactory(ModelFile model, std::string source) : model_(std::move(model)), source_(std::move(source)) {
+  const std::string& type = model_.model_type;
+  if (type == "aida") {
+    aida_layout_ = AidaLayoutOf(model_.hyperparameters, static_cast<int>(model_.discretisation.mixture.num_components()), source_);
+    auto plan = std::make_shared<models::AidaPlan>();
+    models::ComputePlan(aida_layout_, model_.parameters.data(), *plan);
+    aida_plan_ = std::move(plan);
+  } else if (type != "idm" && type != "bc-mlp" && type != "bc-rnn") {
+    throw InputError({source_, 0, "model_type"}, "no agent for model type '" + type + "' in this build");
+  }
+}
+
+std::unique_ptr<models::DriverAgent> AgentFactory::Make() const {
+  const ModelFile& model = model_;
   const Discretisation& d = model.discretisation;
   models::InputScaling scaling;
   scaling.mean = d.normalisation.mean.head<3>().transpose();
@@ -25,7 +66,11 @@ std::unique_ptr<models::DriverAgent> MakeAgent(const ModelFile& model, const std
                                      model.hyperparameters.at("head_hidden").get<std::vector<int>>(), num_actions);
     return std::make_unique<models::BcRnnAgent>(layout, model.parameters, scaling, d.mixture.means);
   }
-  throw InputError({source, 0, "model_type"}, "no agent for model type '" + model.model_type + "' in this build");
+  return std::make_unique<models::AidaAgent>(aida_layout_, aida_plan_, scaling, d.mixture.means);
+}
+
+std::unique_ptr<models::DriverAgent> MakeAgent(const ModelFile& model, const std::string& source) {
+  return AgentFactory(model, source).Make();
 }
 
 }  // namespace aida::model_io

@@ -6,11 +6,33 @@
 
 #include "model_io/model_file.h"
 #include "models/agent.h"
+#include "models/aida_layout.h"
+#include "models/aida_plan.h"
 
 namespace aida::model_io {
 
-// A fresh agent (its own state) for `model`. Throws InputError naming `source` for a model type this build
-// cannot run. The returned agent's steps do not allocate.
+// AIDA hyperparameters of a model file (num_states, horizon, covariance, flow_hidden); the action count comes
+// from its discretisation. Throws InputError naming `source` for missing or invalid values.
+models::AidaLayout AidaLayoutOf(const nlohmann::json& hyperparameters, int num_actions, const std::string& source);
+
+// Makes agents of one model. Everything that depends only on the parameters (AIDA's plan: value
+// iteration, observation coefficients) is computed once here and shared by the agents it makes.
+class AgentFactory {
+ public:
+  // Throws InputError naming `source` for a model type this build cannot run.
+  AgentFactory(ModelFile model, std::string source);
+  // A fresh agent with its own state. Its steps do not allocate.
+  std::unique_ptr<models::DriverAgent> Make() const;
+  const ModelFile& model() const { return model_; }
+
+ private:
+  ModelFile model_;
+  std::string source_;
+  std::shared_ptr<const models::AidaPlan> aida_plan_;
+  models::AidaLayout aida_layout_;
+};
+
+// One agent of `model` (AgentFactory(model, source).Make()).
 std::unique_ptr<models::DriverAgent> MakeAgent(const ModelFile& model, const std::string& source);
 
 }  // namespace aida::model_io

@@ -4,6 +4,7 @@
 
 #include "core/json_file.h"
 #include "core/error.h"
+#include "model_io/agent_factory.h"
 #include "models/bc_rnn.h"
 #include "models/mlp.h"
 
@@ -24,10 +25,11 @@ Eigen::Index ExpectedParameterCount(const std::string& model_type, const nlohman
                                  num_actions)
           .num_parameters();
     }
+    if (model_type == "aida") return AidaLayoutOf(hp, num_actions, source).num_parameters();
   } catch (const nlohmann::json::exception& e) {
     throw InputError({source, 0, "hyperparameters"}, std::string("invalid: ") + e.what());
   }
-  throw InputError({source, 0, "model_type"}, "unknown model type '" + model_type + "' (this build knows idm, bc-mlp, bc-rnn)");
+  throw InputError({source, 0, "model_type"}, "unknown model type '" + model_type + "' (this build knows idm, bc-mlp, bc-rnn, aida)");
 }
 
 void WriteModelFile(const std::filesystem::path& path, const ModelFile& model) {

@@ -19,7 +19,7 @@ MlpEvaluator::MlpEvaluator(MlpLayout layout, Eigen::VectorXd theta) : layout_(st
   for (int l = 0; l < layout_.num_layers(); ++l) buffers_.emplace_back(layout_.sizes()[l + 1]);
 }
 
-void MlpEvaluator::Probabilities(const Eigen::VectorXd& input, Eigen::VectorXd& probabilities) {
+const Eigen::VectorXd& MlpEvaluator::Evaluate(const Eigen::VectorXd& input) {
   // y_{l+1} = relu(W_l^T y_l + b_l): the single-sample form of MlpForward's batch rows.
   const Eigen::VectorXd* current = &input;
   for (int l = 0; l < layout_.num_layers(); ++l) {
@@ -32,8 +32,12 @@ void MlpEvaluator::Probabilities(const Eigen::VectorXd& input, Eigen::VectorXd& 
     if (l + 1 < layout_.num_layers()) out = out.cwiseMax(0.0);
     current = &out;
   }
-  const double max = current->maxCoeff();
-  probabilities = (current->array() - max).exp();
+  return *current;
+}
+
+void MlpEvaluator::Probabilities(const Eigen::VectorXd& input, Eigen::VectorXd& probabilities) {
+  const Eigen::VectorXd& logits = Evaluate(input);
+  probabilities = (logits.array() - logits.maxCoeff()).exp();
   probabilities /= probabilities.sum();
 }
 

@@ -30,6 +30,17 @@ class DriverAgent {
   // Acceleration for the latest step: a discrete action drawn from pi mapped to its component mean (the
   // paper's protocol), or the deterministic rule for IDM.
   virtual double SampleAcceleration(std::mt19937_64& rng) = 0;
+  // The discrete action actually taken at the latest step, for agents whose next belief depends on it
+  // (AIDA); offline evaluation passes the recorded action after sampling. Others ignore it.
+  virtual void SetTakenAction(int /*action*/) {}
+  // Belief over hidden states after the latest Observe (AIDA); empty for the others.
+  virtual const Eigen::VectorXd& Belief() const { return EmptyVector(); }
+
+ protected:
+  static const Eigen::VectorXd& EmptyVector() {
+    static const Eigen::VectorXd empty;
+    return empty;
+  }
 };
 
 class IdmAgent final : public DriverAgent {
@@ -55,7 +66,9 @@ int SampleCategorical(const Eigen::VectorXd& probabilities, std::mt19937_64& rng
 class MlpEvaluator {
  public:
   MlpEvaluator(MlpLayout layout, Eigen::VectorXd theta);
-  // Softmax of the MLP's output for `input` (size = first layer), written to `probabilities`.
+  // The MLP's output for `input` (size = first layer); valid until the next call.
+  const Eigen::VectorXd& Evaluate(const Eigen::VectorXd& input);
+  // Softmax of the MLP's output for `input`, written to `probabilities`.
   void Probabilities(const Eigen::VectorXd& input, Eigen::VectorXd& probabilities);
   const MlpLayout& layout() const { return layout_; }
   const Eigen::VectorXd& theta() const { return theta_; }

@@ -13,6 +13,8 @@ struct AdamOptions {
   double beta1 = 0.9, beta2 = 0.999, epsilon = 1e-8;
   double weight_decay = 0.0;
   double clip_norm = 10.0;  // <= 0 disables clipping
+  // Per-parameter multiplier of the learning rate (empty: 1 for all), e.g. AIDA's smaller flow rate.
+  Eigen::VectorXd learning_rate_scale;
 };
 
 class AdamW {
@@ -28,8 +30,12 @@ class AdamW {
     m_ = options_.beta1 * m_ + (1 - options_.beta1) * gradient;
     v_ = options_.beta2 * v_ + (1 - options_.beta2) * gradient.cwiseProduct(gradient);
     const double c1 = 1 - std::pow(options_.beta1, t_), c2 = 1 - std::pow(options_.beta2, t_);
-    theta.array() -= options_.learning_rate * ((m_.array() / c1) / ((v_.array() / c2).sqrt() + options_.epsilon) +
-                                               options_.weight_decay * theta.array());
+    const auto step = (m_.array() / c1) / ((v_.array() / c2).sqrt() + options_.epsilon) + options_.weight_decay * theta.array();
+    if (options_.learning_rate_scale.size() == 0) {
+      theta.array() -= options_.learning_rate * step;
+    } else {
+      theta.array() -= options_.learning_rate * options_.learning_rate_scale.array() * step;
+    }
     return norm;
   }
 

@@ -11,6 +11,7 @@
 #include "models/idm.h"
 #include "training/bc_mlp_trainer.h"
 #include "training/idm_fit.h"
+#include "training/aida_trainer.h"
 #include "core/allocator_tuning.h"
 
 namespace aida::training {
@@ -79,6 +80,22 @@ void BM_BcRnnEpoch(benchmark::State& state) {
   state.counters["s_per_500_epochs"] = benchmark::Counter(kEpochsPerRun * state.iterations() / 500.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_BcRnnEpoch)->Unit(benchmark::kMillisecond);
+
+// AIDA at the paper's size: S = 20, A = 15, H = 30, full covariance; range(0) = flow hidden units (0: off).
+// Targets: 500 epochs <= 60 s without the flow, <= 180 s with it.
+void BM_AidaEpoch(benchmark::State& state) {
+  const auto data = PaperSizeData();
+  AidaTrainOptions o = DefaultAidaTrainOptions();
+  o.layout.num_actions = kActions;
+  o.layout.flow_hidden = static_cast<int>(state.range(0));
+  o.train = SomeEpochs();
+  o.train.adam.learning_rate = 0.01;
+  const auto sequences = AidaSequences(data, Norm());
+  for (auto _ : state) benchmark::DoNotOptimize(TrainAida(sequences, o).train.parameters.data());
+  state.counters["s_per_epoch"] = benchmark::Counter(kEpochsPerRun * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_500_epochs"] = benchmark::Counter(kEpochsPerRun * state.iterations() / 500.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_AidaEpoch)->Arg(0)->Arg(30)->Unit(benchmark::kMillisecond);
 
 void BM_IdmFit(benchmark::State& state) {
   std::vector<IdmSample> samples;

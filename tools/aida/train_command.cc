@@ -11,6 +11,8 @@
 #include "core/error.h"
 #include "training/bc_mlp_trainer.h"
 #include "training/idm_fit.h"
+#include "training/aida_trainer.h"
+#include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
 
 namespace aida::cli {
@@ -30,7 +32,33 @@ struct TrainArgs {
   int epochs = -1, batch = 100, k = 0;
   double lr = -1, validation_fraction = 0.2, clip_norm = 10.0, weight_decay = 0.0;
   bool quiet = false;
+  // AIDA
+  int states = 20, horizon = 30, flow_hidden = 0;
+  std::string covariance = "full";
+  double lambda = 1.0, flow_lr = 1e-3;
 };
+
+// The optimiser settings every trained model shares, from the command line.
+training::TrainOptions TrainOptionsOf(const TrainArgs& a, double default_lr) {
+  training::TrainOptions o;
+  o.epochs = a.epochs > 0 ? a.epochs : 500;
+  o.batch_episodes = a.batch;
+  o.validation_fraction = a.validation_fraction;
+  o.adam.learning_rate = a.lr > 0 ? a.lr : default_lr;
+  o.adam.clip_norm = a.clip_norm;
+  o.adam.weight_decay = a.weight_decay;
+  o.seed = a.seed;
+  o.progress = !a.quiet;
+  return o;
+}
+
+nlohmann::json TrainingRecord(const training::TrainOptions& o, const training::TrainResult& r) {
+  return {{"epochs", o.epochs}, {"batch_episodes", o.batch_episodes}, {"learning_rate", o.adam.learning_rate},
+          {"clip_norm", o.adam.clip_norm}, {"weight_decay", o.adam.weight_decay},
+          {"validation_fraction", o.validation_fraction}, {"train_episodes", r.num_train_episodes},
+          {"validation_episodes", r.num_validation_episodes}, {"train_loss", r.train_loss},
+          {"validation_loss", r.validation_loss}, {"wall_s", r.wall_s}};
+}
 
 training::Discretisation LoadOrFitDiscretisation(const std::string& path, const preprocess::Dataset& dataset, int k,
                                                  std::uint64_t seed) {
@@ -114,15 +142,7 @@ int RunTrain(const TrainArgs& a) {
     fmt::print("  converged {}, {} iterations, {:.3f} s\n", fit.converged, fit.iterations, wall_s);
   } else if (a.model == "bc-mlp" || a.model == "bc-rnn") {
     const int num_actions = static_cast<int>(model.discretisation.mixture.num_components());
-    training::TrainOptions o;
-    o.epochs = a.epochs > 0 ? a.epochs : 500;
-    o.batch_episodes = a.batch;
-    o.validation_fraction = a.validation_fraction;
-    o.adam.learning_rate = a.lr > 0 ? a.lr : 1e-3;
-    o.adam.clip_norm = a.clip_norm;
-    o.adam.weight_decay = a.weight_decay;
-    o.seed = a.seed;
-    o.progress = !a.quiet;
+    const training::TrainOptions o = TrainOptionsOf(a, 1e-3);
     training::TrainResult r;
     Eigen::Index num_parameters = 0;
     int paper_count = 0;
@@ -147,15 +167,33 @@ int RunTrain(const TrainArgs& a) {
       paper_count = 6465;
     }
     model.parameters = r.parameters;
-    model.training = {{"epochs", o.epochs}, {"batch_episodes", o.batch_episodes}, {"learning_rate", o.adam.learning_rate},
-                      {"clip_norm", o.adam.clip_norm}, {"weight_decay", o.adam.weight_decay},
-                      {"validation_fraction", o.validation_fraction}, {"train_episodes", r.num_train_episodes},
-                      {"validation_episodes", r.num_validation_episodes}, {"train_loss", r.train_loss},
-                      {"validation_loss", r.validation_loss}, {"wall_s", r.wall_s}};
+    model.training = TrainingRecord(o, r);
     fmt::print("  parameters {} (paper {}), final train NLL {:.4f}, validation NLL {:.4f}, {:.1f} s\n", num_parameters,
                paper_count, r.train_loss.back(), r.validation_loss.back(), r.wall_s);
+  } else if (a.model == "aida") {
+    training::AidaTrainOptions o = training::DefaultAidaTrainOptions();
+    o.train = TrainOptionsOf(a, 0.01);
+    o.lambda = a.lambda;
+    o.flow_learning_rate = a.flow_lr;
+    model.hyperparameters = {{"num_states", a.states}, {"horizon", a.horizon}, {"covariance", a.covariance},
+                             {"flow_hidden", a.flow_hidden}, {"lambda", a.lambda},
+                             {"inputs", {"gap_m", "rel_speed_mps", "tau_inv_per_s"}}};
+    o.layout = model_io::AidaLayoutOf(model.hyperparameters, static_cast<int>(model.discretisation.mixture.num_components()), "--states/--horizon/--covariance/--flow-hidden");
+    const auto sequences = training::AidaSequences(data, model.discretisation.normalisation);
+    const training::AidaTrainResult r = training::TrainAida(sequences, o);
+    model.parameters = r.train.parameters;
+    model.training = TrainingRecord(o.train, r.train);
+    model.training["flow_learning_rate"] = o.flow_learning_rate;
+    model.training["policy_nll_per_step"] = r.final_policy_nll_per_step;
+    model.training["observation_nll_per_step"] = r.final_observation_nll_per_step;
+    fmt::print("  parameters {} (paper 7670), S = {}, A = {}, H = {}, covariance {}, flow {}\n", o.layout.num_parameters(),
+               o.layout.num_states, o.layout.num_actions, o.layout.horizon, a.covariance,
+               a.flow_hidden > 0 ? "MADE " + std::to_string(a.flow_hidden) : std::string("off"));
+    fmt::print("  final loss {:.4f} (action NLL {:.4f} + lambda x observation NLL {:.4f} per step), validation {:.4f}, {:.1f} s\n",
+               r.train.train_loss.back(), r.final_policy_nll_per_step, r.final_observation_nll_per_step,
+               r.train.validation_loss.back(), r.train.wall_s);
   } else {
-    throw InputError({"", 0, "--model"}, "unknown model '" + a.model + "' (available: idm, bc-mlp, bc-rnn)");
+    throw InputError({"", 0, "--model"}, "unknown model '" + a.model + "' (available: idm, bc-mlp, bc-rnn, aida)");
   }
   model_io::WriteModelFile(a.out, model);
   fmt::print("  model -> {}\n", a.out);
@@ -180,14 +218,20 @@ CommandRunner RegisterTrain(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   CLI::App* cmd = app.add_subcommand("train", "train a driver model on a dataset");
   cmd->add_option("--data", a->data, "dataset file")->required();
-  cmd->add_option("--model", a->model, "idm | bc-mlp | bc-rnn")->required();
+  cmd->add_option("--model", a->model, "idm | bc-mlp | bc-rnn | aida")->required();
   cmd->add_option("--out,-o", a->out, "model file to write")->required();
   cmd->add_option("--seed", a->seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--discretisation", a->discretisation, "discretisation JSON from `aida discretise` (default: fit here)");
   cmd->add_option("--k", a->k, "fixed K when fitting the discretisation here (default: BIC)");
   cmd->add_option("--epochs", a->epochs, "epochs (default: 500)");
   cmd->add_option("--batch", a->batch, "episodes per mini-batch")->capture_default_str();
-  cmd->add_option("--lr", a->lr, "learning rate (default: 0.001 for BC)");
+  cmd->add_option("--lr", a->lr, "learning rate (default: 0.001 for BC, 0.01 for AIDA)");
+  cmd->add_option("--states", a->states, "AIDA: number of hidden states S")->capture_default_str();
+  cmd->add_option("--horizon", a->horizon, "AIDA: planning horizon H in 0.1 s steps")->capture_default_str();
+  cmd->add_option("--covariance", a->covariance, "AIDA: full | diagonal | tied")->capture_default_str();
+  cmd->add_option("--flow-hidden", a->flow_hidden, "AIDA: MADE flow hidden units (0: no flow; paper 30)")->capture_default_str();
+  cmd->add_option("--flow-lr", a->flow_lr, "AIDA: learning rate of the flow")->capture_default_str();
+  cmd->add_option("--lambda", a->lambda, "AIDA: weight of the observation likelihood")->capture_default_str();
   cmd->add_option("--clip-norm", a->clip_norm, "gradient-norm clip")->capture_default_str();
   cmd->add_option("--weight-decay", a->weight_decay, "AdamW decoupled weight decay")->capture_default_str();
   cmd->add_option("--validation-fraction", a->validation_fraction, "share of training episodes held out")->capture_default_str();

@@ -1,4 +1,5 @@
 #include "models/agent.h"
+#include "models/aida_agent.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +8,10 @@
 #include <new>
 #include <random>
 
-// Counts heap allocations so the tests can check that stepping an agent allocates nothing.
+// Counts heap allocations so the tests can check that stepping an agent allocates nothing. The replaced
+// global new/delete pair malloc with free consistently; GCC 12 cannot see that through inlined
+// make_shared and warns.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<long> g_allocations{0};
 void* operator new(std::size_t n) {
   ++g_allocations;
@@ -103,11 +107,20 @@ TEST(DriverAgents, SteppingAllocatesNothing) {
   BcMlpAgent a(mlp, InitialiseMlp(mlp, 1), Scaling(), Eigen::VectorXd::LinSpaced(15, -3, 3));
   BcRnnAgent b(rnn, rnn_theta, Scaling(), Eigen::VectorXd::LinSpaced(15, -3, 3));
   IdmAgent c({14, 1.1, 2.0, 1.2, 1.8});
+  AidaLayout aida_layout;
+  aida_layout.flow_hidden = 30;  // the most expensive configuration: flow on
+  std::mt19937_64 theta_rng(4);
+  std::normal_distribution<double> normal(0.0, 0.3);
+  Eigen::VectorXd aida_theta(aida_layout.num_parameters());
+  for (Eigen::Index k = 0; k < aida_theta.size(); ++k) aida_theta[k] = normal(theta_rng);
+  auto plan = std::make_shared<AidaPlan>();
+  ComputePlan(aida_layout, aida_theta.data(), *plan);
+  AidaAgent d(aida_layout, plan, Scaling(), Eigen::VectorXd::LinSpaced(15, -3, 3));
   const auto obs = Observations(50);
   std::mt19937_64 rng(3);
   double sink = 0;
   const long before = g_allocations.load();
-  for (DriverAgent* agent : std::initializer_list<DriverAgent*>{&a, &b, &c}) {
+  for (DriverAgent* agent : std::initializer_list<DriverAgent*>{&a, &b, &c, &d}) {
     agent->Reset();
     for (const auto& o : obs) {
       agent->Observe(o);

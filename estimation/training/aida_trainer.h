@@ -1,0 +1,43 @@
+// Training of the active inference driving agent by bi-level MAP estimation (paper Algorithm 1, DESIGN.md
+// sec. 4): the shared training loop (bc_mlp_trainer.h) on the loss -J / (number of steps), J the objective
+// of models/aida_objective.h, with a data-driven initialisation.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "models/aida_layout.h"
+#include "models/aida_reference.h"
+#include "training/bc_mlp_trainer.h"
+#include "training/training_data.h"
+
+namespace aida::training {
+
+struct AidaTrainOptions {
+  models::AidaLayout layout;
+  double lambda = 1.0;                // weight of the observation term
+  double flow_learning_rate = 1e-3;   // the paper's smaller rate for the flow network
+  TrainOptions train;                 // defaults set by DefaultAidaTrainOptions
+};
+
+// The paper's defaults: 500 epochs, batch 100, learning rate 0.01.
+AidaTrainOptions DefaultAidaTrainOptions();
+
+// z-scored (gap, rel_speed, tau_inv) observations and discrete actions of each episode.
+std::vector<models::AidaSequence> AidaSequences(const std::vector<TrainingEpisode>& data, const Normalisation& n);
+
+// Initial parameters: state means by seeded k-means++ and Lloyd iterations on (a subsample of) the
+// observations, each state's Cholesky factor from its cluster's spread (diagonal), near-uniform transition
+// and preference logits (small seeded noise to break the symmetry between states), a uniform prior, and a
+// flow that starts at the identity (last layer zero).
+Eigen::VectorXd InitialiseAida(const models::AidaLayout& layout, const std::vector<models::AidaSequence>& sequences,
+                               std::uint64_t seed);
+
+struct AidaTrainResult {
+  TrainResult train;
+  double final_policy_nll_per_step = 0, final_observation_nll_per_step = 0;  // on the training episodes
+};
+
+AidaTrainResult TrainAida(const std::vector<models::AidaSequence>& sequences, const AidaTrainOptions& options);
+
+}  // namespace aida::training
