@@ -20,7 +20,8 @@ void ComputePlan(const AidaLayout& layout, const double* theta, AidaPlan& plan) 
   plan.log_preference = LogSoftmax<double>(Eigen::Map<const Eigen::VectorXd>(theta + layout.preference_offset(), S));
   plan.initial = LogSoftmax<double>(Eigen::Map<const Eigen::VectorXd>(theta + layout.initial_offset(), S)).array().exp().matrix();
 
-  const Eigen::Map<const Eigen::MatrixXd> means(theta + layout.mean_offset(), D, S);
+  plan.means = Eigen::Map<const Eigen::MatrixXd>(theta + layout.mean_offset(), D, S);
+  const Eigen::MatrixXd& means = plan.means;
   plan.cholesky.resize(S);
   plan.precision.resize(S);
   plan.entropy.resize(S);

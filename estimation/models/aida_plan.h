@@ -20,6 +20,7 @@ struct AidaPlan {
   std::vector<Eigen::MatrixXd> transition;  // A x (S x S), T[a](s'|s) at (s, s')
   Eigen::VectorXd log_preference;           // log P~(s)
   Eigen::VectorXd initial;                  // p_0(s)
+  Eigen::MatrixXd means;                    // D x S, mu_s of the base Gaussians
   std::vector<Eigen::MatrixXd> cholesky;    // per state, D x D lower (tied: copies)
   std::vector<Eigen::MatrixXd> precision;   // per state, Sigma_s^{-1}
   Eigen::MatrixXd quadratic;                // S x F coefficients c_s (rows)

@@ -13,5 +13,6 @@ CommandRunner RegisterGenerate(CLI::App& app);
 CommandRunner RegisterPreprocess(CLI::App& app);
 CommandRunner RegisterDiscretise(CLI::App& app);
 CommandRunner RegisterTrain(CLI::App& app);
+CommandRunner RegisterInspect(CLI::App& app);
 
 }  // namespace aida::cli

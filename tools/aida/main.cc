@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(aida::cli::RegisterPreprocess);
   add(aida::cli::RegisterDiscretise);
   add(aida::cli::RegisterTrain);
+  add(aida::cli::RegisterInspect);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
