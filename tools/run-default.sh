@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the embedded default scenario: install what is missing, build, generate the SUMO
 # recording in the INTERACTION layout, preprocess it into the car-following dataset, fit the action
-# discretisation and train the IDM and BC-MLP baselines (seed 0).
-# Outputs under out/ (override with AIDA_OUT). Later stages (AIDA, evaluation, report) join here.
+# discretisation, train the IDM and BC-MLP baselines and AIDA (seed 0), and export AIDA's interpretability data.
+# Outputs under out/ (override with AIDA_OUT). Later stages (evaluation, report) join here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
@@ -21,3 +21,6 @@ models="$out/models"
   --seed 0 --out "$models/idm-seed0.json"
 "$aida" train --model bc-mlp --data "$out/dataset/$scenario.aidads" --discretisation "$models/discretisation.json" \
   --seed 0 --out "$models/bc-mlp-seed0.json"
+"$aida" train --model aida --data "$out/dataset/$scenario.aidads" --discretisation "$models/discretisation.json" \
+  --seed 0 --out "$models/aida-seed0.json"
+"$aida" inspect --model "$models/aida-seed0.json" --data "$out/dataset/$scenario.aidads" --out "$out/inspect/aida-seed0"

@@ -8,6 +8,8 @@
 
 #include <random>
 
+#include <Eigen/Core>
+
 #include "models/idm.h"
 #include "training/bc_mlp_trainer.h"
 #include "training/idm_fit.h"
@@ -92,10 +94,30 @@ void BM_AidaEpoch(benchmark::State& state) {
   o.train.adam.learning_rate = 0.01;
   const auto sequences = AidaSequences(data, Norm());
   for (auto _ : state) benchmark::DoNotOptimize(TrainAida(sequences, o).train.parameters.data());
+  // Floating-point work per step of the filter, policy and their adjoints (exp counted as one):
+  // predictions and their adjoints 6 S^2, policy products 6 S A, quadratic log-likelihoods and adjoint 4 S F,
+  // element-wise ~10 S + 5 A; the flow adds its MLP forward and backward, ~6 (3h + h^2 + 6h) per step.
+  const double S = o.layout.num_states, A = o.layout.num_actions, F = 10, h = o.layout.flow_hidden;
+  const double flops_per_epoch = kEpisodes * kSteps * (6 * S * S + 6 * S * A + 4 * S * F + 10 * S + 5 * A +
+                                                       (h > 0 ? 6 * (3 * h + h * h + 6 * h) : 0.0));
+  state.counters["GFLOP_per_s"] = benchmark::Counter(flops_per_epoch * kEpochsPerRun * state.iterations() * 1e-9, benchmark::Counter::kIsRate);
   state.counters["s_per_epoch"] = benchmark::Counter(kEpochsPerRun * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["s_per_500_epochs"] = benchmark::Counter(kEpochsPerRun * state.iterations() / 500.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_AidaEpoch)->Arg(0)->Arg(30)->Unit(benchmark::kMillisecond);
+
+// The machine's practical double-precision peak on this build: a large Eigen GEMM (2 n^3 flops).
+void BM_PeakGemm(benchmark::State& state) {
+  const Eigen::Index n = 512;
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n), b = Eigen::MatrixXd::Random(n, n);
+  Eigen::MatrixXd c(n, n);
+  for (auto _ : state) {
+    c.noalias() = a * b;
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GFLOP_per_s"] = benchmark::Counter(2.0 * n * n * n * state.iterations() * 1e-9, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PeakGemm)->Unit(benchmark::kMillisecond);
 
 void BM_IdmFit(benchmark::State& state) {
   std::vector<IdmSample> samples;

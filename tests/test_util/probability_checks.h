@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
-namespace aida::test {
+namespace aida::testing {
 
 // Non-negative entries summing to 1 within `tolerance`.
 inline ::testing::AssertionResult IsProbabilityVector(const Eigen::VectorXd& p, double tolerance = 1e-12) {
@@ -22,4 +22,4 @@ inline ::testing::AssertionResult IsRowStochastic(const Eigen::MatrixXd& m, doub
   return ::testing::AssertionSuccess();
 }
 
-}  // namespace aida::test
+}  // namespace aida::testing

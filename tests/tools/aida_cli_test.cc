@@ -2,7 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -70,6 +72,57 @@ TEST(AidaCli, MissingMapFailsWithItsPath) {
   const RunResult r = RunAida("preprocess -q --map /nonexistent/map.osm --tracks /nonexistent --out " + (dir / "d").string());
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("/nonexistent/map.osm"));
+}
+
+}  // namespace
+}  // namespace aida
+
+namespace aida {
+namespace {
+
+// Followers behind leads whose speed oscillates, one pair per lane and 300 m apart: a small dataset with
+// enough car-following episodes for every training command.
+void WriteFollowingScene(const std::filesystem::path& dir) {
+  testing::WriteStraightRoad(dir / "road.osm", 2, 2500.0, 5);
+  std::vector<testing::ScriptedVehicle> vehicles;
+  int id = 1;
+  for (int pair = 0; pair < 6; ++pair) {
+    const double x0 = 20.0 + 300.0 * (pair / 2), speed = 8.0 + pair, amplitude = 0.5 + 0.2 * pair;
+    const double y = testing::LaneCentreY(pair % 2), gap = 12.0 + 2.0 * pair, lag = 1.0 + 0.1 * pair;
+    // Lead: x(t) = x0 + gap + v t + (A / w) sin(w t); follower: the lead's path delayed by `lag`.
+    const auto lead_x = [=](double t) { return x0 + gap + speed * t + amplitude / 0.3 * std::sin(0.3 * t); };
+    vehicles.push_back({id++, 1, 400, 4.0, 1.8, lead_x, testing::Constant(y)});
+    vehicles.push_back({id++, 1, 400, 4.0, 1.8, [=](double t) { return lead_x(t - lag) - gap; }, testing::Constant(y)});
+  }
+  std::ofstream(dir / "vehicle_tracks_000.csv") << interaction::FormatTrackCsv(testing::RowsOf(vehicles), 6);
+}
+
+TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
+  testing::TempDir dir;
+  WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAida("discretise --data " + d + "/ds.aidads --k 3 --out " + d + "/disc.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAida("train -q --model aida --states 4 --horizon 5 --epochs 3 --data " + d + "/ds.aidads --discretisation " + d +
+              "/disc.json --out " + d + "/aida.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("S = 4, A = 3, H = 5"));
+  r = RunAida("inspect --samples 10 --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/inspect");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string samples = ReadWholeFile(dir / "inspect/observation_samples.csv");
+  EXPECT_EQ(std::count(samples.begin(), samples.end(), '\n'), 1 + 4 * 10);
+  EXPECT_THAT(ReadWholeFile(dir / "inspect/model_summary.json"), HasSubstr("preferred_observation"));
+  EXPECT_THAT(ReadWholeFile(dir / "inspect/beliefs.csv"), HasSubstr("b3,pi0,pi1,pi2"));
+
+  // Inspecting a model that is not AIDA is a clear input error, and nothing is written.
+  r = RunAida("train -q --model idm --data " + d + "/ds.aidads --discretisation " + d + "/disc.json --out " + d + "/idm.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAida("inspect --model " + d + "/idm.json --data " + d + "/ds.aidads --out " + d + "/inspect-idm");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("needs an AIDA model"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "inspect-idm"));
 }
 
 }  // namespace

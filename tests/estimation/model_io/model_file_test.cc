@@ -150,3 +150,55 @@ TEST(MakeAgent, IdmModelUsesItsParameters) {
 
 }  // namespace
 }  // namespace aida::model_io
+
+namespace aida::model_io {
+namespace {
+
+ModelFile SmallAidaModel(const std::string& covariance, int flow_hidden) {
+  ModelFile m = SmallMlpModel();
+  m.model_type = "aida";
+  m.hyperparameters = {{"num_states", 4}, {"horizon", 6}, {"covariance", covariance}, {"flow_hidden", flow_hidden}, {"lambda", 1.0}};
+  const models::AidaLayout layout = AidaLayoutOf(m.hyperparameters, 3, "test");
+  m.parameters = Eigen::VectorXd::LinSpaced(layout.num_parameters(), -0.5, 0.5);
+  return m;
+}
+
+TEST(AidaModelFile, RoundTripIsExactAndTheAgentStartsFromThePrior) {
+  testing::TempDir dir;
+  for (const auto& [covariance, flow] : std::vector<std::pair<std::string, int>>{{"full", 0}, {"diagonal", 0}, {"tied", 5}}) {
+    const ModelFile m = SmallAidaModel(covariance, flow);
+    WriteModelFile(dir.path() / "aida.json", m);
+    const ModelFile r = ReadModelFile(dir.path() / "aida.json");
+    EXPECT_EQ(r.parameters, m.parameters) << covariance;
+    auto agent = MakeAgent(r, "aida.json");
+    agent->Observe({15.0, 0.2, 0.01, 7.0});
+    EXPECT_EQ(agent->Belief().size(), 4);
+    EXPECT_EQ(agent->ActionProbabilities().size(), 3);
+    EXPECT_NEAR(agent->ActionProbabilities().sum(), 1.0, 1e-12);
+  }
+}
+
+TEST(AidaModelFile, WrongShapeAndUnknownCovarianceAreRejected) {
+  testing::TempDir dir;
+  ModelFile m = SmallAidaModel("full", 0);
+  m.hyperparameters["num_states"] = 5;  // parameters are for 4 states
+  WriteModelFile(dir.path() / "a.json", m);
+  try {
+    ReadModelFile(dir.path() / "a.json");
+    FAIL() << "accepted a wrong shape";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("parameters"));
+  }
+  m = SmallAidaModel("full", 0);
+  m.hyperparameters["covariance"] = "spherical";
+  WriteModelFile(dir.path() / "b.json", m);
+  try {
+    ReadModelFile(dir.path() / "b.json");
+    FAIL() << "accepted an unknown covariance";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("spherical"));
+  }
+}
+
+}  // namespace
+}  // namespace aida::model_io

@@ -210,7 +210,7 @@ TEST(BeliefFilter, MatchesBayesByEnumeratingEveryStatePath) {
   EXPECT_NEAR(log_evidence, std::log(joint_last.sum()), 1e-12);
   const Eigen::VectorXd posterior = joint_last / joint_last.sum();
   for (int s = 0; s < S; ++s) EXPECT_NEAR(std::exp(log_b[s]), posterior[s], 1e-12);
-  EXPECT_TRUE(test::IsProbabilityVector(log_b.array().exp().matrix(), 1e-12));
+  EXPECT_TRUE(testing::IsProbabilityVector(log_b.array().exp().matrix(), 1e-12));
 }
 
 TEST(BeliefFilter, AnUninformativeObservationLeavesThePredictionUnchanged) {
@@ -251,8 +251,8 @@ TEST_P(AidaGradient, PlanIsStochasticAndItsQuadraticFormIsTheGaussianDensity) {
   const Eigen::VectorXd theta = RandomTheta(layout, rng);
   AidaPlan plan;
   ComputePlan(layout, theta.data(), plan);
-  for (const auto& t : plan.transition) EXPECT_TRUE(test::IsRowStochastic(t, 1e-12));
-  EXPECT_TRUE(test::IsProbabilityVector(plan.initial, 1e-12));
+  for (const auto& t : plan.transition) EXPECT_TRUE(testing::IsRowStochastic(t, 1e-12));
+  EXPECT_TRUE(testing::IsProbabilityVector(plan.initial, 1e-12));
   const AidaComponents<double> c = UnpackAida(layout, theta.data());
   EXPECT_LT((plan.q1() - PlanQ1(layout, c)).cwiseAbs().maxCoeff(), 1e-12);
   const Eigen::VectorXd x = RandomVector(3, rng);

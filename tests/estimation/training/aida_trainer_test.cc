@@ -154,7 +154,7 @@ TEST(AidaAgent, BeliefsAndPoliciesEqualTheBatchedFilterOnARecordedEpisode) {
   for (int t = 0; t < data[1].num_steps(); ++t) {
     const Eigen::VectorXd o = data[1].observations.col(t);
     agent.Observe({o[0], o[1], o[2], 0.0});
-    EXPECT_TRUE(test::IsProbabilityVector(agent.Belief(), 1e-12));
+    EXPECT_TRUE(testing::IsProbabilityVector(agent.Belief(), 1e-12));
     EXPECT_LT((agent.Belief() - objective.beliefs().col(t)).cwiseAbs().maxCoeff(), 1e-12) << t;
     EXPECT_LT((agent.ActionProbabilities().array().log().matrix() - objective.log_policies().col(t)).cwiseAbs().maxCoeff(), 1e-10);
     agent.SetTakenAction(data[1].actions[t]);
