@@ -189,9 +189,10 @@ int RunTrain(const TrainArgs& a) {
     fmt::print("  parameters {} (paper 7670), S = {}, A = {}, H = {}, covariance {}, flow {}\n", o.layout.num_parameters(),
                o.layout.num_states, o.layout.num_actions, o.layout.horizon, a.covariance,
                a.flow_hidden > 0 ? "MADE " + std::to_string(a.flow_hidden) : std::string("off"));
-    fmt::print("  final loss {:.4f} (action NLL {:.4f} + lambda x observation NLL {:.4f} per step), validation {:.4f}, {:.1f} s\n",
-               r.train.train_loss.back(), r.final_policy_nll_per_step, r.final_observation_nll_per_step,
+    fmt::print("  last epoch: train loss {:.4f}, validation loss {:.4f} per step; {:.1f} s\n", r.train.train_loss.back(),
                r.train.validation_loss.back(), r.train.wall_s);
+    fmt::print("  final model on all training episodes: action NLL {:.4f} + lambda x observation NLL {:.4f} per step\n",
+               r.final_policy_nll_per_step, r.final_observation_nll_per_step);
   } else {
     throw InputError({"", 0, "--model"}, "unknown model '" + a.model + "' (available: idm, bc-mlp, bc-rnn, aida)");
   }
