@@ -46,3 +46,8 @@ add_library(aida_training training/idm_fit.cc training/training_data.cc training
                           training/aida_trainer.cc)
 add_library(aida::training ALIAS aida_training)
 target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess PRIVATE Ceres::ceres aida::compile_options)
+
+# Evaluation statistics: IQM and Welch's t-test (Boost.Math for the Student t distribution).
+add_library(aida_evaluation evaluation/statistics.cc)
+add_library(aida::evaluation ALIAS aida_evaluation)
+target_link_libraries(aida_evaluation PUBLIC aida::core PRIVATE Boost::headers aida::compile_options)

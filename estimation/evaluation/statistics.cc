@@ -1,0 +1,58 @@
+#include "evaluation/statistics.h"
+
+#include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/error.h"
+
+namespace aida::evaluation {
+namespace {
+
+struct Moments {
+  double mean = 0, variance = 0;  // unbiased
+  double n = 0;
+};
+
+Moments MomentsOf(const std::vector<double>& x) {
+  Moments m;
+  m.n = static_cast<double>(x.size());
+  m.mean = std::accumulate(x.begin(), x.end(), 0.0) / m.n;
+  double ss = 0;
+  for (double v : x) ss += (v - m.mean) * (v - m.mean);
+  m.variance = ss / (m.n - 1);
+  return m;
+}
+
+}  // namespace
+
+double InterquartileMean(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const std::size_t cut = values.size() / 4;  // floor(0.25 n), as scipy's trim_mean
+  const auto first = values.begin() + static_cast<std::ptrdiff_t>(cut), last = values.end() - static_cast<std::ptrdiff_t>(cut);
+  return std::accumulate(first, last, 0.0) / static_cast<double>(last - first);
+}
+
+WelchResult WelchTTest(const std::vector<double>& a, const std::vector<double>& b) {
+  AIDA_ASSERT(a.size() >= 2 && b.size() >= 2, "Welch's t-test needs two values per sample");
+  const Moments ma = MomentsOf(a), mb = MomentsOf(b);
+  const double va = ma.variance / ma.n, vb = mb.variance / mb.n, se2 = va + vb;
+  WelchResult r;
+  if (se2 == 0) {
+    r.t = ma.mean == mb.mean ? 0.0 : std::copysign(std::numeric_limits<double>::infinity(), ma.mean - mb.mean);
+    r.degrees_of_freedom = ma.n + mb.n - 2;
+    r.p_two_sided = ma.mean == mb.mean ? 1.0 : 0.0;
+    return r;
+  }
+  r.t = (ma.mean - mb.mean) / std::sqrt(se2);
+  // Welch-Satterthwaite: df = (va + vb)^2 / (va^2 / (n_a - 1) + vb^2 / (n_b - 1)).
+  r.degrees_of_freedom = se2 * se2 / (va * va / (ma.n - 1) + vb * vb / (mb.n - 1));
+  const boost::math::students_t distribution(r.degrees_of_freedom);
+  r.p_two_sided = 2 * boost::math::cdf(boost::math::complement(distribution, std::abs(r.t)));
+  return r;
+}
+
+}  // namespace aida::evaluation
