@@ -1,32 +1,52 @@
-# Warnings and sanitizers for every target of the project, set through one interface target so no
-# directory-wide flags leak into third-party code.
-add_library(aida_compile_options INTERFACE)
-add_library(aida::compile_options ALIAS aida_compile_options)
-target_compile_options(aida_compile_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# Compile options of the project's targets, through interface targets so no directory-wide flags leak
+# into third-party code:
+#   aida::warnings         warnings (as errors) and sanitizers; every target
+#   aida::compile_options  aida::warnings plus the instruction set of the numerical code (x86-64-v3 when the
+#                          build machine runs it); every target except aida::ceres_fits
+add_library(aida_warnings INTERFACE)
+add_library(aida::warnings ALIAS aida_warnings)
+target_compile_options(aida_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 # GCC 12 reports -Warray-bounds false positives inside Eigen's AVX packet loads of small fixed-size vectors
 # (GCC bug 106247 and relatives); the check is kept for other compilers.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12 AND
    CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(aida_compile_options INTERFACE -Wno-array-bounds)
+  target_compile_options(aida_warnings INTERFACE -Wno-array-bounds)
 endif()
 if(AIDA_WERROR)
-  target_compile_options(aida_compile_options INTERFACE -Werror)
+  target_compile_options(aida_warnings INTERFACE -Werror)
 endif()
 if(AIDA_SANITIZE)
-  target_compile_options(aida_compile_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(aida_compile_options INTERFACE -fsanitize=address,undefined)
+  target_compile_options(aida_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(aida_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
-# Baseline x86-64 only. Debian's libceres.a is compiled for baseline x86-64, and its Eigen template
-# instantiations are COMDAT functions that the linker merges with ours: with -march=x86-64-v3 a GEMM could
-# pack with one ISA's block sizes and multiply with the other's, or allocate with one alignment convention
-# and free with the other. Measured here: heap corruption in BC-RNN and AIDA training, release builds only.
-# AIDA_X86_64_V3 stays available for builds that link Ceres as a shared library with hidden Eigen symbols.
-option(AIDA_X86_64_V3 "Compile for x86-64-v3 (unsafe with a static baseline Ceres, see above)" OFF)
+add_library(aida_compile_options INTERFACE)
+add_library(aida::compile_options ALIAS aida_compile_options)
+target_link_libraries(aida_compile_options INTERFACE aida_warnings)
+
+# x86-64-v3 (AVX2 + FMA) when the build machine runs it: the numerical kernels are 1.5-2x faster.
+# Debian's libceres.a is compiled for baseline x86-64, and its Eigen template instantiations are COMDAT
+# functions a linker would merge with ours: a GEMM could then pack with one instruction set's block sizes and
+# multiply with the other's (seen here: heap corruption in BC-RNN and AIDA training, release builds only).
+# So everything that calls Ceres lives in aida::ceres_fits, a shared library built for baseline x86-64
+# that exports only our API (estimation/ceres_fits.map); the types crossing it are plain structs or
+# unaligned (Eigen::DontAlign) fixed-size vectors, and no Eigen heap block crosses it.
+option(AIDA_X86_64_V3 "Compile the numerical code for x86-64-v3 when the build machine supports it" ON)
 if(AIDA_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_options(aida_compile_options INTERFACE -march=x86-64-v3)
-else()
-  # For the same reason, allocate as libceres.a does: glibc's malloc is already 16-byte aligned, and under
-  # AddressSanitizer Eigen would otherwise switch to its own aligned allocator in our code only.
-  target_compile_definitions(aida_compile_options INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return (__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\")) ? 0 : 1; }"
+                        AIDA_HOST_HAS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(AIDA_HOST_HAS_X86_64_V3)
+    target_compile_options(aida_compile_options INTERFACE -march=x86-64-v3)
+  endif()
+endif()
+# Eigen code built for baseline x86-64 allocates as libceres.a does, with plain malloc (16-byte aligned on
+# glibc); without this, AddressSanitizer builds would switch our code alone to Eigen's own allocator.
+add_library(aida_baseline_eigen INTERFACE)
+add_library(aida::baseline_eigen ALIAS aida_baseline_eigen)
+target_compile_definitions(aida_baseline_eigen INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+if(NOT AIDA_HOST_HAS_X86_64_V3 OR NOT AIDA_X86_64_V3)
+  target_link_libraries(aida_compile_options INTERFACE aida_baseline_eigen)
 endif()

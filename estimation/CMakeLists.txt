@@ -22,11 +22,22 @@ add_library(aida::interaction ALIAS aida_interaction)
 target_link_libraries(aida_interaction PUBLIC aida::core aida::geometry PRIVATE pugixml::pugixml PROJ::proj
                                        aida::compile_options)
 
+# Everything that calls Ceres (the merge filter and the IDM fit): a shared library for baseline x86-64 that
+# exports only our API, so Ceres' Eigen instantiations never meet the x86-64-v3 ones of the rest
+# (cmake/AidaCompileOptions.cmake explains why).
+add_library(aida_ceres_fits SHARED preprocess/merge_classifier.cc training/idm_fit.cc)
+add_library(aida::ceres_fits ALIAS aida_ceres_fits)
+target_include_directories(aida_ceres_fits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aida_ceres_fits PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres aida::warnings aida::baseline_eigen)
+target_link_options(aida_ceres_fits PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined
+                    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ceres_fits.map)
+set_target_properties(aida_ceres_fits PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ceres_fits.map)
+
 add_library(aida_preprocess preprocess/lane_network.cc preprocess/scenario_config.cc preprocess/dataset.cc
-                            preprocess/merge_classifier.cc preprocess/preprocess.cc)
+                            preprocess/preprocess.cc)
 add_library(aida::preprocess ALIAS aida_preprocess)
-target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features nlohmann_json::nlohmann_json
-                                      PRIVATE Ceres::ceres aida::compile_options)
+target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features aida::ceres_fits nlohmann_json::nlohmann_json
+                                      PRIVATE aida::compile_options)
 
 # Model maths (Eigen only): shared with the closed loop.
 add_library(aida_models models/action_gmm.cc models/mlp.cc models/gru.cc models/bc_rnn.cc models/agent.cc
@@ -42,10 +53,10 @@ add_library(aida::model_io ALIAS aida_model_io)
 target_link_libraries(aida_model_io PUBLIC aida::models aida::core PRIVATE aida::compile_options)
 
 # Fitting and training (Ceres, optimisers).
-add_library(aida_training training/idm_fit.cc training/training_data.cc training/bc_mlp_trainer.cc
+add_library(aida_training training/training_data.cc training/bc_mlp_trainer.cc
                           training/aida_trainer.cc)
 add_library(aida::training ALIAS aida_training)
-target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess PRIVATE Ceres::ceres aida::compile_options)
+target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess aida::ceres_fits PRIVATE aida::compile_options)
 
 # Evaluation statistics: IQM and Welch's t-test (Boost.Math for the Student t distribution).
 add_library(aida_evaluation evaluation/statistics.cc)

@@ -12,7 +12,9 @@
 namespace aida::preprocess {
 
 inline constexpr int kMergeFeatures = 4;
-using MergeFeatures = Eigen::Matrix<double, kMergeFeatures, 1>;
+// DontAlign: the classifier lives in aida::ceres_fits, built for another instruction set than its callers,
+// so the types that cross that boundary must have one layout whatever Eigen's alignment settings.
+using MergeFeatures = Eigen::Matrix<double, kMergeFeatures, 1, Eigen::DontAlign>;
 
 struct MergeClassifierOptions {
   double merging_class_weight = 2.0;
