@@ -56,9 +56,18 @@ void GruStep(const GruLayout& L, const T* theta, const MatrixX<T>& x, const Eige
   a.rowwise() += b_i;
   MatrixX<T> c = h * w_h;
   c.rowwise() += b_h;
-  const MatrixX<T> r = (a.leftCols(H) + c.leftCols(H)).unaryExpr([](const T& v) { return Sigmoid(v); });
-  const MatrixX<T> z = (a.middleCols(H, H) + c.middleCols(H, H)).unaryExpr([](const T& v) { return Sigmoid(v); });
-  const MatrixX<T> n = (a.rightCols(H) + r.cwiseProduct(c.rightCols(H))).unaryExpr([](const T& v) { return tanh(v); });
+  MatrixX<T> r, z, n;
+  if constexpr (std::is_same_v<T, double>) {
+    // Vectorised: Eigen's exp is SIMD for double, its tanh is not; tanh(v) = 2 sigmoid(2v) - 1, which
+    // saturates correctly at both ends (exp(-2v) -> inf gives -1, -> 0 gives 1).
+    r = (1.0 + (-(a.leftCols(H) + c.leftCols(H))).array().exp()).inverse().matrix();
+    z = (1.0 + (-(a.middleCols(H, H) + c.middleCols(H, H))).array().exp()).inverse().matrix();
+    n = (2.0 * (1.0 + (-2.0 * (a.rightCols(H) + r.cwiseProduct(c.rightCols(H)))).array().exp()).inverse() - 1.0).matrix();
+  } else {
+    r = (a.leftCols(H) + c.leftCols(H)).unaryExpr([](const T& v) { return Sigmoid(v); });
+    z = (a.middleCols(H, H) + c.middleCols(H, H)).unaryExpr([](const T& v) { return Sigmoid(v); });
+    n = (a.rightCols(H) + r.cwiseProduct(c.rightCols(H))).unaryExpr([](const T& v) { return tanh(v); });
+  }
   MatrixX<T> updated = (MatrixX<T>::Ones(z.rows(), H) - z).cwiseProduct(n) + z.cwiseProduct(h);
   h_next.resize(h.rows(), H);
   for (Eigen::Index b = 0; b < h.rows(); ++b) {
