@@ -13,27 +13,33 @@ MlpLayout::MlpLayout(std::vector<int> sizes) : sizes_(std::move(sizes)) {
   }
 }
 
-void MlpBackward(const MlpLayout& layout, const double* theta, const std::vector<MatrixX<double>>& activations,
-                 const MatrixX<double>& output_gradient, double* gradient, MatrixX<double>* input_gradient) {
+template <typename S>
+void MlpBackward(const MlpLayout& layout, const S* theta, const std::vector<MatrixX<S>>& activations,
+                 const MatrixX<S>& output_gradient, S* gradient, MatrixX<S>* input_gradient) {
   // delta_l = dL/d(pre-activation of layer l); for hidden layers multiply by relu'(.) = [y > 0].
-  MatrixX<double> delta = output_gradient;
+  MatrixX<S> delta = output_gradient;
   for (int l = layout.num_layers() - 1; l >= 0; --l) {
     const int n_in = layout.sizes()[l], n_out = layout.sizes()[l + 1];
-    const MatrixX<double>& x = activations[l];
-    Eigen::Map<MatrixX<double>> gw(gradient + layout.weight_offset(l), n_in, n_out);
-    Eigen::Map<Eigen::RowVectorXd> gb(gradient + layout.bias_offset(l), n_out);
+    const MatrixX<S>& x = activations[l];
+    Eigen::Map<MatrixX<S>> gw(gradient + layout.weight_offset(l), n_in, n_out);
+    Eigen::Map<Eigen::Matrix<S, 1, Eigen::Dynamic>> gb(gradient + layout.bias_offset(l), n_out);
     gw.noalias() += x.transpose() * delta;
     gb += delta.colwise().sum();
     if (l == 0 && !input_gradient) break;
-    const Eigen::Map<const MatrixX<double>> w(theta + layout.weight_offset(l), n_in, n_out);
-    MatrixX<double> back = delta * w.transpose();
+    const Eigen::Map<const MatrixX<S>> w(theta + layout.weight_offset(l), n_in, n_out);
+    MatrixX<S> back = delta * w.transpose();
     if (l > 0) {
-      delta = back.cwiseProduct((x.array() > 0).cast<double>().matrix());
+      delta = back.cwiseProduct((x.array() > S(0)).template cast<S>().matrix());
     } else {
       *input_gradient = std::move(back);
     }
   }
 }
+
+template void MlpBackward<double>(const MlpLayout&, const double*, const std::vector<MatrixX<double>>&,
+                                  const MatrixX<double>&, double*, MatrixX<double>*);
+template void MlpBackward<float>(const MlpLayout&, const float*, const std::vector<MatrixX<float>>&, const MatrixX<float>&,
+                                 float*, MatrixX<float>*);
 
 Eigen::VectorXd InitialiseMlp(const MlpLayout& layout, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

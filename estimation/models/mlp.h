@@ -1,6 +1,6 @@
 // Multi-layer perceptron with ReLU hidden layers, parameters in one flat vector (so optimisers, gradient
 // checks and model files see a single array). Forward is templated on the scalar (double, ceres::Jet);
-// the hand-written backward pass is double only and is checked against both.
+// the hand-written backward pass (double and float) is checked against both.
 //
 // Layout per layer l (sizes n_l -> n_{l+1}): W_l (n_l x n_{l+1}, column-major) then b_l (n_{l+1}).
 // Batch convention: rows are samples. Y_{l+1} = relu(Y_l W_l + 1 b_l^T), no ReLU after the last layer.
@@ -54,8 +54,10 @@ void MlpForward(const MlpLayout& layout, const T* theta, const MatrixX<T>& input
 
 // Backward pass: given dL/d(output) (rows = samples) and the forward activations, accumulates dL/dtheta
 // into `gradient` and returns dL/d(input) in `input_gradient` when non-null.
-void MlpBackward(const MlpLayout& layout, const double* theta, const std::vector<MatrixX<double>>& activations,
-                 const MatrixX<double>& output_gradient, double* gradient, MatrixX<double>* input_gradient = nullptr);
+// Instantiated for double (checked against finite differences and Jets) and float (fast BC training).
+template <typename S>
+void MlpBackward(const MlpLayout& layout, const S* theta, const std::vector<MatrixX<S>>& activations,
+                 const MatrixX<S>& output_gradient, S* gradient, MatrixX<S>* input_gradient = nullptr);
 
 // Glorot-uniform weights and zero biases from a seeded generator (deterministic across platforms).
 Eigen::VectorXd InitialiseMlp(const MlpLayout& layout, std::uint64_t seed);

@@ -38,20 +38,23 @@ inline Eigen::MatrixXd SoftmaxNllGradient(const Eigen::MatrixXd& logits, const s
   return g;
 }
 
-// SoftmaxNll and its gradient in one pass (double only): the exponentials are computed once, vectorised
-// over the whole column-major logits matrix. Returns the loss and writes dL/dz to `gradient`.
-inline double SoftmaxNllWithGradient(const Eigen::MatrixXd& logits, const std::vector<int>& actions,
-                                     const std::vector<double>& weights, double normaliser, Eigen::MatrixXd& gradient) {
-  const Eigen::VectorXd row_max = logits.rowwise().maxCoeff();
+// SoftmaxNll and its gradient in one pass (double or float logits; the loss is accumulated in double): the
+// exponentials are computed once, vectorised over the whole column-major logits matrix. Returns the loss
+// and writes dL/dz to `gradient`.
+template <typename S>
+double SoftmaxNllWithGradient(const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& logits, const std::vector<int>& actions,
+                              const std::vector<double>& weights, double normaliser,
+                              Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>& gradient) {
+  const Eigen::Matrix<S, Eigen::Dynamic, 1> row_max = logits.rowwise().maxCoeff();
   gradient = (logits.colwise() - row_max).array().exp().matrix();
-  const Eigen::VectorXd row_sum = gradient.rowwise().sum();
+  const Eigen::Matrix<S, Eigen::Dynamic, 1> row_sum = gradient.rowwise().sum();
   double total = 0;
   for (Eigen::Index i = 0; i < logits.rows(); ++i) {
     const double w = weights[i] / normaliser;
-    gradient.row(i) *= w / row_sum[i];
+    gradient.row(i) *= static_cast<S>(w / row_sum[i]);
     if (weights[i] == 0) continue;
-    total += weights[i] * (row_max[i] + std::log(row_sum[i]) - logits(i, actions[i]));
-    gradient(i, actions[i]) -= w;
+    total += weights[i] * (row_max[i] + std::log(static_cast<double>(row_sum[i])) - logits(i, actions[i]));
+    gradient(i, actions[i]) -= static_cast<S>(w);
   }
   return total / normaliser;
 }

@@ -23,27 +23,26 @@ std::vector<Eigen::MatrixXd> BcInputs(const std::vector<TrainingEpisode>& data, 
 }
 
 double BcMlpLoss(const models::MlpLayout& layout, const Eigen::VectorXd& theta, const std::vector<Eigen::MatrixXd>& inputs,
-                 const std::vector<TrainingEpisode>& data, const std::vector<int>& episodes, Eigen::VectorXd* gradient) {
+                 const std::vector<TrainingEpisode>& data, const std::vector<int>& episodes, Eigen::VectorXd* gradient,
+                 BcMlpWorkspace& ws) {
   Eigen::Index rows = 0;
   for (int e : episodes) rows += inputs[e].rows();
-  Eigen::MatrixXd x(rows, kNumBcFeatures);
-  std::vector<int> actions;
-  actions.reserve(rows);
+  ws.x.resize(rows, kNumBcFeatures);
+  ws.actions.clear();
   Eigen::Index r = 0;
   for (int e : episodes) {
-    x.middleRows(r, inputs[e].rows()) = inputs[e];
+    ws.x.middleRows(r, inputs[e].rows()) = inputs[e].cast<float>();
     r += inputs[e].rows();
-    actions.insert(actions.end(), data[e].actions.begin(), data[e].actions.end());
+    ws.actions.insert(ws.actions.end(), data[e].actions.begin(), data[e].actions.end());
   }
-  const std::vector<double> weights(rows, 1.0);
-  Eigen::MatrixXd logits;
-  std::vector<Eigen::MatrixXd> activations;
-  models::MlpForward(layout, theta.data(), x, logits, gradient ? &activations : nullptr);
-  if (!gradient) return models::SoftmaxNll(logits, actions, weights, static_cast<double>(rows));
-  Eigen::MatrixXd logits_gradient;
-  const double loss = models::SoftmaxNllWithGradient(logits, actions, weights, static_cast<double>(rows), logits_gradient);
-  gradient->setZero(theta.size());
-  models::MlpBackward(layout, theta.data(), activations, logits_gradient, gradient->data());
+  ws.weights.assign(rows, 1.0);
+  ws.theta = theta.cast<float>();
+  models::MlpForward(layout, ws.theta.data(), ws.x, ws.logits, &ws.activations);
+  const double loss = models::SoftmaxNllWithGradient(ws.logits, ws.actions, ws.weights, static_cast<double>(rows), ws.logits_gradient);
+  if (!gradient) return loss;
+  ws.gradient.setZero(theta.size());
+  models::MlpBackward(layout, ws.theta.data(), ws.activations, ws.logits_gradient, ws.gradient.data());
+  *gradient = ws.gradient.cast<double>();
   return loss;
 }
 
@@ -84,10 +83,11 @@ TrainResult TrainModel(const std::string& label, Eigen::VectorXd initial, const 
 TrainResult TrainBcMlp(const models::MlpLayout& layout, const std::vector<TrainingEpisode>& data,
                        const Normalisation& normalisation, const TrainOptions& options) {
   const std::vector<Eigen::MatrixXd> inputs = BcInputs(data, normalisation);
+  BcMlpWorkspace workspace;
   return TrainModel(
       "train bc-mlp", models::InitialiseMlp(layout, options.seed + 1),
       [&](const Eigen::VectorXd& theta, const std::vector<int>& episodes, Eigen::VectorXd* gradient) {
-        return BcMlpLoss(layout, theta, inputs, data, episodes, gradient);
+        return BcMlpLoss(layout, theta, inputs, data, episodes, gradient, workspace);
       },
       [&](int e) { return data[e].num_steps(); }, static_cast<int>(data.size()), options);
 }

@@ -32,9 +32,22 @@ struct TrainResult {
   int num_train_episodes = 0, num_validation_episodes = 0;
 };
 
-// Mean NLL per step of `episodes` (indices into `data`) and, when `gradient` is non-null, its gradient.
+// Buffers of BcMlpLoss kept between mini-batches, so a training run does not allocate (and fault in) fresh
+// batch-sized matrices at every step. BC-MLP computes in float32, as the authors' PyTorch code does; the
+// optimiser state and the model file stay double.
+struct BcMlpWorkspace {
+  models::MatrixX<float> x, logits, logits_gradient;
+  std::vector<models::MatrixX<float>> activations;
+  Eigen::VectorXf theta, gradient;
+  std::vector<int> actions;
+  std::vector<double> weights;
+};
+
+// Mean NLL per step of `episodes` (indices into `data`) and, when `gradient` is non-null, its gradient
+// (float32 arithmetic, see BcMlpWorkspace).
 double BcMlpLoss(const models::MlpLayout& layout, const Eigen::VectorXd& theta, const std::vector<Eigen::MatrixXd>& inputs,
-                 const std::vector<TrainingEpisode>& data, const std::vector<int>& episodes, Eigen::VectorXd* gradient);
+                 const std::vector<TrainingEpisode>& data, const std::vector<int>& episodes, Eigen::VectorXd* gradient,
+                 BcMlpWorkspace& workspace);
 
 // z-scored BC inputs (d, dv, tau_inv) of each episode.
 std::vector<Eigen::MatrixXd> BcInputs(const std::vector<TrainingEpisode>& data, const Normalisation& n);

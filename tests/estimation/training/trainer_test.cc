@@ -74,3 +74,43 @@ TEST(TrainBcRnn, LearnsAndIsBitReproducible) {
 
 }  // namespace
 }  // namespace aida::training
+
+namespace aida::training {
+namespace {
+
+TEST(BcMlpLoss, Float32LossAndGradientMatchTheDoubleComputation) {
+  // BC-MLP trains in float32; its loss and gradient must agree with the double-precision path (the one the
+  // gradient checks verify) to float accuracy: relative 1e-5 on the loss, 1e-4 on each gradient entry.
+  const auto data = SyntheticEpisodes(12, 4);
+  const auto inputs = BcInputs(data, UnitNormalisation());
+  const models::MlpLayout layout({3, 16, 16, 3});
+  const Eigen::VectorXd theta = models::InitialiseMlp(layout, 6);
+  std::vector<int> episodes(data.size());
+  for (std::size_t i = 0; i < episodes.size(); ++i) episodes[i] = static_cast<int>(i);
+  BcMlpWorkspace workspace;
+  Eigen::VectorXd gradient;
+  const double loss = BcMlpLoss(layout, theta, inputs, data, episodes, &gradient, workspace);
+
+  models::MatrixX<double> x(0, 3), logits;
+  std::vector<int> actions;
+  for (int e : episodes) {
+    x.conservativeResize(x.rows() + inputs[e].rows(), 3);
+    x.bottomRows(inputs[e].rows()) = inputs[e];
+    actions.insert(actions.end(), data[e].actions.begin(), data[e].actions.end());
+  }
+  const std::vector<double> weights(x.rows(), 1.0);
+  std::vector<models::MatrixX<double>> activations;
+  models::MlpForward<double>(layout, theta.data(), x, logits, &activations);
+  models::MatrixX<double> logits_gradient;
+  const double reference = models::SoftmaxNllWithGradient(logits, actions, weights, static_cast<double>(x.rows()), logits_gradient);
+  Eigen::VectorXd reference_gradient = Eigen::VectorXd::Zero(theta.size());
+  models::MlpBackward<double>(layout, theta.data(), activations, logits_gradient, reference_gradient.data());
+
+  EXPECT_NEAR(loss, reference, 1e-5 * std::abs(reference));
+  for (Eigen::Index k = 0; k < theta.size(); ++k) {
+    EXPECT_NEAR(gradient[k], reference_gradient[k], 1e-4 * std::max(1.0, std::abs(reference_gradient[k]))) << k;
+  }
+}
+
+}  // namespace
+}  // namespace aida::training
