@@ -52,7 +52,7 @@ add_library(aida_model_io model_io/discretisation.cc model_io/model_file.cc mode
 add_library(aida::model_io ALIAS aida_model_io)
 target_link_libraries(aida_model_io PUBLIC aida::models aida::core PRIVATE aida::compile_options)
 
-# Fitting and training (Ceres, optimisers).
+# Training: optimisers and trainers (the Ceres fits are in aida::ceres_fits above).
 add_library(aida_training training/training_data.cc training/bc_mlp_trainer.cc
                           training/aida_trainer.cc)
 add_library(aida::training ALIAS aida_training)
