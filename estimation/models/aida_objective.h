@@ -10,7 +10,7 @@
 //   dJ/db_{t-1} += T[a_{t-1}] dJ/dp_t,   dJ/dT[a_{t-1}] += b_{t-1} (dJ/dp_t)^T.
 // The batch is time-major with episodes sorted by length, so the live episodes at step t are a prefix and
 // each step of the filter is a loop over contiguous columns. Workspaces grow to the largest batch and are
-// reused; after that, Evaluate allocates only in ComputePlan (once per call, not per step).
+// reused; after that, Evaluate allocates only once per call (the plan, the flow's activations), never per step.
 #pragma once
 
 #include <Eigen/Core>

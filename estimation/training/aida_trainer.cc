@@ -92,7 +92,7 @@ Eigen::VectorXd InitialiseAida(const models::AidaLayout& layout, const std::vect
   Eigen::Index filled = 0;
   for (const auto& s : sequences) {
     for (int t = 0; t < s.num_steps() && filled < n; ++t) {
-      if (Uniform01(rng) < keep || total - filled <= n - filled) x.col(filled++) = s.observations.col(t);
+      if (Uniform01(rng) < keep) x.col(filled++) = s.observations.col(t);
     }
   }
   x.conservativeResize(D, filled);
