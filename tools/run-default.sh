@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on the embedded default scenario: install what is missing, build, generate the SUMO
 # recording in the INTERACTION layout, preprocess it into the car-following dataset, fit the action
-# discretisation, train the IDM and BC-MLP baselines and AIDA (seed 0), and export AIDA's interpretability data.
+# discretisation, train the IDM and BC-MLP baselines and AIDA (seed 0), export AIDA's interpretability data,
+# and evaluate the three models offline (MAE IQM per lane group).
 # Outputs under out/ (override with AIDA_OUT). Later stages (evaluation, report) join here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,3 +25,5 @@ models="$out/models"
 "$aida" train --model aida --data "$out/dataset/$scenario.aidads" --discretisation "$models/discretisation.json" \
   --seed 0 --out "$models/aida-seed0.json"
 "$aida" inspect --model "$models/aida-seed0.json" --data "$out/dataset/$scenario.aidads" --out "$out/inspect/aida-seed0"
+"$aida" evaluate offline --data "$out/dataset/$scenario.aidads" --model "$models/idm-seed0.json" \
+  --model "$models/bc-mlp-seed0.json" --model "$models/aida-seed0.json" --out "$out/evaluation" --seed 0

@@ -119,6 +119,19 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   // Inspecting a model that is not AIDA is a clear input error, and nothing is written.
   r = RunAida("train -q --model idm --data " + d + "/ds.aidads --discretisation " + d + "/disc.json --out " + d + "/idm.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  // Offline evaluation of both models: a summary row per model and group, and the machine-readable files.
+  r = RunAida("evaluate offline -q --data " + d + "/ds.aidads --model " + d + "/aida.json --model " + d + "/idm.json --out " + d + "/eval");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("MAE IQM"));
+  EXPECT_THAT(ReadWholeFile(dir / "eval/offline.json"), HasSubstr("\"mae_iqm_mps2\""));
+  EXPECT_THAT(ReadWholeFile(dir / "eval/offline_episodes.csv"), HasSubstr("idm,dense,"));
+  EXPECT_THAT(ReadWholeFile(dir / "eval/offline_traces.csv"), HasSubstr("aida,dense,"));
+  r = RunAida("evaluate offline -q --data " + d + "/ds.aidads --model " + d + "/missing.json --out " + d + "/eval-missing");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("missing.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "eval-missing"));
+
   r = RunAida("inspect --model " + d + "/idm.json --data " + d + "/ds.aidads --out " + d + "/inspect-idm");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("needs an AIDA model"));

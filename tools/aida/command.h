@@ -14,5 +14,6 @@ CommandRunner RegisterPreprocess(CLI::App& app);
 CommandRunner RegisterDiscretise(CLI::App& app);
 CommandRunner RegisterTrain(CLI::App& app);
 CommandRunner RegisterInspect(CLI::App& app);
+CommandRunner RegisterEvaluate(CLI::App& app);
 
 }  // namespace aida::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add(aida::cli::RegisterDiscretise);
   add(aida::cli::RegisterTrain);
   add(aida::cli::RegisterInspect);
+  add(aida::cli::RegisterEvaluate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,113 @@
+// `aida evaluate offline`: the paper's offline evaluation (Sec. V-C) of one or more model files on the test
+// episodes of a dataset, per lane group. Writes <out>/offline.json (per model and group: episodes, IQM and
+// mean of the per-episode MAE), <out>/offline_episodes.csv (every episode's MAE) and
+// <out>/offline_traces.csv (per-step prediction mean and sd of a seeded choice of episodes per group).
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "command.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "core/progress.h"
+#include "core/random.h"
+#include "evaluation/offline.h"
+#include "evaluation/statistics.h"
+#include "model_io/agent_factory.h"
+#include "model_io/model_file.h"
+
+namespace aida::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvaluateArgs {
+  std::string data, out;
+  std::vector<std::string> models;
+  int samples = 30, trace_episodes = 3;
+  std::uint64_t seed = 0;
+  bool quiet = false;
+};
+
+int RunOffline(const EvaluateArgs& a) {
+  const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
+  std::map<std::string, std::vector<const preprocess::Episode*>> test_by_group;
+  for (const auto& e : dataset.episodes) {
+    if (e.split == preprocess::Split::kTest) test_by_group[e.group].push_back(&e);
+  }
+  if (test_by_group.empty()) throw InputError({a.data, 0, "episodes"}, "no test episodes");
+  nlohmann::json results = nlohmann::json::object();
+  std::ostringstream episodes_csv, traces_csv;
+  episodes_csv << "model,group,episode,steps,mae_mps2\n";
+  traces_csv << "model,group,episode,t,accel_mps2,predicted_mean_mps2,predicted_sd_mps2\n";
+  fmt::print("aida evaluate offline: {} model(s), {} samples per step, seed {}\n", a.models.size(), a.samples, a.seed);
+  fmt::print("  {:<28} {:<8} {:>9} {:>14} {:>14}\n", "model", "group", "episodes", "MAE IQM m/s^2", "MAE mean");
+  for (const std::string& path : a.models) {
+    const model_io::AgentFactory factory(model_io::ReadModelFile(path), path);
+    const auto agent = factory.Make();
+    const std::string name = fs::path(path).stem().string();
+    for (const auto& [group, episodes] : test_by_group) {
+      const auto data = training::MakeTrainingEpisodes(episodes, factory.model().discretisation);
+      // Seeded per model and group, so every model sees the same sampling stream and traced episodes.
+      std::mt19937_64 rng(a.seed);
+      std::vector<int> order(data.size());
+      std::iota(order.begin(), order.end(), 0);
+      SeededShuffle(order, rng);
+      const std::vector<int> traced(order.begin(), order.begin() + std::min<std::size_t>(a.trace_episodes, order.size()));
+      std::vector<double> maes;
+      Progress progress("offline " + name + " " + group, static_cast<long>(data.size()), "episodes", !a.quiet);
+      for (std::size_t i = 0; i < data.size(); ++i) {
+        const auto r = evaluation::EvaluateOfflineEpisode(*agent, data[i], a.samples, rng);
+        maes.push_back(r.mae_mps2);
+        episodes_csv << fmt::format("{},{},{},{},{:.6g}\n", name, group, r.dataset_episode, data[i].num_steps(), r.mae_mps2);
+        if (std::find(traced.begin(), traced.end(), static_cast<int>(i)) != traced.end()) {
+          for (int t = 0; t < data[i].num_steps(); ++t) {
+            traces_csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g}\n", name, group, r.dataset_episode, t, data[i].accel_mps2[t],
+                                      r.predicted_mean_mps2[t], r.predicted_sd_mps2[t]);
+          }
+        }
+        progress.Update(static_cast<long>(i + 1), "");
+      }
+      progress.Finish();
+      const double iqm = evaluation::InterquartileMean(maes);
+      const double mean = std::accumulate(maes.begin(), maes.end(), 0.0) / static_cast<double>(maes.size());
+      results[name][group] = {{"model_file", path}, {"model_type", factory.model().model_type}, {"episodes", maes.size()},
+                              {"mae_iqm_mps2", iqm}, {"mae_mean_mps2", mean}};
+      fmt::print("  {:<28} {:<8} {:>9} {:>14.4f} {:>14.4f}\n", name, group, maes.size(), iqm, mean);
+    }
+  }
+  fs::create_directories(a.out);
+  WriteFileAtomically(fs::path(a.out) / "offline_episodes.csv", [&](std::ostream& os) { os << episodes_csv.str(); });
+  WriteFileAtomically(fs::path(a.out) / "offline_traces.csv", [&](std::ostream& os) { os << traces_csv.str(); });
+  WriteJsonFile(fs::path(a.out) / "offline.json",
+                {{"data", a.data}, {"data_hash", dataset.content_hash}, {"samples_per_step", a.samples}, {"seed", a.seed},
+                 {"results", results}},
+                1);
+  fmt::print("  -> {}/{{offline.json, offline_episodes.csv, offline_traces.csv}}\n", a.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner RegisterEvaluate(CLI::App& app) {
+  auto a = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand("evaluate", "evaluate trained models (offline: predict recorded actions)");
+  cmd->require_subcommand(1);
+  CLI::App* offline = cmd->add_subcommand("offline", "MAE of sampled actions against the recorded ones, IQM per lane group");
+  offline->add_option("--data", a->data, "dataset whose test episodes are predicted")->required();
+  offline->add_option("--model", a->models, "model file (repeatable)")->required();
+  offline->add_option("--out,-o", a->out, "output directory")->required();
+  offline->add_option("--samples", a->samples, "sampled actions per step")->capture_default_str();
+  offline->add_option("--trace-episodes", a->trace_episodes, "episodes per group with per-step traces")->capture_default_str();
+  offline->add_option("--seed", a->seed, "seed of the action samples and the traced episodes")->capture_default_str();
+  offline->add_flag("--quiet,-q", a->quiet, "no progress output");
+  return [a, offline] { return offline->parsed() ? RunOffline(*a) : kExitUsage; };
+}
+
+}  // namespace aida::cli
