@@ -3,7 +3,7 @@
 # recording in the INTERACTION layout, preprocess it into the car-following dataset, fit the action
 # discretisation, train the IDM and BC-MLP baselines and AIDA (seed 0), export AIDA's interpretability data,
 # and evaluate the three models offline (MAE IQM per lane group).
-# Outputs under out/ (override with AIDA_OUT). Later stages (evaluation, report) join here.
+# Outputs under out/ (override with AIDA_OUT). Later stages (online evaluation, report) join here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
