@@ -16,3 +16,9 @@ add_library(aida::recorder ALIAS aida_recorder)
 target_include_directories(aida_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_recorder PUBLIC aida::interaction aida::sumo_bridge nlohmann_json::nlohmann_json
                                     PRIVATE aida::compile_options)
+
+# The paper's single-agent Frenet simulator (online evaluation): model maths and features only, no SUMO.
+add_library(aida_frenet_sim frenet_sim/frenet_simulator.cc)
+add_library(aida::frenet_sim ALIAS aida_frenet_sim)
+target_include_directories(aida_frenet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aida_frenet_sim PUBLIC aida::models aida::preprocess PRIVATE aida::geometry aida::compile_options)

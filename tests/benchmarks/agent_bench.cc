@@ -4,11 +4,13 @@
 // Run: build/tests/benchmarks/bench_agents (the Time column is the cost of one vehicle-step)
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 #include <random>
 
 #include "models/agent.h"
 #include "models/aida_agent.h"
+#include "frenet_sim/frenet_simulator.h"
 
 namespace aida::models {
 namespace {
@@ -67,6 +69,23 @@ void BM_AgentStep(benchmark::State& state) {
   benchmark::DoNotOptimize(sink);
 }
 BENCHMARK(BM_AgentStep)->DenseRange(0, 4);
+
+// Online evaluation throughput: whole 140-step Frenet-simulator episodes (observe, act, integrate, collision
+// check). Targets (issue "Evaluation suite"): >= 1 M agent-steps/s for IDM, >= 200 k for AIDA, one core.
+void BM_FrenetSimulate(benchmark::State& state) {
+  static const char* names[] = {"idm", "bc-mlp", "bc-rnn", "aida", "aida-flow"};
+  state.SetLabel(names[state.range(0)]);
+  auto agent = MakeBenchAgent(static_cast<int>(state.range(0)));
+  frenet_sim::ReplayEpisode e;
+  for (int t = 0; t < 140; ++t) {
+    e.lead.push_back({25.0 + 10.0 * 0.1 * t + std::sin(0.05 * t), 0.0, 10.0 + 0.5 * std::cos(0.05 * t), 0.0});
+    e.ego.push_back({0.0, 0.1, 10.0, 0.0});
+  }
+  std::mt19937_64 rng(3);
+  for (auto _ : state) benchmark::DoNotOptimize(frenet_sim::Simulate(*agent, e, rng).ade_m);
+  state.counters["agent_steps_per_s"] = benchmark::Counter(139.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_FrenetSimulate)->DenseRange(0, 4);
 
 }  // namespace
 }  // namespace aida::models

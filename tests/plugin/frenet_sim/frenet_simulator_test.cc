@@ -1,0 +1,140 @@
+#include "frenet_sim/frenet_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "features/car_following_features.h"
+#include "models/idm.h"
+
+namespace aida::frenet_sim {
+namespace {
+
+// Plays back a fixed list of accelerations and records what it observes.
+class ScriptedAgent final : public models::DriverAgent {
+ public:
+  explicit ScriptedAgent(std::vector<double> accel_mps2) : accel_(std::move(accel_mps2)) {}
+  void Reset() override { next_ = 0; }
+  void Observe(const features::CarFollowingObservation& o) override { observed.push_back(o); }
+  const Eigen::VectorXd& ActionProbabilities() const override { return empty_; }
+  double SampleAcceleration(std::mt19937_64&) override { return accel_[next_++]; }
+  std::vector<features::CarFollowingObservation> observed;
+
+ private:
+  std::vector<double> accel_;
+  std::size_t next_ = 0;
+  Eigen::VectorXd empty_;
+};
+
+ReplayEpisode ConstantSpeedLead(int steps, double lead_s0_m, double lead_speed_mps, const FrenetState& ego0) {
+  ReplayEpisode e;
+  for (int t = 0; t < steps; ++t) {
+    e.lead.push_back({lead_s0_m + lead_speed_mps * 0.1 * t, 0.0, lead_speed_mps, 0.0});
+    e.ego.push_back(ego0);  // recorded ego: only its first state matters for these tests
+  }
+  return e;
+}
+
+TEST(StepEgo, IsTheConstantAccelerationUpdateAndNeverReverses) {
+  const SimulatorOptions o;
+  const FrenetState x{10.0, 0.5, 8.0, -0.1};
+  const FrenetState n = StepEgo(x, 1.5, o);
+  EXPECT_DOUBLE_EQ(n.s_m, 10.0 + 0.8 + 0.5 * 1.5 * 0.01);
+  EXPECT_DOUBLE_EQ(n.s_dot_mps, 8.15);
+  const double a_d = -0.01 * 0.5 - 0.2 * -0.1;  // lateral feedback
+  EXPECT_DOUBLE_EQ(n.d_m, 0.5 - 0.01 + 0.5 * a_d * 0.01);
+  EXPECT_DOUBLE_EQ(n.d_dot_mps, -0.1 + a_d * 0.1);
+  const FrenetState stop = StepEgo({0.0, 0.0, 1.0, 0.0}, -20.0, o);
+  EXPECT_EQ(stop.s_dot_mps, 0.0);
+  EXPECT_DOUBLE_EQ(stop.s_m, 1.0 / 40.0);  // v^2 / (2 |a|)
+}
+
+TEST(Simulate, ReplayingTheRecordedAccelerationsGivesZeroDeviationAndTheRecordedFeatures) {
+  // A recorded ego made by the same integrator from a smooth acceleration profile: replaying its
+  // accelerations must reproduce it exactly, and the agent must observe the features of the recording.
+  const int T = 200;
+  std::vector<double> accel;
+  ReplayEpisode e;
+  e.ego_length_m = 4.5;
+  e.lead_length_m = 5.0;
+  e.lead_width_m = 2.0;
+  FrenetState x{0.0, 0.3, 9.0, 0.0};
+  for (int t = 0; t < T; ++t) {
+    e.ego.push_back(x);
+    e.lead.push_back({30.0 + 9.5 * 0.1 * t, 0.0, 9.5, 0.0});
+    accel.push_back(0.8 * std::sin(0.05 * t));
+    x = StepEgo(x, accel.back(), SimulatorOptions{});
+  }
+  ScriptedAgent agent(accel);
+  std::mt19937_64 rng(1);
+  const OnlineResult r = Simulate(agent, e, rng);
+  EXPECT_EQ(r.end, EndReason::kCompleted);
+  EXPECT_EQ(r.steps, T);
+  EXPECT_EQ(r.ade_m, 0.0);
+  ASSERT_EQ(agent.observed.size(), static_cast<std::size_t>(T - 1));
+  for (int t = 0; t + 1 < T; ++t) {
+    const auto expected = features::ObserveLead(e.ego[t].s_m, e.ego[t].s_dot_mps, e.ego_length_m, e.lead[t].s_m,
+                                                e.lead[t].s_dot_mps, e.lead_length_m, e.lead_width_m);
+    EXPECT_EQ(agent.observed[t].gap_m, expected.gap_m);
+    EXPECT_EQ(agent.observed[t].tau_inv_per_s, expected.tau_inv_per_s);
+  }
+}
+
+TEST(Simulate, AnIdmEgoBehindAConstantSpeedLeadSettlesAtTheIdmEquilibriumGap) {
+  // a = 0 with dv = 0: d_eq = (d0 + v tau) / sqrt(1 - (v / v0)^4).
+  const models::IdmParameters p{20.0, 1.2, 2.0, 1.0, 1.5};
+  const double v = 10.0;
+  const double d_eq = (p.min_gap_m + v * p.time_headway_s) / std::sqrt(1 - std::pow(v / p.desired_speed_mps, 4));
+  ReplayEpisode e = ConstantSpeedLead(3000, 50.0, v, {0.0, 0.0, 8.0, 0.0});
+  models::IdmAgent agent(p);
+  std::mt19937_64 rng(1);
+  const OnlineResult r = Simulate(agent, e, rng);
+  ASSERT_EQ(r.end, EndReason::kCompleted);
+  const FrenetState& last = r.ego.back();
+  const double gap = features::BumperGap(e.lead.back().s_m, last.s_m, e.lead_length_m, e.ego_length_m);
+  EXPECT_NEAR(gap, d_eq, 0.01);
+  EXPECT_NEAR(last.s_dot_mps, v, 1e-3);
+  EXPECT_FALSE(r.collision);
+}
+
+TEST(Simulate, AScriptedCollisionIsCountedOnceAtItsTime) {
+  // Ego at 10 m/s, lead stopped 20 m (bumper gap 16 m) ahead: the boxes first overlap when the ego has
+  // covered 16 m, i.e. after 1.6 s, then the episode ends.
+  ReplayEpisode e = ConstantSpeedLead(100, 20.0, 0.0, {0.0, 0.0, 10.0, 0.0});
+  ScriptedAgent agent(std::vector<double>(100, 0.0));
+  std::mt19937_64 rng(1);
+  const OnlineResult r = Simulate(agent, e, rng);
+  EXPECT_TRUE(r.collision);
+  EXPECT_EQ(r.end, EndReason::kCollision);
+  EXPECT_NEAR(r.first_collision_s, 1.7, 1e-9);  // at 1.6 s the boxes touch (not an overlap); at 1.7 s they overlap
+  EXPECT_EQ(r.steps, 18);
+  EXPECT_LT(r.min_gap_m, 0.0);
+}
+
+TEST(Simulate, ANearMissInTheNextLaneIsNotACollision) {
+  ReplayEpisode e = ConstantSpeedLead(100, 20.0, 0.0, {0.0, 0.0, 10.0, 0.0});
+  for (auto& l : e.lead) l.d_m = 1.9;  // 1.9 m to the side: boxes 1.8 m wide pass 0.1 m apart
+  ScriptedAgent agent(std::vector<double>(100, 0.0));
+  std::mt19937_64 rng(1);
+  const OnlineResult r = Simulate(agent, e, rng);
+  EXPECT_FALSE(r.collision);
+  EXPECT_EQ(r.end, EndReason::kCompleted);
+  EXPECT_EQ(r.first_collision_s, -1);
+}
+
+TEST(Simulate, ANonFiniteActionEndsTheEpisodeWithoutNaNInTheResult) {
+  ReplayEpisode e = ConstantSpeedLead(50, 40.0, 10.0, {0.0, 0.0, 10.0, 0.0});
+  std::vector<double> accel(50, 0.1);
+  accel[10] = std::numeric_limits<double>::quiet_NaN();
+  ScriptedAgent agent(accel);
+  std::mt19937_64 rng(1);
+  const OnlineResult r = Simulate(agent, e, rng);
+  EXPECT_EQ(r.end, EndReason::kNonFiniteState);
+  EXPECT_EQ(r.steps, 11);
+  EXPECT_TRUE(std::isfinite(r.ade_m));
+  EXPECT_TRUE(std::isfinite(r.min_gap_m));
+  for (const auto& x : r.ego) EXPECT_TRUE(std::isfinite(x.s_m));
+}
+
+}  // namespace
+}  // namespace aida::frenet_sim
