@@ -2,8 +2,8 @@
 # The main job on the embedded default scenario: install what is missing, build, generate the SUMO
 # recording in the INTERACTION layout, preprocess it into the car-following dataset, fit the action
 # discretisation, train the IDM and BC-MLP baselines and AIDA (seed 0), export AIDA's interpretability data,
-# and evaluate the three models offline (MAE IQM per lane group).
-# Outputs under out/ (override with AIDA_OUT). Later stages (online evaluation, report) join here.
+# and evaluate the three models offline (MAE IQM) and online in the Frenet simulator (ADE IQM, collisions).
+# Outputs under out/ (override with AIDA_OUT). Later stages (seeds, statistics, figures, report) join here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh
@@ -26,4 +26,6 @@ models="$out/models"
   --seed 0 --out "$models/aida-seed0.json"
 "$aida" inspect --model "$models/aida-seed0.json" --data "$out/dataset/$scenario.aidads" --out "$out/inspect/aida-seed0"
 "$aida" evaluate offline --data "$out/dataset/$scenario.aidads" --model "$models/idm-seed0.json" \
+  --model "$models/bc-mlp-seed0.json" --model "$models/aida-seed0.json" --out "$out/evaluation" --seed 0
+"$aida" evaluate online --data "$out/dataset/$scenario.aidads" --model "$models/idm-seed0.json" \
   --model "$models/bc-mlp-seed0.json" --model "$models/aida-seed0.json" --out "$out/evaluation" --seed 0

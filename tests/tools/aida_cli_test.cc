@@ -127,6 +127,12 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_THAT(ReadWholeFile(dir / "eval/offline.json"), HasSubstr("\"mae_iqm_mps2\""));
   EXPECT_THAT(ReadWholeFile(dir / "eval/offline_episodes.csv"), HasSubstr("idm,dense,"));
   EXPECT_THAT(ReadWholeFile(dir / "eval/offline_traces.csv"), HasSubstr("aida,dense,"));
+  r = RunAida("evaluate online --episodes 4 --data " + d + "/ds.aidads --model " + d + "/aida.json --model " + d + "/idm.json --out " + d + "/eval");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("collisions %"));
+  EXPECT_THAT(ReadWholeFile(dir / "eval/online.json"), HasSubstr("\"ade_iqm_m\""));
+  EXPECT_THAT(ReadWholeFile(dir / "eval/online_episodes.csv"), HasSubstr(",completed"));
+  EXPECT_THAT(ReadWholeFile(dir / "eval/online_ade_over_time.csv"), HasSubstr("idm,dense,0.0,0,"));
   r = RunAida("evaluate offline -q --data " + d + "/ds.aidads --model " + d + "/missing.json --out " + d + "/eval-missing");
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("missing.json"));

@@ -1,7 +1,11 @@
-// `aida evaluate offline`: the paper's offline evaluation (Sec. V-C) of one or more model files on the test
-// episodes of a dataset, per lane group. Writes <out>/offline.json (per model and group: episodes, IQM and
-// mean of the per-episode MAE), <out>/offline_episodes.csv (every episode's MAE) and
-// <out>/offline_traces.csv (per-step prediction mean and sd of a seeded choice of episodes per group).
+// `aida evaluate offline|online`: the paper's evaluation (Sec. V-C) of one or more model files on the test
+// episodes of a dataset, per lane group.
+//   offline: <out>/offline.json (per model and group: episodes, IQM and mean of the per-episode MAE),
+//            offline_episodes.csv (every episode's MAE), offline_traces.csv (per-step prediction mean and sd
+//            of a seeded choice of episodes per group).
+//   online:  the Frenet simulator on a seeded choice of test episodes per group (paper: 100):
+//            <out>/online.json (ADE IQM and mean, collision rate, per model and group), online_episodes.csv
+//            (ADE, minimum gap, collision, end reason), online_ade_over_time.csv (mean deviation per step).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -19,6 +23,7 @@
 #include "core/random.h"
 #include "evaluation/offline.h"
 #include "evaluation/statistics.h"
+#include "frenet_sim/frenet_simulator.h"
 #include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
 
@@ -30,7 +35,7 @@ namespace fs = std::filesystem;
 struct EvaluateArgs {
   std::string data, out;
   std::vector<std::string> models;
-  int samples = 30, trace_episodes = 3;
+  int samples = 30, trace_episodes = 3, episodes = 100;
   std::uint64_t seed = 0;
   bool quiet = false;
 };
@@ -93,11 +98,83 @@ int RunOffline(const EvaluateArgs& a) {
   return kExitOk;
 }
 
+int RunOnline(const EvaluateArgs& a) {
+  const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
+  std::map<std::string, std::vector<const preprocess::Episode*>> test_by_group;
+  for (const auto& e : dataset.episodes) {
+    if (e.split == preprocess::Split::kTest) test_by_group[e.group].push_back(&e);
+  }
+  if (test_by_group.empty()) throw InputError({a.data, 0, "episodes"}, "no test episodes");
+  // The same seeded choice of episodes for every model.
+  std::map<std::string, std::vector<frenet_sim::ReplayEpisode>> chosen;
+  for (const auto& [group, episodes] : test_by_group) {
+    std::vector<int> order(episodes.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 rng(a.seed);
+    SeededShuffle(order, rng);
+    order.resize(std::min<std::size_t>(order.size(), static_cast<std::size_t>(a.episodes)));
+    for (int i : order) chosen[group].push_back(frenet_sim::ReplayEpisodeOf(*episodes[i]));
+  }
+  std::vector<model_io::AgentFactory> factories;
+  for (const std::string& path : a.models) factories.emplace_back(model_io::ReadModelFile(path), path);
+  nlohmann::json results = nlohmann::json::object();
+  std::ostringstream episodes_csv, over_time_csv;
+  episodes_csv << "model,group,episode,steps,ade_m,min_gap_m,collision,first_collision_s,end\n";
+  over_time_csv << "model,group,t_s,mean_deviation_m,episodes\n";
+  fmt::print("aida evaluate online: {} model(s), up to {} episodes per group, seed {}\n", a.models.size(), a.episodes, a.seed);
+  fmt::print("  {:<28} {:<8} {:>9} {:>12} {:>12} {:>14}\n", "model", "group", "episodes", "ADE IQM m", "ADE mean m", "collisions %");
+  for (std::size_t m = 0; m < factories.size(); ++m) {
+    const auto agent = factories[m].Make();
+    const std::string name = fs::path(a.models[m]).stem().string();
+    for (const auto& [group, replays] : chosen) {
+      std::mt19937_64 rng(a.seed + 1);
+      std::vector<double> ades, deviation_sum;
+      std::vector<int> deviation_count;
+      int collisions = 0;
+      for (const auto& replay : replays) {
+        const frenet_sim::OnlineResult r = frenet_sim::Simulate(*agent, replay, rng);
+        ades.push_back(r.ade_m);
+        collisions += r.collision;
+        episodes_csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{:.6g},{}\n", name, group, r.dataset_episode, r.steps, r.ade_m,
+                                    r.min_gap_m, r.collision ? 1 : 0, r.first_collision_s, frenet_sim::EndReasonName(r.end));
+        if (deviation_sum.size() < r.deviation_m.size()) {
+          deviation_sum.resize(r.deviation_m.size(), 0.0);
+          deviation_count.resize(r.deviation_m.size(), 0);
+        }
+        for (std::size_t t = 0; t < r.deviation_m.size(); ++t) {
+          deviation_sum[t] += r.deviation_m[t];
+          deviation_count[t] += 1;
+        }
+      }
+      for (std::size_t t = 0; t < deviation_sum.size(); ++t) {
+        over_time_csv << fmt::format("{},{},{:.1f},{:.6g},{}\n", name, group, 0.1 * static_cast<double>(t),
+                                     deviation_sum[t] / deviation_count[t], deviation_count[t]);
+      }
+      const double iqm = evaluation::InterquartileMean(ades);
+      const double mean = std::accumulate(ades.begin(), ades.end(), 0.0) / static_cast<double>(ades.size());
+      const double rate = 100.0 * collisions / static_cast<double>(replays.size());
+      results[name][group] = {{"model_file", a.models[m]}, {"model_type", factories[m].model().model_type},
+                              {"episodes", replays.size()}, {"ade_iqm_m", iqm}, {"ade_mean_m", mean},
+                              {"collisions", collisions}, {"collision_rate_percent", rate}};
+      fmt::print("  {:<28} {:<8} {:>9} {:>12.3f} {:>12.3f} {:>14.1f}\n", name, group, replays.size(), iqm, mean, rate);
+    }
+  }
+  fs::create_directories(a.out);
+  WriteFileAtomically(fs::path(a.out) / "online_episodes.csv", [&](std::ostream& os) { os << episodes_csv.str(); });
+  WriteFileAtomically(fs::path(a.out) / "online_ade_over_time.csv", [&](std::ostream& os) { os << over_time_csv.str(); });
+  WriteJsonFile(fs::path(a.out) / "online.json",
+                {{"data", a.data}, {"data_hash", dataset.content_hash}, {"episodes_per_group", a.episodes}, {"seed", a.seed},
+                 {"results", results}},
+                1);
+  fmt::print("  -> {}/{{online.json, online_episodes.csv, online_ade_over_time.csv}}\n", a.out);
+  return kExitOk;
+}
+
 }  // namespace
 
 CommandRunner RegisterEvaluate(CLI::App& app) {
   auto a = std::make_shared<EvaluateArgs>();
-  CLI::App* cmd = app.add_subcommand("evaluate", "evaluate trained models (offline: predict recorded actions)");
+  CLI::App* cmd = app.add_subcommand("evaluate", "evaluate trained models: offline (predict recorded actions) or online (Frenet closed loop)");
   cmd->require_subcommand(1);
   CLI::App* offline = cmd->add_subcommand("offline", "MAE of sampled actions against the recorded ones, IQM per lane group");
   offline->add_option("--data", a->data, "dataset whose test episodes are predicted")->required();
@@ -107,7 +184,17 @@ CommandRunner RegisterEvaluate(CLI::App& app) {
   offline->add_option("--trace-episodes", a->trace_episodes, "episodes per group with per-step traces")->capture_default_str();
   offline->add_option("--seed", a->seed, "seed of the action samples and the traced episodes")->capture_default_str();
   offline->add_flag("--quiet,-q", a->quiet, "no progress output");
-  return [a, offline] { return offline->parsed() ? RunOffline(*a) : kExitUsage; };
+  CLI::App* online = cmd->add_subcommand("online", "closed loop in the Frenet simulator: ADE and lead-vehicle collisions");
+  online->add_option("--data", a->data, "dataset whose test episodes are replayed")->required();
+  online->add_option("--model", a->models, "model file (repeatable)")->required();
+  online->add_option("--out,-o", a->out, "output directory")->required();
+  online->add_option("--episodes", a->episodes, "random test episodes per lane group")->capture_default_str();
+  online->add_option("--seed", a->seed, "seed of the episode choice and the agents' sampling")->capture_default_str();
+  return [a, offline, online] {
+    if (offline->parsed()) return RunOffline(*a);
+    if (online->parsed()) return RunOnline(*a);
+    return kExitUsage;
+  };
 }
 
 }  // namespace aida::cli
