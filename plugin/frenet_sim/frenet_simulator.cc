@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "features/car_following_features.h"
 #include "geometry/polygon.h"
 
 namespace aida::frenet_sim {
@@ -54,6 +53,10 @@ bool BoxesOverlap(const FrenetState& ego, double ego_length_m, double ego_width_
   return geometry::ConvexPolygonsOverlap(a.data(), 4, b.data(), 4);
 }
 
+features::CarFollowingObservation ObserveAt(const FrenetState& ego, const FrenetState& lead, const ReplayEpisode& e) {
+  return features::ObserveLead(ego.s_m, ego.s_dot_mps, e.ego_length_m, lead.s_m, lead.s_dot_mps, e.lead_length_m, e.lead_width_m);
+}
+
 FrenetState StepEgo(const FrenetState& x, double accel_s_mps2, const SimulatorOptions& o) {
   const double dt = o.step_s;
   FrenetState next = x;
@@ -93,8 +96,7 @@ OnlineResult Simulate(models::DriverAgent& agent, const ReplayEpisode& e, std::m
       break;
     }
     if (t + 1 == T) break;
-    agent.Observe(features::ObserveLead(x.s_m, x.s_dot_mps, e.ego_length_m, lead.s_m, lead.s_dot_mps, e.lead_length_m,
-                                        e.lead_width_m));
+    agent.Observe(ObserveAt(x, lead, e));
     const FrenetState next = StepEgo(x, agent.SampleAcceleration(rng), o);
     if (!Finite(next)) {
       r.end = EndReason::kNonFiniteState;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "features/car_following_features.h"
 #include "models/agent.h"
 #include "preprocess/dataset.h"
 
@@ -58,6 +59,9 @@ struct OnlineResult {
 // True when the oriented boxes of ego and lead overlap in the Frenet plane.
 bool BoxesOverlap(const FrenetState& ego, double ego_length_m, double ego_width_m, const FrenetState& lead,
                   double lead_length_m, double lead_width_m);
+
+// What the ego's agent observes: the features preprocessing computes, from the ego and lead states.
+features::CarFollowingObservation ObserveAt(const FrenetState& ego, const FrenetState& lead, const ReplayEpisode& episode);
 
 // One constant-acceleration step (see the header comment), the ego never reversing.
 FrenetState StepEgo(const FrenetState& x, double accel_s_mps2, const SimulatorOptions& o);

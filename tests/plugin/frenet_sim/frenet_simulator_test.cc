@@ -5,7 +5,12 @@
 #include <cmath>
 
 #include "features/car_following_features.h"
+#include "interaction/interaction_writer.h"
+#include "interaction/lanelet_map.h"
+#include "interaction/track_csv.h"
 #include "models/idm.h"
+#include "preprocess/preprocess.h"
+#include "test_util/synthetic_road.h"
 
 namespace aida::frenet_sim {
 namespace {
@@ -134,6 +139,40 @@ TEST(Simulate, ANonFiniteActionEndsTheEpisodeWithoutNaNInTheResult) {
   EXPECT_TRUE(std::isfinite(r.ade_m));
   EXPECT_TRUE(std::isfinite(r.min_gap_m));
   for (const auto& x : r.ego) EXPECT_TRUE(std::isfinite(x.s_m));
+}
+
+TEST(ObserveAt, EqualsPreprocessingsFeaturesOnARecordedEpisode) {
+  // A follower behind a lead with oscillating speed on a straight road, through the real preprocessing: the
+  // simulator's observation of every recorded (ego, lead) state equals the dataset's feature columns.
+  testing::TempDir dir;
+  testing::WriteStraightRoad(dir / "road.osm", 1, 800.0, 2);
+  const preprocess::LaneNetwork network(interaction::ReadLaneletMap(dir / "road.osm"));
+  std::set<long> ids;
+  for (const auto& l : network.map().lanelets) ids.insert(l.id);
+  const auto lead_x = [](double t) { return 40.0 + 9.0 * t + 3.0 * std::sin(0.3 * t); };
+  const std::vector<testing::ScriptedVehicle> vehicles = {
+      {1, 1, 300, 4.6, 1.9, lead_x, testing::Constant(testing::LaneCentreY(0))},
+      {2, 1, 300, 4.2, 1.8, [&](double t) { return lead_x(t - 1.2) - 18.0; }, testing::Constant(testing::LaneCentreY(0))}};
+  const std::string csv = interaction::FormatTrackCsv(testing::RowsOf(vehicles), 6);
+  preprocess::PreprocessOptions options;
+  options.progress = false;
+  const auto result = preprocess::Preprocess(network, preprocess::AllLaneletsDense("synthetic", ids),
+                                             {{"synthetic/vehicle_tracks_000", interaction::ParseTrackCsv(csv, "synthetic.csv")}},
+                                             options);
+  ASSERT_FALSE(result.dataset.episodes.empty());
+  int checked = 0;
+  for (const auto& episode : result.dataset.episodes) {
+    const ReplayEpisode replay = ReplayEpisodeOf(episode);
+    for (int t = 0; t < episode.num_steps(); ++t) {
+      const auto o = ObserveAt(replay.ego[t], replay.lead[t], replay);
+      EXPECT_DOUBLE_EQ(o.gap_m, episode.steps(t, preprocess::kGap)) << t;
+      EXPECT_DOUBLE_EQ(o.rel_speed_mps, episode.steps(t, preprocess::kRelSpeed)) << t;
+      EXPECT_DOUBLE_EQ(o.tau_inv_per_s, episode.steps(t, preprocess::kTauInv)) << t;
+      EXPECT_DOUBLE_EQ(o.speed_mps, episode.steps(t, preprocess::kSpeed)) << t;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace
