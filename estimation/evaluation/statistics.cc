@@ -9,6 +9,12 @@
 #include "core/error.h"
 
 namespace aida::evaluation {
+
+double Mean(const std::vector<double>& values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
 namespace {
 
 struct Moments {
@@ -19,7 +25,7 @@ struct Moments {
 Moments MomentsOf(const std::vector<double>& x) {
   Moments m;
   m.n = static_cast<double>(x.size());
-  m.mean = std::accumulate(x.begin(), x.end(), 0.0) / m.n;
+  m.mean = Mean(x);
   double ss = 0;
   for (double v : x) ss += (v - m.mean) * (v - m.mean);
   m.variance = ss / (m.n - 1);
@@ -32,8 +38,7 @@ double InterquartileMean(std::vector<double> values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(values.begin(), values.end());
   const std::size_t cut = values.size() / 4;  // floor(0.25 n), as scipy's trim_mean
-  const auto first = values.begin() + static_cast<std::ptrdiff_t>(cut), last = values.end() - static_cast<std::ptrdiff_t>(cut);
-  return std::accumulate(first, last, 0.0) / static_cast<double>(last - first);
+  return Mean(std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(cut), values.end() - static_cast<std::ptrdiff_t>(cut)));
 }
 
 WelchResult WelchTTest(const std::vector<double>& a, const std::vector<double>& b) {

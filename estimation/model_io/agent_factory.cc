@@ -5,33 +5,6 @@
 
 namespace aida::model_io {
 
-models::AidaLayout AidaLayoutOf(const nlohmann::json& hp, int num_actions, const std::string& source) {
-  models::AidaLayout layout;
-  try {
-    layout.num_states = hp.at("num_states").get<int>();
-    layout.horizon = hp.at("horizon").get<int>();
-    layout.flow_hidden = hp.at("flow_hidden").get<int>();
-    const std::string covariance = hp.at("covariance").get<std::string>();
-    if (covariance == "full") {
-      layout.covariance = models::CovarianceType::kFull;
-    } else if (covariance == "diagonal") {
-      layout.covariance = models::CovarianceType::kDiagonal;
-    } else if (covariance == "tied") {
-      layout.covariance = models::CovarianceType::kTied;
-    } else {
-      throw InputError({source, 0, "hyperparameters.covariance"}, "unknown covariance '" + covariance + "' (full, diagonal, tied)");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError({source, 0, "hyperparameters"}, std::string("invalid AIDA hyperparameters: ") + e.what());
-  }
-  if (layout.num_states < 1 || layout.horizon < 1 || layout.flow_hidden < 0) {
-    throw InputError({source, 0, "hyperparameters"}, "AIDA needs num_states >= 1, horizon >= 1, flow_hidden >= 0");
-  }
-  layout.num_actions = num_actions;
-  layout.obs_dim = kNumBcFeatures;
-  return layout;
-}
-
 AgentFactory::AgentFactory(ModelFile model, std::string source) : model_(std::move(model)), source_(std::move(source)) {
   const std::string& type = model_.model_type;
   if (type == "aida") {

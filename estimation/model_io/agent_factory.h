@@ -11,10 +11,6 @@
 
 namespace aida::model_io {
 
-// AIDA hyperparameters of a model file (num_states, horizon, covariance, flow_hidden); the action count comes
-// from its discretisation. Throws InputError naming `source` for missing or invalid values.
-models::AidaLayout AidaLayoutOf(const nlohmann::json& hyperparameters, int num_actions, const std::string& source);
-
 // Makes agents of one model. Everything that depends only on the parameters (AIDA's plan: value
 // iteration, observation coefficients) is computed once here and shared by the agents it makes.
 class AgentFactory {

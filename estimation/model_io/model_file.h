@@ -11,6 +11,7 @@
 #include <string>
 
 #include "model_io/discretisation.h"
+#include "models/aida_layout.h"
 
 namespace aida::model_io {
 
@@ -29,6 +30,10 @@ struct ModelFile {
 // Expected parameter count for a model type and its hyperparameters (throws InputError when unknown).
 Eigen::Index ExpectedParameterCount(const std::string& model_type, const nlohmann::json& hyperparameters,
                                     int num_actions, const std::string& source);
+
+// AIDA hyperparameters of a model file (num_states, horizon, covariance, flow_hidden); the action count comes
+// from its discretisation. Throws InputError naming `source` for missing or invalid values.
+models::AidaLayout AidaLayoutOf(const nlohmann::json& hyperparameters, int num_actions, const std::string& source);
 
 void WriteModelFile(const std::filesystem::path& path, const ModelFile& model);
 ModelFile ReadModelFile(const std::filesystem::path& path);

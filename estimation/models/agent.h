@@ -48,7 +48,7 @@ class IdmAgent final : public DriverAgent {
   explicit IdmAgent(const IdmParameters& parameters) : parameters_(parameters) {}
   void Reset() override {}
   void Observe(const features::CarFollowingObservation& o) override { observation_ = o; }
-  const Eigen::VectorXd& ActionProbabilities() const override { return empty_; }
+  const Eigen::VectorXd& ActionProbabilities() const override { return EmptyVector(); }
   double SampleAcceleration(std::mt19937_64&) override {
     return IdmAcceleration(parameters_, observation_.speed_mps, observation_.gap_m, observation_.rel_speed_mps);
   }
@@ -56,7 +56,6 @@ class IdmAgent final : public DriverAgent {
  private:
   IdmParameters parameters_;
   features::CarFollowingObservation observation_;
-  Eigen::VectorXd empty_;
 };
 
 // Draws an index from a probability vector with one uniform number (inverse CDF).

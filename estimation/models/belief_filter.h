@@ -13,16 +13,6 @@
 
 namespace aida::models {
 
-template <typename T>
-T LogSumExp(const VectorX<T>& x) {
-  using std::exp;
-  using std::log;
-  const T m = x.maxCoeff();
-  T sum = T(0);
-  for (Eigen::Index i = 0; i < x.size(); ++i) sum += exp(x[i] - m);
-  return m + log(sum);
-}
-
 // log p(s') = logsumexp_s ( log T[a](s'|s) + log b(s) ), `transition` row-stochastic (row = from).
 template <typename T>
 VectorX<T> PredictLogBelief(const MatrixX<T>& transition, const VectorX<T>& log_belief) {

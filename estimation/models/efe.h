@@ -17,15 +17,21 @@ namespace aida::models {
 template <typename T>
 using VectorX = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
-// log softmax of a vector, shifted by its maximum.
+// log sum_i exp(x_i), shifted by the maximum.
 template <typename T>
-VectorX<T> LogSoftmax(const VectorX<T>& x) {
+T LogSumExp(const VectorX<T>& x) {
   using std::exp;
   using std::log;
   const T m = x.maxCoeff();
   T sum = T(0);
   for (Eigen::Index i = 0; i < x.size(); ++i) sum += exp(x[i] - m);
-  return (x.array() - (m + log(sum))).matrix();
+  return m + log(sum);
+}
+
+// log softmax of a vector.
+template <typename T>
+VectorX<T> LogSoftmax(const VectorX<T>& x) {
+  return (x.array() - LogSumExp(x)).matrix();
 }
 
 // Row-wise softmax: P(i, j) = exp(X(i, j)) / sum_j exp(X(i, j)).

@@ -17,15 +17,8 @@ namespace aida::models {
 // V(s) = log sum_a exp Q(s,a), shifted by each row's maximum.
 template <typename T>
 VectorX<T> SoftMaxOverActions(const MatrixX<T>& q) {
-  using std::exp;
-  using std::log;
   VectorX<T> v(q.rows());
-  for (Eigen::Index s = 0; s < q.rows(); ++s) {
-    const T m = q.row(s).maxCoeff();
-    T sum = T(0);
-    for (Eigen::Index a = 0; a < q.cols(); ++a) sum += exp(q(s, a) - m);
-    v[s] = m + log(sum);
-  }
+  for (Eigen::Index s = 0; s < q.rows(); ++s) v[s] = LogSumExp<T>(q.row(s).transpose());
   return v;
 }
 

@@ -40,13 +40,28 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
+// Test episodes of each lane group; an InputError naming `source` when there are none.
+std::map<std::string, std::vector<const preprocess::Episode*>> TestEpisodesByGroup(const preprocess::Dataset& dataset,
+                                                                                   const std::string& source) {
+  std::map<std::string, std::vector<const preprocess::Episode*>> by_group;
+  for (const auto& e : dataset.episodes) {
+    if (e.split == preprocess::Split::kTest) by_group[e.group].push_back(&e);
+  }
+  if (by_group.empty()) throw InputError({source, 0, "episodes"}, "no test episodes");
+  return by_group;
+}
+
+// 0..n-1 in the order of a Fisher-Yates shuffle by `rng`.
+std::vector<int> SeededOrder(std::size_t n, std::mt19937_64& rng) {
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  SeededShuffle(order, rng);
+  return order;
+}
+
 int RunOffline(const EvaluateArgs& a) {
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
-  std::map<std::string, std::vector<const preprocess::Episode*>> test_by_group;
-  for (const auto& e : dataset.episodes) {
-    if (e.split == preprocess::Split::kTest) test_by_group[e.group].push_back(&e);
-  }
-  if (test_by_group.empty()) throw InputError({a.data, 0, "episodes"}, "no test episodes");
+  const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
   nlohmann::json results = nlohmann::json::object();
   std::ostringstream episodes_csv, traces_csv;
   episodes_csv << "model,group,episode,steps,mae_mps2\n";
@@ -61,9 +76,7 @@ int RunOffline(const EvaluateArgs& a) {
       const auto data = training::MakeTrainingEpisodes(episodes, factory.model().discretisation);
       // Seeded per model and group, so every model sees the same sampling stream and traced episodes.
       std::mt19937_64 rng(a.seed);
-      std::vector<int> order(data.size());
-      std::iota(order.begin(), order.end(), 0);
-      SeededShuffle(order, rng);
+      const std::vector<int> order = SeededOrder(data.size(), rng);
       const std::vector<int> traced(order.begin(), order.begin() + std::min<std::size_t>(a.trace_episodes, order.size()));
       std::vector<double> maes;
       Progress progress("offline " + name + " " + group, static_cast<long>(data.size()), "episodes", !a.quiet);
@@ -81,7 +94,7 @@ int RunOffline(const EvaluateArgs& a) {
       }
       progress.Finish();
       const double iqm = evaluation::InterquartileMean(maes);
-      const double mean = std::accumulate(maes.begin(), maes.end(), 0.0) / static_cast<double>(maes.size());
+      const double mean = evaluation::Mean(maes);
       results[name][group] = {{"model_file", path}, {"model_type", factory.model().model_type}, {"episodes", maes.size()},
                               {"mae_iqm_mps2", iqm}, {"mae_mean_mps2", mean}};
       fmt::print("  {:<28} {:<8} {:>9} {:>14.4f} {:>14.4f}\n", name, group, maes.size(), iqm, mean);
@@ -100,18 +113,12 @@ int RunOffline(const EvaluateArgs& a) {
 
 int RunOnline(const EvaluateArgs& a) {
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
-  std::map<std::string, std::vector<const preprocess::Episode*>> test_by_group;
-  for (const auto& e : dataset.episodes) {
-    if (e.split == preprocess::Split::kTest) test_by_group[e.group].push_back(&e);
-  }
-  if (test_by_group.empty()) throw InputError({a.data, 0, "episodes"}, "no test episodes");
+  const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
   // The same seeded choice of episodes for every model.
   std::map<std::string, std::vector<frenet_sim::ReplayEpisode>> chosen;
   for (const auto& [group, episodes] : test_by_group) {
-    std::vector<int> order(episodes.size());
-    std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 rng(a.seed);
-    SeededShuffle(order, rng);
+    std::vector<int> order = SeededOrder(episodes.size(), rng);
     order.resize(std::min<std::size_t>(order.size(), static_cast<std::size_t>(a.episodes)));
     for (int i : order) chosen[group].push_back(frenet_sim::ReplayEpisodeOf(*episodes[i]));
   }
@@ -151,7 +158,7 @@ int RunOnline(const EvaluateArgs& a) {
                                      deviation_sum[t] / deviation_count[t], deviation_count[t]);
       }
       const double iqm = evaluation::InterquartileMean(ades);
-      const double mean = std::accumulate(ades.begin(), ades.end(), 0.0) / static_cast<double>(ades.size());
+      const double mean = evaluation::Mean(ades);
       const double rate = 100.0 * collisions / static_cast<double>(replays.size());
       results[name][group] = {{"model_file", a.models[m]}, {"model_type", factories[m].model().model_type},
                               {"episodes", replays.size()}, {"ade_iqm_m", iqm}, {"ade_mean_m", mean},

@@ -15,7 +15,6 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
 #include "models/aida_inspection.h"
 #include "models/aida_objective.h"

@@ -12,7 +12,6 @@
 #include "training/bc_mlp_trainer.h"
 #include "training/idm_fit.h"
 #include "training/aida_trainer.h"
-#include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
 
 namespace aida::cli {
