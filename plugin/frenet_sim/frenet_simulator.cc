@@ -74,7 +74,8 @@ FrenetState StepEgo(const FrenetState& x, double accel_s_mps2, const SimulatorOp
   return next;
 }
 
-OnlineResult Simulate(models::DriverAgent& agent, const ReplayEpisode& e, std::mt19937_64& rng, const SimulatorOptions& o) {
+OnlineResult Simulate(models::DriverAgent& agent, const ReplayEpisode& e, std::mt19937_64& rng, const SimulatorOptions& o,
+                      const StepObserver* observer) {
   OnlineResult r;
   r.dataset_episode = e.dataset_episode;
   r.min_gap_m = std::numeric_limits<double>::infinity();
@@ -96,8 +97,11 @@ OnlineResult Simulate(models::DriverAgent& agent, const ReplayEpisode& e, std::m
       break;
     }
     if (t + 1 == T) break;
-    agent.Observe(ObserveAt(x, lead, e));
-    const FrenetState next = StepEgo(x, agent.SampleAcceleration(rng), o);
+    const features::CarFollowingObservation observation = ObserveAt(x, lead, e);
+    agent.Observe(observation);
+    const double accel_mps2 = agent.SampleAcceleration(rng);
+    if (observer != nullptr) (*observer)(t, observation, agent, accel_mps2);
+    const FrenetState next = StepEgo(x, accel_mps2, o);
     if (!Finite(next)) {
       r.end = EndReason::kNonFiniteState;
       break;

@@ -11,6 +11,7 @@
 // state ends the episode with its reason; the simulator never produces NaN.
 #pragma once
 
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -66,8 +67,14 @@ features::CarFollowingObservation ObserveAt(const FrenetState& ego, const Frenet
 // One constant-acceleration step (see the header comment), the ego never reversing.
 FrenetState StepEgo(const FrenetState& x, double accel_s_mps2, const SimulatorOptions& o);
 
-// Runs `agent` (Reset first) on `episode`. Deterministic for a given rng state.
+// Called after the agent acted at step t: what it observed, the agent (for its belief and action
+// distribution) and the longitudinal acceleration it commanded.
+using StepObserver = std::function<void(int step, const features::CarFollowingObservation& observation,
+                                        const models::DriverAgent& agent, double accel_mps2)>;
+
+// Runs `agent` (Reset first) on `episode`. Deterministic for a given rng state. `observer` (optional) sees
+// every step; it must not change the agent.
 OnlineResult Simulate(models::DriverAgent& agent, const ReplayEpisode& episode, std::mt19937_64& rng,
-                      const SimulatorOptions& options = {});
+                      const SimulatorOptions& options = {}, const StepObserver* observer = nullptr);
 
 }  // namespace aida::frenet_sim

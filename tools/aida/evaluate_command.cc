@@ -5,7 +5,9 @@
 //            of a seeded choice of episodes per group).
 //   online:  the Frenet simulator on a seeded choice of test episodes per group (paper: 100):
 //            <out>/online.json (ADE IQM and mean, collision rate, per model and group), online_episodes.csv
-//            (ADE, minimum gap, collision, end reason), online_ade_over_time.csv (mean deviation per step).
+//            (ADE, minimum gap, collision, end reason), online_ade_over_time.csv (mean deviation per step),
+//            online_beliefs_<model>.csv (AIDA models: b_t and pi(a|b_t) per step of the collision episodes,
+//            up to 3 per group, and of the worst-ADE episode of each group).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -111,6 +113,38 @@ int RunOffline(const EvaluateArgs& a) {
   return kExitOk;
 }
 
+// Per-step belief and action distribution of one closed-loop episode (agents with beliefs).
+struct BeliefTrace {
+  std::vector<features::CarFollowingObservation> observations;
+  std::vector<double> accel_mps2;
+  std::vector<Eigen::VectorXd> beliefs, policies;
+
+  void Clear() {
+    observations.clear();
+    accel_mps2.clear();
+    beliefs.clear();
+    policies.clear();
+  }
+};
+
+std::string BeliefTraceHeader(Eigen::Index num_states, Eigen::Index num_actions) {
+  std::string h = "model,group,episode,selection,t,gap_m,rel_speed_mps,tau_inv_per_s,speed_mps,accel_mps2";
+  for (Eigen::Index s = 0; s < num_states; ++s) h += ",b" + std::to_string(s);
+  for (Eigen::Index k = 0; k < num_actions; ++k) h += ",pi" + std::to_string(k);
+  return h + "\n";
+}
+
+void AppendBeliefTrace(std::ostringstream& csv, const std::string& prefix, const BeliefTrace& trace) {
+  for (std::size_t t = 0; t < trace.beliefs.size(); ++t) {
+    const auto& o = trace.observations[t];
+    csv << fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}", prefix, t, o.gap_m, o.rel_speed_mps, o.tau_inv_per_s,
+                       o.speed_mps, trace.accel_mps2[t]);
+    for (double b : trace.beliefs[t]) csv << fmt::format(",{:.5g}", b);
+    for (double p : trace.policies[t]) csv << fmt::format(",{:.5g}", p);
+    csv << '\n';
+  }
+}
+
 int RunOnline(const EvaluateArgs& a) {
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
@@ -126,21 +160,50 @@ int RunOnline(const EvaluateArgs& a) {
   for (const std::string& path : a.models) factories.emplace_back(model_io::ReadModelFile(path), path);
   nlohmann::json results = nlohmann::json::object();
   std::ostringstream episodes_csv, over_time_csv;
+  std::map<std::string, std::string> beliefs_csv_by_model;
   episodes_csv << "model,group,episode,steps,ade_m,min_gap_m,collision,first_collision_s,end\n";
+  constexpr int kTracedCollisions = 3;
   over_time_csv << "model,group,t_s,mean_deviation_m,episodes\n";
   fmt::print("aida evaluate online: {} model(s), up to {} episodes per group, seed {}\n", a.models.size(), a.episodes, a.seed);
   fmt::print("  {:<28} {:<8} {:>9} {:>12} {:>12} {:>14}\n", "model", "group", "episodes", "ADE IQM m", "ADE mean m", "collisions %");
   for (std::size_t m = 0; m < factories.size(); ++m) {
     const auto agent = factories[m].Make();
     const std::string name = fs::path(a.models[m]).stem().string();
+    // AIDA agents are traced; the trace is kept for collisions and the worst-ADE episode.
+    const bool traced = factories[m].model().model_type == "aida";
+    std::ostringstream beliefs_csv;
+    BeliefTrace trace, worst_trace;
+    const frenet_sim::StepObserver record = [&trace](int, const features::CarFollowingObservation& o,
+                                                     const models::DriverAgent& driver, double accel_mps2) {
+      trace.observations.push_back(o);
+      trace.accel_mps2.push_back(accel_mps2);
+      trace.beliefs.push_back(driver.Belief());
+      trace.policies.push_back(driver.ActionProbabilities());
+    };
+    if (traced) {
+      const auto& model = factories[m].model();
+      const auto layout = model_io::AidaLayoutOf(model.hyperparameters, static_cast<int>(model.discretisation.mixture.num_components()),
+                                                 a.models[m]);
+      beliefs_csv << BeliefTraceHeader(layout.num_states, layout.num_actions);
+    }
     for (const auto& [group, replays] : chosen) {
       std::mt19937_64 rng(a.seed + 1);
       std::vector<double> ades, deviation_sum;
       std::vector<int> deviation_count;
-      int collisions = 0;
+      int collisions = 0, worst_episode = -1;
+      double worst_ade_m = -1;
       for (const auto& replay : replays) {
-        const frenet_sim::OnlineResult r = frenet_sim::Simulate(*agent, replay, rng);
+        trace.Clear();
+        const frenet_sim::OnlineResult r = frenet_sim::Simulate(*agent, replay, rng, {}, traced ? &record : nullptr);
         ades.push_back(r.ade_m);
+        if (traced && r.collision && collisions < kTracedCollisions) {
+          AppendBeliefTrace(beliefs_csv, fmt::format("{},{},{},collision", name, group, r.dataset_episode), trace);
+        }
+        if (traced && r.ade_m > worst_ade_m) {
+          worst_ade_m = r.ade_m;
+          worst_episode = r.dataset_episode;
+          std::swap(worst_trace, trace);
+        }
         collisions += r.collision;
         episodes_csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{:.6g},{}\n", name, group, r.dataset_episode, r.steps, r.ade_m,
                                     r.min_gap_m, r.collision ? 1 : 0, r.first_collision_s, frenet_sim::EndReasonName(r.end));
@@ -152,6 +215,9 @@ int RunOnline(const EvaluateArgs& a) {
           deviation_sum[t] += r.deviation_m[t];
           deviation_count[t] += 1;
         }
+      }
+      if (worst_episode >= 0) {
+        AppendBeliefTrace(beliefs_csv, fmt::format("{},{},{},worst_ade", name, group, worst_episode), worst_trace);
       }
       for (std::size_t t = 0; t < deviation_sum.size(); ++t) {
         over_time_csv << fmt::format("{},{},{:.1f},{:.6g},{}\n", name, group, 0.1 * static_cast<double>(t),
@@ -165,15 +231,20 @@ int RunOnline(const EvaluateArgs& a) {
                               {"collisions", collisions}, {"collision_rate_percent", rate}};
       fmt::print("  {:<28} {:<8} {:>9} {:>12.3f} {:>12.3f} {:>14.1f}\n", name, group, replays.size(), iqm, mean, rate);
     }
+    if (traced) beliefs_csv_by_model[name] = beliefs_csv.str();
   }
   fs::create_directories(a.out);
   WriteFileAtomically(fs::path(a.out) / "online_episodes.csv", [&](std::ostream& os) { os << episodes_csv.str(); });
   WriteFileAtomically(fs::path(a.out) / "online_ade_over_time.csv", [&](std::ostream& os) { os << over_time_csv.str(); });
+  for (const auto& [name, csv] : beliefs_csv_by_model) {
+    WriteFileAtomically(fs::path(a.out) / ("online_beliefs_" + name + ".csv"), [&](std::ostream& os) { os << csv; });
+  }
   WriteJsonFile(fs::path(a.out) / "online.json",
                 {{"data", a.data}, {"data_hash", dataset.content_hash}, {"episodes_per_group", a.episodes}, {"seed", a.seed},
                  {"results", results}},
                 1);
-  fmt::print("  -> {}/{{online.json, online_episodes.csv, online_ade_over_time.csv}}\n", a.out);
+  fmt::print("  -> {}/{{online.json, online_episodes.csv, online_ade_over_time.csv{}}}\n", a.out,
+             beliefs_csv_by_model.empty() ? "" : ", online_beliefs_<model>.csv");
   return kExitOk;
 }
 
