@@ -11,6 +11,7 @@ packages=(
   libpugixml-dev libproj-dev proj-data
   libcli11-dev nlohmann-json3-dev libboost-math-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox fonts-dejavu-core
 )
 
 missing=()

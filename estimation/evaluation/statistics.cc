@@ -34,6 +34,11 @@ Moments MomentsOf(const std::vector<double>& x) {
 
 }  // namespace
 
+double StandardDeviation(const std::vector<double>& values) {
+  if (values.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  return std::sqrt(MomentsOf(values).variance);
+}
+
 double InterquartileMean(std::vector<double> values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(values.begin(), values.end());

@@ -8,6 +8,9 @@ namespace aida::evaluation {
 // Arithmetic mean; NaN for an empty input.
 double Mean(const std::vector<double>& values);
 
+// Sample standard deviation sqrt(sum (x - mean)^2 / (n - 1)); NaN for fewer than two values.
+double StandardDeviation(const std::vector<double>& values);
+
 // Interquartile mean: the mean of the middle 50%, equal to scipy.stats.trim_mean(x, 0.25): sort, cut
 // floor(0.25 n) values from each end, average the rest. NaN for an empty input.
 double InterquartileMean(std::vector<double> values);

@@ -7,9 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <string>
 
 #include "core/atomic_file.h"
+#include "core/csv_table.h"
+#include "core/json_file.h"
 #include "test_util/synthetic_road.h"
 
 namespace aida {
@@ -142,6 +146,79 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("needs an AIDA model"));
   EXPECT_FALSE(std::filesystem::exists(dir / "inspect-idm"));
+}
+
+// Welch's t from two samples, written out here independently of evaluation/statistics.
+double WelchT(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto moments = [](const std::vector<double>& x) {
+    double m = 0, v = 0;
+    for (double e : x) m += e / x.size();
+    for (double e : x) v += (e - m) * (e - m) / (x.size() - 1);
+    return std::pair<double, double>(m, v / x.size());
+  };
+  const auto [ma, va] = moments(a);
+  const auto [mb, vb] = moments(b);
+  return (ma - mb) / std::sqrt(va + vb);
+}
+
+TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
+  testing::TempDir dir;
+  WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string paper = "paper -q --quick --seeds 3 --epochs 3 --episodes 4 --samples 5 --jobs 2 --data " + d + "/ds.aidads --out " + d + "/paper";
+  r = RunAida(paper);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("MAE IQM"));
+  EXPECT_THAT(r.output, HasSubstr("(0 reused)"));
+  const std::filesystem::path out = dir / "paper";
+  const std::string report = ReadWholeFile(out / "report.md");
+  EXPECT_THAT(report, HasSubstr("Welch's t-tests"));
+  EXPECT_THAT(report, HasSubstr("Fitted IDM parameters"));
+  for (const char* png : {"mae_iqm_per_seed", "ade_iqm_per_seed", "collision_rate_per_seed", "offline_predictions", "ade_over_time",
+                          "aida_observations_by_action", "aida_observations_by_state", "aida_observations_by_preference",
+                          "aida_beliefs_worst_offline", "aida_beliefs_online"}) {
+    const std::filesystem::path file = out / "figures" / (std::string(png) + ".png");
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    EXPECT_EQ(ReadWholeFile(file).substr(1, 3), "PNG") << file;
+    EXPECT_THAT(report, HasSubstr("figures/" + std::string(png) + ".png"));
+  }
+
+  // seeds.csv carries each run's own evaluation results, and welch.csv the t of those values.
+  const CsvTable seeds = CsvTable::Read(out / "seeds.csv");
+  std::map<std::string, std::vector<double>> mae_by_model;
+  for (std::size_t i = 0; i < seeds.num_rows(); ++i) {
+    const std::string model = seeds.Text(i, seeds.Column("model")), seed = seeds.Text(i, seeds.Column("seed"));
+    const nlohmann::json offline = ReadJsonFile(out / "runs" / model / ("seed" + seed) / "offline.json");
+    const double mae = seeds.Number(i, seeds.Column("mae_iqm_mps2"));
+    EXPECT_NEAR(mae, offline["results"][model + "-seed" + seed][seeds.Text(i, seeds.Column("group"))]["mae_iqm_mps2"].get<double>(), 1e-5 * mae);
+    if (seeds.Text(i, seeds.Column("group")) == "dense") mae_by_model[model].push_back(mae);
+  }
+  ASSERT_EQ(mae_by_model["aida"].size(), 3u);
+  const CsvTable welch = CsvTable::Read(out / "welch.csv");
+  bool checked = false;
+  for (std::size_t i = 0; i < welch.num_rows(); ++i) {
+    if (welch.Text(i, 0) != "mae_iqm_mps2" || welch.Text(i, 1) != "dense" || welch.Text(i, 2) != "bc-mlp") continue;
+    EXPECT_NEAR(welch.Number(i, welch.Column("t")), WelchT(mae_by_model["bc-mlp"], mae_by_model["aida"]), 1e-3);
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
+
+  // A rerun reuses every finished job and leaves their files alone.
+  const auto model_file = out / "runs/aida/seed1/aida-seed1.json";
+  const auto before = std::filesystem::last_write_time(model_file);
+  r = RunAida(paper);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::smatch jobs;
+  ASSERT_TRUE(std::regex_search(r.output, jobs, std::regex("([0-9]+) jobs \\(([0-9]+) reused\\)"))) << r.output;
+  EXPECT_EQ(jobs[1].str(), jobs[2].str()) << r.output;
+  EXPECT_EQ(std::filesystem::last_write_time(model_file), before);
+
+  r = RunAida("paper --models idm,gpt --data " + d + "/ds.aidads --out " + d + "/paper-bad");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("gpt"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "paper-bad"));
 }
 
 }  // namespace

@@ -15,5 +15,6 @@ CommandRunner RegisterDiscretise(CLI::App& app);
 CommandRunner RegisterTrain(CLI::App& app);
 CommandRunner RegisterInspect(CLI::App& app);
 CommandRunner RegisterEvaluate(CLI::App& app);
+CommandRunner RegisterPaper(CLI::App& app);
 
 }  // namespace aida::cli

@@ -39,6 +39,7 @@ struct EvaluateArgs {
   std::vector<std::string> models;
   int samples = 30, trace_episodes = 3, episodes = 100;
   std::uint64_t seed = 0;
+  std::int64_t trace_seed = -1;  // seed of the traced episodes' choice; -1: `seed`
   bool quiet = false;
 };
 
@@ -76,10 +77,12 @@ int RunOffline(const EvaluateArgs& a) {
     const std::string name = fs::path(path).stem().string();
     for (const auto& [group, episodes] : test_by_group) {
       const auto data = training::MakeTrainingEpisodes(episodes, factory.model().discretisation);
-      // Seeded per model and group, so every model sees the same sampling stream and traced episodes.
+      // Seeded per model and group, so every model sees the same sampling stream and traced episodes (with
+      // --trace-seed, the same traced episodes for models evaluated with different seeds).
       std::mt19937_64 rng(a.seed);
-      const std::vector<int> order = SeededOrder(data.size(), rng);
-      const std::vector<int> traced(order.begin(), order.begin() + std::min<std::size_t>(a.trace_episodes, order.size()));
+      std::mt19937_64 trace_rng(a.trace_seed >= 0 ? static_cast<std::uint64_t>(a.trace_seed) : a.seed);
+      std::vector<int> traced = SeededOrder(data.size(), a.trace_seed >= 0 ? trace_rng : rng);
+      traced.resize(std::min<std::size_t>(a.trace_episodes, traced.size()));
       std::vector<double> maes;
       Progress progress("offline " + name + " " + group, static_cast<long>(data.size()), "episodes", !a.quiet);
       for (std::size_t i = 0; i < data.size(); ++i) {
@@ -261,6 +264,7 @@ CommandRunner RegisterEvaluate(CLI::App& app) {
   offline->add_option("--samples", a->samples, "sampled actions per step")->capture_default_str();
   offline->add_option("--trace-episodes", a->trace_episodes, "episodes per group with per-step traces")->capture_default_str();
   offline->add_option("--seed", a->seed, "seed of the action samples and the traced episodes")->capture_default_str();
+  offline->add_option("--trace-seed", a->trace_seed, "seed of the traced episodes' choice alone (default: --seed)");
   offline->add_flag("--quiet,-q", a->quiet, "no progress output");
   CLI::App* online = cmd->add_subcommand("online", "closed loop in the Frenet simulator: ADE and lead-vehicle collisions");
   online->add_option("--data", a->data, "dataset whose test episodes are replayed")->required();

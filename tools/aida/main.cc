@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(aida::cli::RegisterTrain);
   add(aida::cli::RegisterInspect);
   add(aida::cli::RegisterEvaluate);
+  add(aida::cli::RegisterPaper);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,6 +9,7 @@
 #include "command.h"
 #include "core/json_file.h"
 #include "core/error.h"
+#include "core/random.h"
 #include "training/bc_mlp_trainer.h"
 #include "training/idm_fit.h"
 #include "training/aida_trainer.h"
@@ -57,6 +58,18 @@ nlohmann::json TrainingRecord(const training::TrainOptions& o, const training::T
           {"validation_fraction", o.validation_fraction}, {"train_episodes", r.num_train_episodes},
           {"validation_episodes", r.num_validation_episodes}, {"train_loss", r.train_loss},
           {"validation_loss", r.validation_loss}, {"wall_s", r.wall_s}};
+}
+
+// The IDM fit's starting point: the defaults for seed 0; for other seeds each parameter scaled by
+// exp(U(-0.5, 0.5)), the paper's "different initialisations" (a least-squares fit has no other randomness).
+models::IdmParameters IdmInitialGuess(std::uint64_t seed) {
+  models::IdmParameters p;
+  if (seed == 0) return p;
+  std::mt19937_64 rng(seed);
+  for (double* v : {&p.desired_speed_mps, &p.time_headway_s, &p.min_gap_m, &p.max_accel_mps2, &p.comfort_decel_mps2}) {
+    *v *= std::exp(Uniform01(rng) - 0.5);
+  }
+  return p;
 }
 
 training::Discretisation LoadOrFitDiscretisation(const std::string& path, const preprocess::Dataset& dataset, int k,
@@ -117,7 +130,8 @@ int RunTrain(const TrainArgs& a) {
       for (int t = 0; t < e.num_steps(); ++t) samples.push_back({e.features(t, 3), e.features(t, 0), e.features(t, 1), e.accel_mps2[t]});
     }
     const auto start = std::chrono::steady_clock::now();
-    const training::IdmFitResult fit = training::FitIdm(samples);
+    const models::IdmParameters initial = IdmInitialGuess(a.seed);
+    const training::IdmFitResult fit = training::FitIdm(samples, initial);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto& p = fit.parameters;
     const auto& se = fit.standard_errors;
@@ -125,6 +139,8 @@ int RunTrain(const TrainArgs& a) {
     model.parameters << p.desired_speed_mps, p.time_headway_s, p.min_gap_m, p.max_accel_mps2, p.comfort_decel_mps2, fit.noise_sd_mps2;
     model.hyperparameters = {{"parameter_names", {"v0_mps", "tau_s", "d0_m", "a_max_mps2", "b_mps2", "sigma_mps2"}}};
     model.training = {{"method", "Ceres Levenberg-Marquardt, log-parameters"},
+                      {"initial", {initial.desired_speed_mps, initial.time_headway_s, initial.min_gap_m, initial.max_accel_mps2,
+                                   initial.comfort_decel_mps2}},
                       {"converged", fit.converged},
                       {"iterations", fit.iterations},
                       {"mean_log_likelihood", fit.mean_log_likelihood},

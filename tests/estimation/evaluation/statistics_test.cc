@@ -63,3 +63,16 @@ TEST(WelchTTest, ConstantSamples) {
 
 }  // namespace
 }  // namespace aida::evaluation
+
+namespace aida::evaluation {
+namespace {
+
+// numpy.std([2, 4, 4, 4, 5, 5, 7, 9], ddof=1) = sqrt(32 / 7).
+TEST(StandardDeviation, UnbiasedSampleStandardDeviation) {
+  EXPECT_NEAR(StandardDeviation({2, 4, 4, 4, 5, 5, 7, 9}), std::sqrt(32.0 / 7.0), 1e-15);
+  EXPECT_DOUBLE_EQ(StandardDeviation({3, 3}), 0.0);
+  EXPECT_TRUE(std::isnan(StandardDeviation({1.0})));
+}
+
+}  // namespace
+}  // namespace aida::evaluation

@@ -1,0 +1,101 @@
+#include "job_pool.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <map>
+
+#include "core/error.h"
+#include "core/progress.h"
+
+extern char** environ;
+
+namespace aida::cli {
+namespace {
+
+// Starts argv with stdout and stderr appended to `log`; returns the child's pid.
+pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw InputError({argv[0], 0, ""}, std::string("cannot start: ") + std::strerror(rc));
+  return pid;
+}
+
+int ExitStatusOf(int wait_status) {
+  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
+  if (WIFSIGNALED(wait_status)) return 128 + WTERMSIG(wait_status);
+  return 255;
+}
+
+}  // namespace
+
+std::vector<JobOutcome> RunJobs(const std::vector<Job>& jobs, int parallel, const std::string& label, bool progress) {
+  using Clock = std::chrono::steady_clock;
+  struct Running {
+    std::size_t job;
+    std::size_t command;
+    Clock::time_point start;
+  };
+  std::vector<JobOutcome> outcomes(jobs.size());
+  std::map<pid_t, Running> running;
+  std::size_t next = 0, finished = 0;
+  Progress bar(label, static_cast<long>(jobs.size()), "jobs", progress);
+  const auto start_command = [&](std::size_t job, std::size_t command, Clock::time_point started) {
+    running[Spawn(jobs[job].commands[command], jobs[job].log)] = {job, command, started};
+  };
+  const auto finish = [&](std::size_t job, Clock::time_point started) {
+    outcomes[job].name = jobs[job].name;
+    outcomes[job].wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+    ++finished;
+    bar.Update(static_cast<long>(finished), (outcomes[job].ok ? "done: " : "FAILED: ") + jobs[job].name);
+  };
+  while (finished < jobs.size()) {
+    while (next < jobs.size() && running.size() < static_cast<std::size_t>(std::max(parallel, 1))) {
+      const std::size_t j = next++;
+      std::filesystem::create_directories(jobs[j].log.parent_path());
+      AIDA_ASSERT(!jobs[j].commands.empty(), "a job needs at least one command");
+      start_command(j, 0, Clock::now());
+    }
+    if (running.empty()) continue;
+    int wait_status = 0;
+    const pid_t pid = ::waitpid(-1, &wait_status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      AIDA_ASSERT(false, "waitpid failed with children running");
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;  // not ours
+    const Running r = it->second;
+    running.erase(it);
+    const int status = ExitStatusOf(wait_status);
+    if (status == 0 && r.command + 1 < jobs[r.job].commands.size()) {
+      start_command(r.job, r.command + 1, r.start);
+      continue;
+    }
+    JobOutcome& o = outcomes[r.job];
+    o.ok = status == 0;
+    if (!o.ok) {
+      o.failed_command = static_cast<int>(r.command);
+      o.exit_status = status;
+    }
+    finish(r.job, r.start);
+    if (o.ok && jobs[r.job].on_success) jobs[r.job].on_success(o.wall_s);
+  }
+  bar.Finish();
+  return outcomes;
+}
+
+}  // namespace aida::cli

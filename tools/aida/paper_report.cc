@@ -1,0 +1,145 @@
+#include "paper_report.h"
+
+#include <fmt/core.h>
+
+#include <map>
+#include <sstream>
+
+#include "core/atomic_file.h"
+
+namespace aida::cli::paper {
+namespace fs = std::filesystem;
+
+std::string MeanSd(const std::vector<double>& values, int decimals) {
+  const double sd = evaluation::StandardDeviation(values);
+  if (std::isnan(sd)) return fmt::format("{:.{}f}", evaluation::Mean(values), decimals);
+  return fmt::format("{:.{}f} ± {:.{}f}", evaluation::Mean(values), decimals, sd, decimals);
+}
+
+namespace {
+
+// The paper's Welch's t-tests (Tables V and VI; t = baseline minus AIDA), by metric, group and baseline.
+struct PaperWelch {
+  double t;
+  const char* p;
+};
+const std::map<std::string, PaperWelch> kPaperWelch = {
+    {"mae_iqm_mps2/dense/idm", {16.38, "<0.001"}},   {"mae_iqm_mps2/dense/bc-mlp", {29.74, "<0.001"}},
+    {"mae_iqm_mps2/dense/bc-rnn", {16.03, "<0.001"}}, {"mae_iqm_mps2/sparse/idm", {29.11, "<0.001"}},
+    {"mae_iqm_mps2/sparse/bc-mlp", {0.44, "0.66"}},   {"mae_iqm_mps2/sparse/bc-rnn", {-0.04, "0.97"}},
+    {"ade_iqm_m/dense/idm", {3.05, "<0.01"}},         {"ade_iqm_m/dense/bc-mlp", {-5.46, "<0.001"}},
+    {"ade_iqm_m/dense/bc-rnn", {8.73, "<0.001"}},     {"ade_iqm_m/sparse/idm", {58.18, "<0.001"}},
+    {"ade_iqm_m/sparse/bc-mlp", {-3.77, "<0.001"}},   {"ade_iqm_m/sparse/bc-rnn", {6.87, "<0.001"}}};
+
+// The paper's fitted IDM parameters (Table IV), mean +- sd over 15 seeds, in kIdmParameterNames order.
+const std::vector<std::string> kPaperIdm = {"12.2 ± 0.2", "0.83 ± 0.03", "1.07 ± 0.07", "0.21 ± 0.006", "2.68 ± 0.19", "0.46 ± 0.004"};
+const std::vector<std::string> kIdmSymbols = {"v0 (m/s)", "τ (s)", "d0 (m)", "a_max (m/s²)", "b (m/s²)", "σ (m/s²)"};
+
+std::string FormatP(double p) { return p < 0.001 ? "<0.001" : fmt::format("{:.3f}", p); }
+
+void MetricTable(std::ostream& md, const PaperResults& r, const std::vector<std::pair<Metric, int>>& columns) {
+  md << "| model | group |";
+  for (const auto& [m, decimals] : columns) md << ' ' << MetricLabel(m) << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < columns.size(); ++i) md << "---:|";
+  md << '\n';
+  for (const std::string& model : r.models()) {
+    for (const std::string& group : r.groups()) {
+      md << "| " << DisplayName(model) << " | " << group << " |";
+      for (const auto& [m, decimals] : columns) md << ' ' << MeanSd(r.PerSeed(model, group, m), decimals) << " |";
+      md << '\n';
+    }
+  }
+  md << '\n';
+}
+
+void EmbedFigure(std::ostream& md, const std::vector<Figure>& figures, const std::string& file) {
+  for (const Figure& f : figures) {
+    if (f.file == file) md << "![" << f.title << "](figures/" << f.file << ")\n\n*" << f.title << ".* " << f.caption << "\n\n";
+  }
+}
+
+}  // namespace
+
+void WriteReport(const fs::path& path, const PaperResults& r, const std::vector<Figure>& figures, const ReportContext& c) {
+  std::ostringstream md;
+  md << "# AIDA-SUMO: the paper's evaluation protocol\n\n";
+  md << fmt::format("Generated {} by `{}`.\n\n", c.generated_utc, c.command_line);
+  md << "| | |\n|---|---|\n";
+  md << fmt::format("| data | `{}` (content hash `{}`) |\n", c.data_path, c.data_hash);
+  std::string train, test;
+  for (const auto& [g, n] : c.train_episodes_by_group) train += fmt::format("{}{} {}", train.empty() ? "" : ", ", n, g);
+  for (const auto& [g, n] : c.test_episodes_by_group) test += fmt::format("{}{} {}", test.empty() ? "" : ", ", n, g);
+  md << fmt::format("| episodes | train: {}; test: {} |\n", train, test);
+  std::string models;
+  for (const std::string& m : r.models()) models += (models.empty() ? "" : ", ") + DisplayName(m);
+  md << fmt::format("| models | {} (K = {} discrete actions) |\n", models, c.num_actions);
+  md << fmt::format("| seeds | {} ({} to {}) |\n", r.seeds().size(), r.seeds().front(), r.seeds().back());
+  md << fmt::format("| protocol | {}: {} training epochs (BC, AIDA), {} sampled actions per step offline, up to {} online episodes per group and seed |\n",
+                    c.quick ? "**quick** (CI-sized; these numbers are not the paper's protocol)" : "full (paper Sec. V-C)", c.epochs,
+                    c.samples_per_step, c.online_episodes);
+  md << fmt::format("| code version | `{}` |\n", c.code_version);
+  md << fmt::format("| run time | {:.1f} min wall for this invocation; {:.1f} min of compute over all {} jobs ({} reused from an earlier run) |\n\n",
+                    c.wall_s / 60, c.compute_s / 60, c.total_jobs, c.reused_jobs);
+  md << "Per-seed values: `seeds.csv`; summaries and tests: `summary.json`, `welch.csv`, `idm_parameters.csv`; every run's "
+        "model file, evaluation JSON/CSV and log under `runs/<model>/seed<k>/`.\n\n";
+
+  md << "## Offline evaluation: action prediction\n\n"
+     << fmt::format("MAE between the recorded acceleration and {} sampled actions per step (IDM: its rule), per test episode; IQM "
+                    "over episodes per seed; mean ± sd over seeds.\n\n", c.samples_per_step);
+  MetricTable(md, r, {{Metric::kMaeIqm, 3}, {Metric::kMaeMean, 3}});
+  EmbedFigure(md, figures, "mae_iqm_per_seed.png");
+  EmbedFigure(md, figures, "offline_predictions.png");
+
+  md << "## Online evaluation: the Frenet closed loop\n\n"
+        "Each model drives the ego behind the recorded lead; ADE against the recorded ego per episode, IQM per seed; "
+        "collision rate = share of episodes with any bounding-box overlap.\n\n";
+  MetricTable(md, r, {{Metric::kAdeIqm, 2}, {Metric::kAdeMean, 2}, {Metric::kCollisionRate, 1}});
+  EmbedFigure(md, figures, "ade_iqm_per_seed.png");
+  EmbedFigure(md, figures, "ade_over_time.png");
+  EmbedFigure(md, figures, "collision_rate_per_seed.png");
+
+  const std::vector<Comparison> comparisons = r.Comparisons();
+  md << "## Welch's t-tests of each baseline against AIDA\n\n";
+  if (comparisons.empty()) {
+    md << "Not computed: they need AIDA and at least two seeds.\n\n";
+  } else {
+    md << "Two-sided, unequal variances, Welch-Satterthwaite degrees of freedom, p from the Student t distribution "
+          "(Boost.Math); t = (baseline − AIDA) / se, so t > 0 means AIDA's value is lower (better). * marks p < 0.05. "
+          "The paper's values (Tables V and VI, 15 seeds) are beside ours.\n\n";
+    md << "| metric | group | baseline | t | df | p | paper t | paper p |\n|---|---|---|---:|---:|---:|---:|---:|\n";
+    for (const Comparison& cmp : comparisons) {
+      const auto paper = kPaperWelch.find(MetricKey(cmp.metric) + "/" + cmp.group + "/" + cmp.baseline);
+      md << fmt::format("| {} | {} | {} | {:.2f} | {:.1f} | {}{} | {} | {} |\n", MetricLabel(cmp.metric), cmp.group, DisplayName(cmp.baseline),
+                        cmp.welch.t, cmp.welch.degrees_of_freedom, FormatP(cmp.welch.p_two_sided), cmp.welch.p_two_sided < 0.05 ? "*" : "",
+                        paper == kPaperWelch.end() ? "–" : fmt::format("{:.2f}", paper->second.t),
+                        paper == kPaperWelch.end() ? "–" : paper->second.p);
+    }
+    md << '\n';
+  }
+
+  if (std::find(r.models().begin(), r.models().end(), "idm") != r.models().end()) {
+    md << "## Fitted IDM parameters\n\nMean ± sd over seeds (paper Table IV beside; σ is the Gaussian action noise).\n\n"
+          "| parameter | this run | paper |\n|---|---:|---:|\n";
+    for (std::size_t k = 0; k < kIdmParameterNames.size(); ++k) {
+      std::vector<double> v;
+      for (int seed : r.seeds()) v.push_back(r.Run("idm", seed).idm_parameters.at(k));
+      md << fmt::format("| {} | {} | {} |\n", kIdmSymbols[k], MeanSd(v, 3), kPaperIdm[k]);
+    }
+    md << '\n';
+  }
+
+  bool interpretability = false;
+  for (const Figure& f : figures) interpretability |= f.file.rfind("aida_", 0) == 0;
+  if (interpretability) {
+    md << "## AIDA: what the model perceives, prefers and believes\n\n";
+    for (const char* file : {"aida_observations_by_action.png", "aida_observations_by_state.png", "aida_observations_by_preference.png",
+                             "dataset_observations_by_acceleration.png", "aida_beliefs_worst_offline.png", "aida_beliefs_online.png"}) {
+      EmbedFigure(md, figures, file);
+    }
+  }
+  md << "Each figure's gnuplot script and data are in `figures/src/`; rerun `gnuplot figures/src/<name>.gp` to restyle it.\n";
+  WriteFileAtomically(path, [&](std::ostream& os) { os << md.str(); });
+}
+
+}  // namespace aida::cli::paper
