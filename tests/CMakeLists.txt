@@ -35,3 +35,6 @@ aida_add_test(aida_model_test SOURCES estimation/models/aida_model_test.cc LIBS 
 aida_add_test(evaluation_test SOURCES estimation/evaluation/statistics_test.cc estimation/evaluation/offline_test.cc
               LIBS aida::evaluation)
 aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc LIBS aida::frenet_sim aida::test_util)
+
+aida_add_test(sumo_controller_test SOURCES plugin/sumo/agent_controller_test.cc LIBS aida::sumo_controller aida::test_util fmt::fmt
+              LABELS integration)

@@ -44,16 +44,21 @@ struct CarFollowingObservation {
   double speed_mps = 0;           // v = s_dot of the ego
 };
 
-// Observation from the Frenet states of ego and lead on the ego's lane.
-inline CarFollowingObservation ObserveLead(double ego_s_m, double ego_s_dot_mps, double ego_length_m,
-                                           double lead_s_m, double lead_s_dot_mps, double lead_length_m,
-                                           double lead_width_m) {
+// Observation from a bumper gap and the two speeds along the lane (what the SUMO bridge measures).
+inline CarFollowingObservation ObserveGap(double gap_m, double ego_s_dot_mps, double lead_s_dot_mps, double lead_width_m) {
   CarFollowingObservation o;
-  o.gap_m = BumperGap(lead_s_m, ego_s_m, lead_length_m, ego_length_m);
+  o.gap_m = gap_m;
   o.rel_speed_mps = RelativeSpeed(lead_s_dot_mps, ego_s_dot_mps);
   o.tau_inv_per_s = InverseTimeToCollision(o.gap_m, o.rel_speed_mps, lead_width_m);
   o.speed_mps = ego_s_dot_mps;
   return o;
+}
+
+// Observation from the Frenet states of ego and lead on the ego's lane.
+inline CarFollowingObservation ObserveLead(double ego_s_m, double ego_s_dot_mps, double ego_length_m,
+                                           double lead_s_m, double lead_s_dot_mps, double lead_length_m,
+                                           double lead_width_m) {
+  return ObserveGap(BumperGap(lead_s_m, ego_s_m, lead_length_m, ego_length_m), ego_s_dot_mps, lead_s_dot_mps, lead_width_m);
 }
 
 // Observation when no lead is within kNoLeadGap_m.

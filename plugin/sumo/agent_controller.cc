@@ -1,0 +1,186 @@
+#include "sumo/agent_controller.h"
+
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/error.h"
+#include "core/random.h"
+#include "model_io/model_file.h"
+
+namespace aida::sumo {
+namespace {
+
+// FNV-1a of the id mixed with the seed by SplitMix64: a per-vehicle stream independent of insertion order.
+std::uint64_t VehicleSeed(std::uint64_t seed, const std::string& id) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : id) h = (h ^ c) * 1099511628211ULL;
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (h | 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+AgentController::AgentController(ControllerOptions options) : options_(std::move(options)) {
+  if (!(options_.share >= 0 && options_.share <= 1)) {
+    throw InputError({"controller", 0, "share"}, "share of model-driven vehicles must be in [0, 1], got " + std::to_string(options_.share));
+  }
+  if (options_.share > 0 && options_.share_model.empty()) throw InputError({"controller", 0, "share_model"}, "a share needs a model");
+  step_s_ = libsumo::Simulation::getDeltaT();
+  for (const auto& [type, path] : options_.model_by_type) ModelIndex(path, "vType '" + type + "'");
+  if (!options_.share_model.empty()) ModelIndex(options_.share_model, "the share model");
+  // Fail at start for every vType of the loaded scenario that names a model.
+  for (const std::string& type : libsumo::VehicleType::getIDList()) ModelForType(type);
+  // Vehicles already driving when an embedding program creates the controller.
+  for (const std::string& id : libsumo::Vehicle::getIDList()) Attach(id);
+}
+
+int AgentController::ModelIndex(const std::string& path, const std::string& context) {
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    if (models_[i].path == path) return static_cast<int>(i);
+  }
+  try {
+    Model m;
+    m.path = path;
+    m.factory = std::make_unique<model_io::AgentFactory>(model_io::ReadModelFile(path), path);
+    models_.push_back(std::move(m));
+  } catch (const InputError& e) {
+    throw InputError({context, 0, kModelParameter}, std::string("cannot drive with this model: ") + e.what());
+  }
+  return static_cast<int>(models_.size() - 1);
+}
+
+int AgentController::ModelForType(const std::string& type_id) {
+  const auto cached = model_of_type_.find(type_id);
+  if (cached != model_of_type_.end()) return cached->second;
+  int index = -1;
+  const auto mapped = options_.model_by_type.find(type_id);
+  if (mapped != options_.model_by_type.end()) {
+    index = ModelIndex(mapped->second, "vType '" + type_id + "'");
+  } else {
+    const std::string path = libsumo::VehicleType::getParameter(type_id, kModelParameter);
+    if (!path.empty()) index = ModelIndex(path, "vType '" + type_id + "'");
+  }
+  model_of_type_[type_id] = index;
+  return index;
+}
+
+void AgentController::Attach(const std::string& id) {
+  if (vehicles_.count(id)) return;
+  const std::string type = libsumo::Vehicle::getTypeID(id);
+  int model = ModelForType(type);
+  if (model < 0 && options_.share > 0 &&
+      (options_.share_vclass.empty() || libsumo::VehicleType::getVehicleClass(type) == options_.share_vclass)) {
+    std::mt19937_64 draw(VehicleSeed(options_.seed ^ 0x5A17ULL, id));
+    if (Uniform01(draw) < options_.share) model = ModelIndex(options_.share_model, "the share model");
+  }
+  if (model < 0) return;
+  Vehicle v;
+  v.model = model;
+  v.agent = models_[model].factory->Make();
+  v.agent->Reset();
+  v.rng.seed(VehicleSeed(options_.seed, id));
+  v.min_gap_m = libsumo::Vehicle::getMinGap(id);
+  libsumo::Vehicle::setSpeedMode(id, options_.speed_mode);
+  if (options_.lane_change_mode >= 0) libsumo::Vehicle::setLaneChangeMode(id, options_.lane_change_mode);
+  vehicles_.emplace(id, std::move(v));
+  order_.push_back(id);
+  ++summary_.vehicles_by_model[models_[model].path];
+}
+
+void AgentController::Release(const std::string& id, long ControllerSummary::*counter) {
+  if (vehicles_.erase(id) == 0) return;
+  order_.erase(std::find(order_.begin(), order_.end(), id));
+  ++(summary_.*counter);
+}
+
+void AgentController::BeforeStep() {
+  time_s_ = libsumo::Simulation::getTime();
+  std::vector<std::string> vanished;
+  for (const std::string& id : order_) {
+    Vehicle& v = vehicles_.at(id);
+    try {
+      const double speed = libsumo::Vehicle::getSpeed(id);
+      const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(id, features::kNoLeadGap_m);
+      const double gap_m = leader.second + v.min_gap_m;  // getLeader excludes the ego's minGap
+      if (leader.first.empty() || gap_m > features::kNoLeadGap_m) {
+        v.leader.clear();
+        v.observation = features::ObserveNoLead(speed);
+      } else {
+        v.leader = leader.first;
+        v.observation = features::ObserveGap(gap_m, speed, libsumo::Vehicle::getSpeed(leader.first),
+                                             libsumo::Vehicle::getWidth(leader.first));
+      }
+      v.agent->Observe(v.observation);
+      const double accel_mps2 = v.agent->SampleAcceleration(v.rng);
+      const double commanded_mps = std::max(0.0, speed + accel_mps2 * step_s_);
+      libsumo::Vehicle::setSpeed(id, commanded_mps);
+      v.speed_before_mps = speed;
+      v.commanded_accel_mps2 = (commanded_mps - speed) / step_s_;
+      v.commanded = true;
+    } catch (const libsumo::TraCIException&) {
+      vanished.push_back(id);  // removed behind our back (e.g. by the embedding program)
+    }
+  }
+  for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished);
+}
+
+void AgentController::AfterStep() {
+  for (const std::string& id : libsumo::Simulation::getArrivedIDList()) Release(id, &ControllerSummary::released_arrived);
+  for (const std::string& id : libsumo::Simulation::getStartingTeleportIDList()) Release(id, &ControllerSummary::released_teleported);
+  std::vector<std::string> vanished;
+  for (const std::string& id : order_) {
+    Vehicle& v = vehicles_.at(id);
+    if (!v.commanded) continue;  // attached after BeforeStep
+    v.commanded = false;
+    double speed = 0;
+    try {
+      speed = libsumo::Vehicle::getSpeed(id);
+    } catch (const libsumo::TraCIException&) {
+      vanished.push_back(id);
+      continue;
+    }
+    const double realised_mps2 = (speed - v.speed_before_mps) / step_s_;
+    ++summary_.agent_steps;
+    summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
+    speed_sum_mps_ += speed;
+    if (callback_) {
+      ControlledStep s;
+      s.time_s = time_s_;
+      s.vehicle = &id;
+      s.model = &models_[v.model].path;
+      s.leader = &v.leader;
+      s.observation = v.observation;
+      s.commanded_accel_mps2 = v.commanded_accel_mps2;
+      s.realised_accel_mps2 = realised_mps2;
+      s.speed_mps = speed;
+      s.agent = v.agent.get();
+      callback_(s);
+    }
+  }
+  for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished);
+  summary_.mean_controlled_speed_mps = summary_.agent_steps > 0 ? speed_sum_mps_ / static_cast<double>(summary_.agent_steps) : 0.0;
+  // Contacts are counted once, when they start (with --collision.action warn they last while overlapping).
+  std::vector<std::pair<std::string, std::string>> now;
+  for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions()) {
+    now.emplace_back(c.collider, c.victim);
+    if (std::find(colliding_.begin(), colliding_.end(), now.back()) != colliding_.end()) continue;
+    ++summary_.collisions;
+    summary_.controlled_collisions += controls(c.collider) || controls(c.victim);
+  }
+  colliding_ = std::move(now);
+  for (const std::string& id : libsumo::Simulation::getDepartedIDList()) Attach(id);
+  for (const std::string& id : libsumo::Simulation::getEndingTeleportIDList()) Attach(id);
+}
+
+void AgentController::Step() {
+  BeforeStep();
+  libsumo::Simulation::step();
+  AfterStep();
+}
+
+}  // namespace aida::sumo

@@ -1,0 +1,124 @@
+// Trained driver models drive SUMO vehicles: the controller behind `aida-sumo`, and the C++ API for
+// embedding it in your own libsumo program (DESIGN.md sec. 6).
+//
+//   libsumo::Simulation::load({... aida::sumo::PinnedSumoOptions(seed) ...});
+//   aida::sumo::AgentController controller(options);   // loads and validates every model (InputError)
+//   while (libsumo::Simulation::getMinExpectedNumber() > 0) controller.Step();  // or BeforeStep(); step; AfterStep()
+//   controller.summary();
+//
+// Which vehicles: a vehicle whose vType carries <param key="aida.model" value="model.json"/>, or whose type
+// is mapped by ControllerOptions::model_by_type, or (when neither) a seeded share of the others. One agent
+// per vehicle, created when it departs, released when it arrives, is removed, starts a teleport or vanishes
+// (a teleported vehicle gets a fresh agent when it reappears); beliefs and GRU state live with the vehicle.
+//
+// Each step, per controlled vehicle: speed v and leader from SUMO (getLeader's gap excludes the ego's minGap;
+// the bridge adds it back once, giving the bumper gap preprocessing computes; no leader within 60 m is the
+// no-lead observation), the agent's acceleration a, and setSpeed(max(0, v + a dt)) under the configured
+// speed mode. After the step the realised acceleration (v' - v) / dt is recorded beside the commanded one.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "features/car_following_features.h"
+#include "model_io/agent_factory.h"
+
+namespace aida::sumo {
+
+inline const std::string kModelParameter = "aida.model";
+
+struct ControllerOptions {
+  std::map<std::string, std::string> model_by_type;  // vType id -> model file; overrides the vType's param
+  std::string share_model;                           // model for a random share of the other vehicles
+  double share = 0;                                  // in [0, 1]
+  std::string share_vclass = "passenger";            // only vehicles of this vClass join the share ("" = all)
+  // SUMO speed mode of controlled vehicles: 0 = the model alone (no safe-speed, acceleration or
+  // deceleration bounds; collisions can happen and are counted), 31 = SUMO's safety envelope kept.
+  int speed_mode = 0;
+  int lane_change_mode = -1;  // -1 keeps SUMO's default
+  std::uint64_t seed = 0;     // each vehicle's sampling stream: seed and vehicle id
+};
+
+// One controlled vehicle's step, reported after SUMO moved it.
+struct ControlledStep {
+  double time_s = 0;  // start of the step
+  const std::string* vehicle = nullptr;
+  const std::string* model = nullptr;  // model file
+  const std::string* leader = nullptr; // empty when none within 60 m
+  features::CarFollowingObservation observation;
+  double commanded_accel_mps2 = 0, realised_accel_mps2 = 0;
+  double speed_mps = 0;  // after the step
+  const models::DriverAgent* agent = nullptr;  // belief and action distribution of this step
+};
+
+struct ControllerSummary {
+  std::map<std::string, long> vehicles_by_model;  // vehicles that got an agent
+  long agent_steps = 0;
+  long clipped_steps = 0;        // realised acceleration differs from the commanded one by > 1e-6 m/s^2
+  long released_arrived = 0, released_teleported = 0, released_vanished = 0;
+  long collisions = 0;           // distinct collider/victim contacts, counted once while they last
+  long controlled_collisions = 0;  // of those, involving a controlled vehicle
+  double mean_controlled_speed_mps = 0;
+};
+
+class AgentController {
+ public:
+  // Loads every model named by the options and by the vTypes of the running simulation; InputError naming
+  // the vType and the file when a model is missing, malformed or for other features.
+  explicit AgentController(ControllerOptions options);
+
+  // Before libsumo's step: agents for vehicles that departed, releases, observe, act, command.
+  void BeforeStep();
+  // After libsumo's step: realised accelerations, collisions, arrivals and teleports.
+  void AfterStep();
+  // BeforeStep, libsumo::Simulation::step, AfterStep.
+  void Step();
+
+  void set_step_callback(std::function<void(const ControlledStep&)> callback) { callback_ = std::move(callback); }
+  const ControllerSummary& summary() const { return summary_; }
+  std::size_t num_controlled() const { return vehicles_.size(); }
+  // True when `vehicle` is driven by an agent now.
+  bool controls(const std::string& vehicle) const { return vehicles_.count(vehicle) > 0; }
+  double step_s() const { return step_s_; }
+
+ private:
+  struct Model {
+    std::string path;
+    std::unique_ptr<model_io::AgentFactory> factory;
+  };
+  struct Vehicle {
+    int model = -1;
+    std::unique_ptr<models::DriverAgent> agent;
+    std::mt19937_64 rng;
+    double min_gap_m = 0;
+    double speed_before_mps = 0, commanded_accel_mps2 = 0;
+    bool commanded = false;  // BeforeStep commanded it this step
+    std::string leader;
+    features::CarFollowingObservation observation;
+  };
+
+  int ModelIndex(const std::string& path, const std::string& context);
+  int ModelForType(const std::string& type_id);  // -1 when the type names none
+  void Attach(const std::string& vehicle);
+  void Release(const std::string& vehicle, long ControllerSummary::*counter);
+
+  ControllerOptions options_;
+  double step_s_ = 0.1;
+  std::vector<Model> models_;
+  std::unordered_map<std::string, int> model_of_type_;  // cached per vType
+  std::unordered_map<std::string, Vehicle> vehicles_;
+  std::vector<std::string> order_;  // controlled vehicle ids in attach order (deterministic iteration)
+  std::vector<std::pair<std::string, std::string>> colliding_;  // contacts of the previous step
+  std::function<void(const ControlledStep&)> callback_;
+  ControllerSummary summary_;
+  double speed_sum_mps_ = 0;
+  double time_s_ = 0;
+};
+
+}  // namespace aida::sumo

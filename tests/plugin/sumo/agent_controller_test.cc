@@ -1,0 +1,219 @@
+// The controller against SUMO itself: SUMO's built-in IDM is the oracle for our IDM agent driving through
+// setSpeed (DESIGN.md sec. 6), plus agent lifetime, start-up validation, collision counting and seeding.
+#include "sumo/agent_controller.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <fmt/core.h>
+#include <libsumo/libsumo.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "sumo/straight_network.h"
+#include "sumo/sumo_session.h"
+#include "test_util/model_files.h"
+#include "test_util/synthetic_road.h"
+
+namespace aida::sumo {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+// vTypes: a scripted lead, SUMO's IDM and the same IDM as our agent (parameters as in `kIdm`).
+constexpr models::IdmParameters kIdm{20.0, 1.2, 2.0, 1.0, 1.5};
+
+std::string VTypes(const std::string& agent_model) {
+  return fmt::format(
+      "  <vType id=\"lead\" length=\"5\" width=\"1.8\" minGap=\"2\" maxSpeed=\"30\" accel=\"3\" decel=\"9\" emergencyDecel=\"9\" sigma=\"0\" speedDev=\"0\"/>\n"
+      "  <vType id=\"sumo_idm\" carFollowModel=\"IDM\" length=\"4.5\" width=\"1.8\" minGap=\"{2}\" maxSpeed=\"{0}\" accel=\"{3}\" decel=\"{4}\" "
+      "emergencyDecel=\"9\" tau=\"{1}\" sigma=\"0\" speedDev=\"0\"/>\n"
+      "  <vType id=\"agent\" length=\"4.5\" width=\"1.8\" minGap=\"{2}\" maxSpeed=\"{0}\" accel=\"{3}\" decel=\"{4}\" emergencyDecel=\"9\" "
+      "tau=\"{1}\" sigma=\"0\" speedDev=\"0\">\n    <param key=\"aida.model\" value=\"{5}\"/>\n  </vType>\n",
+      kIdm.desired_speed_mps, kIdm.time_headway_s, kIdm.min_gap_m, kIdm.max_accel_mps2, kIdm.comfort_decel_mps2, agent_model);
+}
+
+// Pairs of (lead, follower) on separate roads: lead front bumper at 60 m, follower at 30 m, both 12 m/s.
+void WriteRoutes(const fs::path& path, const std::string& agent_model, const std::vector<std::string>& follower_types) {
+  std::ofstream f(path);
+  f << "<routes>\n" << VTypes(agent_model);
+  for (std::size_t k = 0; k < follower_types.size(); ++k) f << fmt::format("  <route id=\"r{0}\" edges=\"road{0}\"/>\n", k);
+  for (std::size_t k = 0; k < follower_types.size(); ++k) {
+    f << fmt::format("  <vehicle id=\"lead{0}\" type=\"lead\" route=\"r{0}\" depart=\"0\" departPos=\"60\" departSpeed=\"12\"/>\n", k);
+    f << fmt::format("  <vehicle id=\"f{0}\" type=\"{1}\" route=\"r{0}\" depart=\"0\" departPos=\"30\" departSpeed=\"12\" insertionChecks=\"none\"/>\n", k,
+                     follower_types[k]);
+  }
+  f << "</routes>\n";
+}
+
+std::vector<std::string> Arguments(const fs::path& net, const fs::path& routes, int seed = 0) {
+  std::vector<std::string> a = PinnedSumoOptions(seed);
+  a.insert(a.end(), {"-n", net.string(), "-r", routes.string()});
+  return a;
+}
+
+class SumoController : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    net_ = BuildStraightNetwork(dir_.path(), {4, 1, 3000.0, 30.0, 50.0});
+    testing::WriteIdmModel(dir_ / "idm.json", kIdm);
+  }
+  // Sets the speed of every lead present to `speed(t)` (speed mode 0: exactly that speed).
+  static void DriveLeads(double t, const std::function<double(double)>& speed) {
+    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+      if (id.rfind("lead", 0) != 0) continue;
+      libsumo::Vehicle::setSpeedMode(id, 0);
+      libsumo::Vehicle::setSpeed(id, speed(t));
+    }
+  }
+  testing::TempDir dir_;
+  fs::path net_;
+};
+
+// The oracle: the same IDM, once SUMO's and once our agent through setSpeed, behind identical leads.
+TEST_F(SumoController, IdmAgentReproducesSumosBuiltInIdm) {
+  WriteRoutes(dir_ / "r.rou.xml", (dir_ / "idm.json").string(), {"sumo_idm", "agent"});
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  session.Step();  // departures
+  AgentController controller({});  // attaches the vehicles already driving
+  ASSERT_TRUE(controller.controls("f1"));
+  ASSERT_FALSE(controller.controls("f0"));
+  double max_diff_m = 0, min_gap_m = 1e9;
+  const auto lead_speed = [](double t) { return 12.0 + 1.5 * std::sin(0.2 * t) - (t > 30 && t < 40 ? 0.1 * (t - 30) : 0.0); };
+  for (int step = 0; step < 600; ++step) {
+    DriveLeads(session.time_s(), lead_speed);
+    controller.Step();
+    max_diff_m = std::max(max_diff_m, std::abs(libsumo::Vehicle::getLanePosition("f0") - libsumo::Vehicle::getLanePosition("f1")));
+    min_gap_m = std::min(min_gap_m, libsumo::Vehicle::getLeader("f1", 100).second + kIdm.min_gap_m);
+  }
+  EXPECT_LT(max_diff_m, 1e-3);
+  RecordProperty("max_position_difference_m", std::to_string(max_diff_m));
+  std::printf("max position difference SUMO IDM vs IDM agent over 60 s: %.3g m, min gap %.2f m\n", max_diff_m, min_gap_m);
+  EXPECT_GT(min_gap_m, 5.0);  // a real car-following run, not free flow
+  EXPECT_LT(min_gap_m, 30.0);
+  EXPECT_EQ(controller.summary().agent_steps, 600);
+  EXPECT_EQ(controller.summary().clipped_steps, 0);
+}
+
+// Replaces the value of a pinned option.
+void SetOption(std::vector<std::string>& args, const std::string& option, const std::string& value) {
+  args[std::find(args.begin(), args.end(), option) - args.begin() + 1] = value;
+}
+
+TEST_F(SumoController, AgentsAreReleasedOnArrivalAndRemoval) {
+  WriteRoutes(dir_ / "r.rou.xml", (dir_ / "idm.json").string(), {"agent", "agent"});
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  AgentController controller({});
+  for (int step = 0; step < 2000; ++step) {
+    if (step == 20) libsumo::Vehicle::remove("f1");  // behind the controller's back
+    DriveLeads(session.time_s(), [](double) { return 25.0; });
+    controller.Step();
+  }
+  const ControllerSummary& s = controller.summary();
+  EXPECT_EQ(s.vehicles_by_model.at((dir_ / "idm.json").string()), 2);
+  EXPECT_EQ(s.released_arrived + s.released_vanished, 2);  // f0 reached the end of its road, f1 was removed
+  EXPECT_EQ(controller.num_controlled(), 0u);
+  EXPECT_EQ(libsumo::Vehicle::getIDCount(), 0);
+}
+
+// An IDM that barely brakes (tiny a_max, huge b) runs into a lead that stops.
+class BlindFollower : public SumoController {
+ protected:
+  void SetUp() override {
+    SumoController::SetUp();
+    testing::WriteIdmModel(dir_ / "blind.json", {40.0, 0.0, 0.0, 0.01, 1e6});
+    WriteRoutes(dir_ / "r.rou.xml", (dir_ / "blind.json").string(), {"agent"});
+  }
+  static void StopLeadAfter1s(double t) { DriveLeads(t, [](double time_s) { return time_s < 1 ? 12.0 : 0.0; }); }
+};
+
+TEST_F(BlindFollower, TeleportedVehicleReleasesItsAgent) {
+  std::vector<std::string> args = Arguments(net_, dir_ / "r.rou.xml");
+  SetOption(args, "--collision.action", "teleport");
+  SumoSession session(args);
+  AgentController controller({});
+  for (int step = 0; step < 300; ++step) {
+    StopLeadAfter1s(session.time_s());
+    controller.Step();
+  }
+  EXPECT_EQ(controller.summary().released_teleported, 1);
+  EXPECT_FALSE(controller.controls("f0") && controller.summary().vehicles_by_model.begin()->second == 1);
+}
+
+TEST_F(SumoController, BadModelFailsAtStartNamingTypeAndFile) {
+  WriteRoutes(dir_ / "r.rou.xml", (dir_ / "missing.json").string(), {"agent"});
+  {
+    SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+    try {
+      AgentController controller({});
+      FAIL() << "a missing model was accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("vType 'agent'"));
+      EXPECT_THAT(e.what(), HasSubstr("missing.json"));
+    }
+  }
+  // A model for other features (the file says so) is refused as well.
+  std::string text = ReadWholeFile(dir_ / "idm.json");
+  text.replace(text.find("tau_inv_per_s"), 13, "time_gap_s");
+  WriteFileAtomically(dir_ / "other.json", [&](std::ostream& os) { os << text; });
+  WriteRoutes(dir_ / "r.rou.xml", (dir_ / "other.json").string(), {"agent"});
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  EXPECT_THROW(
+      {
+        try {
+          AgentController controller({});
+        } catch (const InputError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("features differ"));
+          throw;
+        }
+      },
+      InputError);
+}
+
+// One contact, counted once although the boxes overlap for many steps (--collision.action warn).
+TEST_F(BlindFollower, ScriptedCollisionIsCountedOnce) {
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  AgentController controller({});
+  int overlapping_steps = 0;
+  for (int step = 0; step < 200; ++step) {
+    StopLeadAfter1s(session.time_s());
+    controller.Step();
+    overlapping_steps += libsumo::Simulation::getCollisions().size() > 0;
+  }
+  EXPECT_GT(overlapping_steps, 1);
+  EXPECT_EQ(controller.summary().collisions, 1);
+  EXPECT_EQ(controller.summary().controlled_collisions, 1);
+}
+
+// Positions of a stochastic policy's vehicles after 300 steps.
+std::vector<double> RunStochastic(const fs::path& net, const fs::path& routes, std::uint64_t seed) {
+  SumoSession session(Arguments(net, routes));
+  ControllerOptions o;
+  o.seed = seed;
+  AgentController controller(o);
+  std::vector<double> positions;
+  for (int step = 0; step < 300; ++step) {
+    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+      if (id.rfind("lead", 0) == 0) libsumo::Vehicle::setSpeed(id, 12.0);
+    }
+    controller.Step();
+  }
+  for (const char* id : {"f0", "f1", "f2"}) positions.push_back(libsumo::Vehicle::getLanePosition(id));
+  return positions;
+}
+
+TEST_F(SumoController, SameSeedGivesIdenticalOutputs) {
+  testing::WriteRandomMlpModel(dir_ / "mlp.json", 4);
+  WriteRoutes(dir_ / "r.rou.xml", (dir_ / "mlp.json").string(), {"agent", "agent", "agent"});
+  const std::vector<double> a = RunStochastic(net_, dir_ / "r.rou.xml", 7), b = RunStochastic(net_, dir_ / "r.rou.xml", 7),
+                            c = RunStochastic(net_, dir_ / "r.rou.xml", 8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(a[0], a[1]);  // each vehicle has its own stream
+}
+
+}  // namespace
+}  // namespace aida::sumo
