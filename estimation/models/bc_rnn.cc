@@ -15,19 +15,23 @@ double BcRnnLossAndGradient(const BcRnnLayout& L, const double* theta, const Seq
   const Eigen::Index B = batch.inputs.empty() ? 0 : batch.inputs[0].rows();
   const int H = L.gru.hidden_size();
   Eigen::Map<Eigen::VectorXd>(gradient, L.num_parameters()).setZero();
-  // Forward: all hidden states, stacked time-major for one head pass.
+  // Forward: all hidden states, stacked time-major for one head pass; step t uses rows offset[t]..+n_t.
   std::vector<GruStepCache> caches(T);
+  std::vector<Eigen::Index> offset(T + 1, 0);
+  for (int t = 0; t < T; ++t) offset[t + 1] = offset[t] + batch.inputs[t].rows();
   MatrixX<double> h = GruInitialState<double>(L.gru, theta, B), h_next;
-  MatrixX<double> stacked(static_cast<Eigen::Index>(T) * B, H);
+  MatrixX<double> stacked(offset[T], H);
   std::vector<int> actions;
   std::vector<double> weights;
   actions.reserve(stacked.rows());
   weights.reserve(stacked.rows());
   for (int t = 0; t < T; ++t) {
+    const Eigen::Index n = batch.inputs[t].rows();
+    h.conservativeResize(n, Eigen::NoChange);  // the episodes that ended are the last rows
     GruStep<double>(L.gru, theta, batch.inputs[t], batch.masks[t], h, h_next, &caches[t]);
-    stacked.middleRows(static_cast<Eigen::Index>(t) * B, B) = h_next;
+    stacked.middleRows(offset[t], n) = h_next;
     actions.insert(actions.end(), batch.actions[t].begin(), batch.actions[t].end());
-    weights.insert(weights.end(), batch.masks[t].data(), batch.masks[t].data() + B);
+    weights.insert(weights.end(), batch.masks[t].data(), batch.masks[t].data() + n);
     h = h_next;
   }
   MatrixX<double> logits;
@@ -38,11 +42,17 @@ double BcRnnLossAndGradient(const BcRnnLayout& L, const double* theta, const Seq
   // Backward: the head once, then through time.
   MatrixX<double> d_stacked;
   MlpBackward(L.head, theta + L.head_offset(), activations, logits_gradient, gradient + L.head_offset(), &d_stacked);
-  MatrixX<double> dh = MatrixX<double>::Zero(B, H);
+  MatrixX<double> dh = MatrixX<double>::Zero(T > 0 ? batch.inputs[T - 1].rows() : B, H);
   for (int t = T - 1; t >= 0; --t) {
-    dh += d_stacked.middleRows(static_cast<Eigen::Index>(t) * B, B);
+    // Rows that ended at step t get no gradient from later steps.
+    const Eigen::Index n = batch.inputs[t].rows(), later = dh.rows();
+    dh.conservativeResize(n, Eigen::NoChange);
+    dh.bottomRows(n - later).setZero();
+    dh += d_stacked.middleRows(offset[t], n);
     dh = GruStepBackward(L.gru, theta, batch.inputs[t], batch.masks[t], caches[t], dh, gradient);
   }
+  dh.conservativeResize(B, Eigen::NoChange);
+  if (T > 0) dh.bottomRows(B - batch.inputs[0].rows()).setZero();
   GruInitialStateBackward(L.gru, dh, gradient);
   return loss;
 }

@@ -21,7 +21,10 @@ struct BcRnnLayout {
   Eigen::Index num_parameters() const { return gru.num_parameters() + head.num_parameters(); }
 };
 
-// Time-major padded batch: step t holds inputs (B x I), mask (1 where episode b has step t) and actions.
+// Time-major batch: step t holds inputs (n_t x I), mask (1 where row b has step t) and actions. Rows are
+// episodes; n_t may shrink over time (n_t <= n_{t-1}): then the episodes still running must be the first
+// n_t rows (sorted by length, longest first), so finished ones cost nothing. A padded batch (constant n_t,
+// masks 0 after an episode's end) is the other valid form; both give the same loss.
 struct SequenceBatch {
   std::vector<MatrixX<double>> inputs;
   std::vector<Eigen::VectorXd> masks;
@@ -37,10 +40,11 @@ T BcRnnLoss(const BcRnnLayout& L, const T* theta, const SequenceBatch& batch) {
   MatrixX<T> h = GruInitialState<T>(L.gru, theta, B), h_next;
   T total = T(0);
   for (int t = 0; t < batch.num_steps(); ++t) {
+    h.conservativeResize(batch.inputs[t].rows(), Eigen::NoChange);  // drop the episodes that ended
     GruStep<T>(L.gru, theta, batch.inputs[t].cast<T>(), batch.masks[t].cast<T>(), h, h_next);
     MatrixX<T> logits;
     MlpForward<T>(L.head, theta + L.head_offset(), h_next, logits);
-    const std::vector<double> w(batch.masks[t].data(), batch.masks[t].data() + B);
+    const std::vector<double> w(batch.masks[t].data(), batch.masks[t].data() + batch.masks[t].size());
     total += SoftmaxNll<T>(logits, batch.actions[t], w, batch.live_steps);
     h = h_next;
   }

@@ -94,24 +94,23 @@ TrainResult TrainBcMlp(const models::MlpLayout& layout, const std::vector<Traini
 
 models::SequenceBatch MakeSequenceBatch(const std::vector<Eigen::MatrixXd>& inputs, const std::vector<TrainingEpisode>& data,
                                         const std::vector<int>& episodes) {
+  // Longest first, so the episodes still running at step t are the first n_t rows (no padded work).
+  std::vector<int> rows = episodes;
+  std::stable_sort(rows.begin(), rows.end(), [&](int a, int b) { return data[a].num_steps() > data[b].num_steps(); });
   models::SequenceBatch batch;
-  int longest = 0;
-  for (int e : episodes) longest = std::max(longest, data[e].num_steps());
-  const Eigen::Index B = static_cast<Eigen::Index>(episodes.size());
+  const int longest = rows.empty() ? 0 : data[rows.front()].num_steps();
+  Eigen::Index live = static_cast<Eigen::Index>(rows.size());
   for (int t = 0; t < longest; ++t) {
-    models::MatrixX<double> x = models::MatrixX<double>::Zero(B, kNumBcFeatures);
-    Eigen::VectorXd mask = Eigen::VectorXd::Zero(B);
-    std::vector<int> actions(B, 0);
-    for (Eigen::Index b = 0; b < B; ++b) {
-      const int e = episodes[b];
-      if (t >= data[e].num_steps()) continue;
-      x.row(b) = inputs[e].row(t);
-      mask[b] = 1.0;
-      actions[b] = data[e].actions[t];
-      batch.live_steps += 1.0;
+    while (live > 0 && data[rows[live - 1]].num_steps() <= t) --live;
+    models::MatrixX<double> x(live, kNumBcFeatures);
+    std::vector<int> actions(live);
+    for (Eigen::Index b = 0; b < live; ++b) {
+      x.row(b) = inputs[rows[b]].row(t);
+      actions[b] = data[rows[b]].actions[t];
     }
+    batch.live_steps += static_cast<double>(live);
     batch.inputs.push_back(std::move(x));
-    batch.masks.push_back(std::move(mask));
+    batch.masks.push_back(Eigen::VectorXd::Ones(live));
     batch.actions.push_back(std::move(actions));
   }
   return batch;

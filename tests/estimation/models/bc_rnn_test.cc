@@ -112,3 +112,41 @@ TEST(BcRnnLayout, ParameterCountOfThePaperArchitecture) {
 
 }  // namespace
 }  // namespace aida::models
+
+namespace aida::models {
+namespace {
+
+// The same three episodes as RandomBatch, longest first, with only the running ones in each step.
+SequenceBatch PrefixBatch(const SequenceBatch& padded) {
+  const int order[3] = {0, 2, 1};  // lengths 5, 4, 3
+  const int lengths[3] = {5, 3, 4};
+  SequenceBatch batch;
+  for (int t = 0; t < padded.num_steps(); ++t) {
+    int live = 0;
+    for (int b : order) live += t < lengths[b];
+    MatrixX<double> x(live, 3);
+    std::vector<int> actions(live);
+    for (int r = 0; r < live; ++r) {
+      x.row(r) = padded.inputs[t].row(order[r]);
+      actions[r] = padded.actions[t][order[r]];
+    }
+    batch.inputs.push_back(x);
+    batch.masks.push_back(Eigen::VectorXd::Ones(live));
+    batch.actions.push_back(actions);
+    batch.live_steps += live;
+  }
+  return batch;
+}
+
+TEST(BcRnn, ShrinkingBatchEqualsThePaddedOne) {
+  const RnnProblem p;
+  const SequenceBatch prefix = PrefixBatch(p.batch);
+  Eigen::VectorXd g_padded(p.theta.size()), g_prefix(p.theta.size());
+  const double padded = BcRnnLossAndGradient(p.layout, p.theta.data(), p.batch, g_padded.data());
+  EXPECT_NEAR(BcRnnLossAndGradient(p.layout, p.theta.data(), prefix, g_prefix.data()), padded, 1e-12);
+  EXPECT_NEAR(BcRnnLoss<double>(p.layout, p.theta.data(), prefix), padded, 1e-12);
+  EXPECT_LT((g_prefix - g_padded).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+}  // namespace
+}  // namespace aida::models
