@@ -107,6 +107,7 @@ LaneGeometry SumoSession::Lane(const std::string& id) const {
     g.id = id;
     g.edge_id = libsumo::Lane::getEdgeID(id);
     g.width_m = libsumo::Lane::getWidth(id);
+    g.length_m = libsumo::Lane::getLength(id);
     for (const auto& p : libsumo::Lane::getShape(id).value) g.shape_m.emplace_back(p.x, p.y);
     for (const auto& link : libsumo::Lane::getLinks(id)) {
       g.successors.push_back(link.approachedInternal.empty() ? link.approachedLane : link.approachedInternal);

@@ -34,6 +34,7 @@ struct LaneGeometry {
   double width_m = 0;
   std::vector<geometry::Point> shape_m;
   std::vector<std::string> successors;  // lanes reached over links (internal lane when there is one)
+  double length_m = 0;  // SUMO's lane length, the range of positions (may differ from the shape's length)
 };
 
 // An in-process SUMO simulation; destroying it closes the simulation. Throws InputError (field "sumo")
