@@ -10,6 +10,12 @@ target_include_directories(aida_sumo_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(aida_sumo_bridge SYSTEM PRIVATE ${SUMOCPP_INCLUDE_DIR})
 target_link_libraries(aida_sumo_bridge PUBLIC aida::geometry PRIVATE aida::core ${SUMOCPP_LIBRARY} aida::compile_options)
 
+# lanelet2 map -> SUMO network through netconvert (an external program; no libsumo here).
+add_library(aida_sumo_network sumo/lanelet_to_sumo.cc)
+add_library(aida::sumo_network ALIAS aida_sumo_network)
+target_include_directories(aida_sumo_network PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aida_sumo_network PUBLIC aida::interaction PRIVATE aida::core pugixml::pugixml aida::compile_options)
+
 add_library(aida_recorder recorder/lanelet_export.cc recorder/region_recorder.cc recorder/scenario_spec.cc
                           recorder/driver_population.cc recorder/generator.cc)
 add_library(aida::recorder ALIAS aida_recorder)
