@@ -35,3 +35,5 @@ aida_add_test(aida_model_test SOURCES estimation/models/aida_model_test.cc LIBS 
 aida_add_test(evaluation_test SOURCES estimation/evaluation/statistics_test.cc estimation/evaluation/offline_test.cc
               LIBS aida::evaluation)
 aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc LIBS aida::frenet_sim aida::test_util)
+aida_add_test(sumo_network_test SOURCES plugin/sumo/lanelet_to_sumo_test.cc
+              LIBS aida::sumo_network aida::recorder LABELS integration)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -46,6 +47,37 @@ inline void WriteStraightRoad(const std::filesystem::path& path, int num_lanes, 
       interaction::OsmWay way;
       way.id = 100000 + 100 * k + b;
       for (int p = 0; p <= 10; ++p) way.points_m.emplace_back(k * piece + piece * p / 10.0, b * kLaneWidth_m);
+      way.type = (b == 0 || b == num_lanes) ? "road_border" : "line_thin";
+      way.subtype = (b == 0 || b == num_lanes) ? "" : "dashed";
+      ways.push_back(way);
+    }
+    for (int i = 0; i < num_lanes; ++i) {
+      lanelets.push_back({1000L * (i + 1) + k, 100000L + 100 * k + i + 1, 100000L + 100 * k + i, "road"});
+    }
+  }
+  interaction::WriteLaneletOsm(path, ways, lanelets);
+}
+
+// A road turning left along a circular arc: it starts at the origin heading +x, its right border has
+// radius `radius_m` about the centre (0, radius_m) and length `length_m`. Bound b (0 = right border) lies
+// b * kLaneWidth_m left of the right border; every bound of a lanelet has a vertex at the same angles (one
+// per <= 2 m of the right border, a chord error below 2 mm at 300 m), so lanelet centrelines are exact arcs
+// of radius radius_m - (i + 0.5) w through those vertices. Lanelet and way ids as in WriteStraightRoad.
+inline void WriteArcRoad(const std::filesystem::path& path, int num_lanes, double radius_m, double length_m,
+                         int lanelets_per_lane = 1) {
+  std::vector<interaction::OsmWay> ways;
+  std::vector<interaction::OsmLanelet> lanelets;
+  const double piece_rad = length_m / radius_m / lanelets_per_lane;
+  const int segments = static_cast<int>(std::ceil(length_m / lanelets_per_lane / 2.0));
+  for (int k = 0; k < lanelets_per_lane; ++k) {
+    for (int b = 0; b <= num_lanes; ++b) {
+      interaction::OsmWay way;
+      way.id = 100000 + 100 * k + b;
+      const double r = radius_m - b * kLaneWidth_m;
+      for (int p = 0; p <= segments; ++p) {
+        const double angle = piece_rad * (k + static_cast<double>(p) / segments);
+        way.points_m.emplace_back(r * std::sin(angle), radius_m - r * std::cos(angle));
+      }
       way.type = (b == 0 || b == num_lanes) ? "road_border" : "line_thin";
       way.subtype = (b == 0 || b == num_lanes) ? "" : "dashed";
       ways.push_back(way);
