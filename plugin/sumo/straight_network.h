@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <string>
-#include <vector>
 
 namespace aida::sumo {
 
@@ -21,8 +20,5 @@ struct StraightNetworkSpec {
 // Writes <dir>/straight.{nod,edg}.xml and builds <dir>/straight.net.xml (atomically); returns the net path.
 // Throws InputError quoting netconvert's log when it fails.
 std::filesystem::path BuildStraightNetwork(const std::filesystem::path& dir, const StraightNetworkSpec& spec);
-
-// Runs netconvert with `arguments` (after the program name), its output in `log`; InputError on failure.
-void RunNetconvert(const std::vector<std::string>& arguments, const std::filesystem::path& log);
 
 }  // namespace aida::sumo
