@@ -30,9 +30,9 @@ target_include_directories(aida_frenet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_frenet_sim PUBLIC aida::models aida::preprocess PRIVATE aida::geometry aida::compile_options)
 
 # Trained agents drive SUMO vehicles (aida-sumo and the embedding API), and the test-track networks.
-add_library(aida_sumo_controller sumo/agent_controller.cc)
+add_library(aida_sumo_controller sumo/agent_controller.cc sumo/sumo_replay.cc)
 add_library(aida::sumo_controller ALIAS aida_sumo_controller)
 target_include_directories(aida_sumo_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(aida_sumo_controller SYSTEM PUBLIC ${SUMOCPP_INCLUDE_DIR})
-target_link_libraries(aida_sumo_controller PUBLIC aida::sumo_bridge aida::sumo_network aida::model_io aida::features ${SUMOCPP_LIBRARY}
+target_link_libraries(aida_sumo_controller PUBLIC aida::sumo_bridge aida::sumo_network aida::model_io aida::features aida::frenet_sim ${SUMOCPP_LIBRARY}
                                            PRIVATE aida::core fmt::fmt aida::compile_options)

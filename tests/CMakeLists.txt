@@ -38,5 +38,6 @@ aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc
 
 aida_add_test(sumo_controller_test SOURCES plugin/sumo/agent_controller_test.cc LIBS aida::sumo_controller aida::test_util fmt::fmt
               LABELS integration)
+aida_add_test(sumo_replay_test SOURCES plugin/sumo/sumo_replay_test.cc LIBS aida::sumo_controller aida::test_util LABELS integration)
 aida_add_test(sumo_network_test SOURCES plugin/sumo/lanelet_to_sumo_test.cc
               LIBS aida::sumo_network aida::recorder LABELS integration)
