@@ -59,6 +59,6 @@ add_library(aida::training ALIAS aida_training)
 target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess aida::ceres_fits PRIVATE aida::compile_options)
 
 # Evaluation: offline prediction, IQM and Welch's t-test (Boost.Math for the Student t distribution).
-add_library(aida_evaluation evaluation/statistics.cc evaluation/offline.cc)
+add_library(aida_evaluation evaluation/statistics.cc evaluation/offline.cc evaluation/test_episodes.cc)
 add_library(aida::evaluation ALIAS aida_evaluation)
 target_link_libraries(aida_evaluation PUBLIC aida::core aida::models aida::training PRIVATE Boost::headers aida::compile_options)

@@ -1,1 +1,2 @@
 add_subdirectory(aida)
+add_subdirectory(aida-sumo)

@@ -12,7 +12,9 @@ AgentFactory::AgentFactory(ModelFile model, std::string source) : model_(std::mo
     auto plan = std::make_shared<models::AidaPlan>();
     models::ComputePlan(aida_layout_, model_.parameters.data(), *plan);
     aida_plan_ = std::move(plan);
-  } else if (type != "idm" && type != "bc-mlp" && type != "bc-rnn") {
+  } else if (type == "bc-mlp" || type == "bc-rnn") {
+    parameters_ = std::make_shared<const Eigen::VectorXd>(model_.parameters);
+  } else if (type != "idm") {
     throw InputError({source_, 0, "model_type"}, "no agent for model type '" + type + "' in this build");
   }
 }
@@ -32,12 +34,12 @@ std::unique_ptr<models::DriverAgent> AgentFactory::Make() const {
     std::vector<int> sizes = {kNumBcFeatures};
     for (int h : model.hyperparameters.at("hidden").get<std::vector<int>>()) sizes.push_back(h);
     sizes.push_back(num_actions);
-    return std::make_unique<models::BcMlpAgent>(models::MlpLayout(sizes), model.parameters, scaling, d.mixture.means);
+    return std::make_unique<models::BcMlpAgent>(models::MlpLayout(sizes), parameters_, scaling, d.mixture.means);
   }
   if (model.model_type == "bc-rnn") {
     const models::BcRnnLayout layout(kNumBcFeatures, model.hyperparameters.at("gru_hidden").get<int>(),
                                      model.hyperparameters.at("head_hidden").get<std::vector<int>>(), num_actions);
-    return std::make_unique<models::BcRnnAgent>(layout, model.parameters, scaling, d.mixture.means);
+    return std::make_unique<models::BcRnnAgent>(layout, parameters_, scaling, d.mixture.means);
   }
   return std::make_unique<models::AidaAgent>(aida_layout_, aida_plan_, scaling, d.mixture.means);
 }

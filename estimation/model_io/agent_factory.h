@@ -24,6 +24,7 @@ class AgentFactory {
  private:
   ModelFile model_;
   std::string source_;
+  models::SharedParameters parameters_;  // BC models: one copy for all agents
   std::shared_ptr<const models::AidaPlan> aida_plan_;
   models::AidaLayout aida_layout_;
 };

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -62,25 +63,32 @@ class IdmAgent final : public DriverAgent {
 int SampleCategorical(const Eigen::VectorXd& probabilities, std::mt19937_64& rng);
 
 // Shared by the BC agents: preallocated MLP evaluation on one input vector.
+// Parameters shared by every agent of one model (read-only): one copy stays in cache for all vehicles.
+using SharedParameters = std::shared_ptr<const Eigen::VectorXd>;
+
 class MlpEvaluator {
  public:
   MlpEvaluator(MlpLayout layout, Eigen::VectorXd theta);
+  // The MLP's parameters start at `offset` of the shared vector.
+  MlpEvaluator(MlpLayout layout, SharedParameters parameters, Eigen::Index offset = 0);
   // The MLP's output for `input` (size = first layer); valid until the next call.
   const Eigen::VectorXd& Evaluate(const Eigen::VectorXd& input);
   // Softmax of the MLP's output for `input`, written to `probabilities`.
   void Probabilities(const Eigen::VectorXd& input, Eigen::VectorXd& probabilities);
   const MlpLayout& layout() const { return layout_; }
-  const Eigen::VectorXd& theta() const { return theta_; }
 
  private:
   MlpLayout layout_;
-  Eigen::VectorXd theta_;
+  SharedParameters parameters_;
+  const double* theta_;  // parameters_->data() + offset
   std::vector<Eigen::VectorXd> buffers_;  // one per layer output
 };
 
 class BcMlpAgent final : public DriverAgent {
  public:
-  BcMlpAgent(MlpLayout layout, Eigen::VectorXd theta, InputScaling scaling, Eigen::VectorXd action_means_mps2);
+  BcMlpAgent(MlpLayout layout, SharedParameters theta, InputScaling scaling, Eigen::VectorXd action_means_mps2);
+  BcMlpAgent(MlpLayout layout, Eigen::VectorXd theta, InputScaling scaling, Eigen::VectorXd action_means_mps2)
+      : BcMlpAgent(std::move(layout), std::make_shared<const Eigen::VectorXd>(std::move(theta)), scaling, std::move(action_means_mps2)) {}
   void Reset() override {}
   void Observe(const features::CarFollowingObservation& o) override;
   const Eigen::VectorXd& ActionProbabilities() const override { return probabilities_; }
@@ -94,7 +102,9 @@ class BcMlpAgent final : public DriverAgent {
 
 class BcRnnAgent final : public DriverAgent {
  public:
-  BcRnnAgent(BcRnnLayout layout, Eigen::VectorXd theta, InputScaling scaling, Eigen::VectorXd action_means_mps2);
+  BcRnnAgent(BcRnnLayout layout, SharedParameters theta, InputScaling scaling, Eigen::VectorXd action_means_mps2);
+  BcRnnAgent(BcRnnLayout layout, Eigen::VectorXd theta, InputScaling scaling, Eigen::VectorXd action_means_mps2)
+      : BcRnnAgent(std::move(layout), std::make_shared<const Eigen::VectorXd>(std::move(theta)), scaling, std::move(action_means_mps2)) {}
   void Reset() override;
   void Observe(const features::CarFollowingObservation& o) override;
   const Eigen::VectorXd& ActionProbabilities() const override { return probabilities_; }
@@ -102,7 +112,7 @@ class BcRnnAgent final : public DriverAgent {
 
  private:
   BcRnnLayout layout_;
-  Eigen::VectorXd theta_;
+  SharedParameters theta_;
   MlpEvaluator head_;
   InputScaling scaling_;
   Eigen::VectorXd action_means_, input_, h_, gates_i_, gates_h_, probabilities_;

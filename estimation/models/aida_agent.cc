@@ -18,7 +18,8 @@ AidaAgent::AidaAgent(AidaLayout layout, std::shared_ptr<const AidaPlan> plan, In
       prediction_(layout.num_states),
       q_(layout.num_actions),
       probabilities_(Eigen::VectorXd::Constant(layout.num_actions, 1.0 / layout.num_actions)) {
-  if (layout_.has_flow()) flow_.emplace(layout_.flow_layout(), plan_->masked_flow);
+  // The flow weights stay in the shared plan (aliasing pointer): no copy per agent.
+  if (layout_.has_flow()) flow_.emplace(layout_.flow_layout(), SharedParameters(plan_, &plan_->masked_flow));
 }
 
 void AidaAgent::Reset() {

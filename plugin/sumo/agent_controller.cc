@@ -70,7 +70,7 @@ int AgentController::ModelForType(const std::string& type_id) {
 }
 
 void AgentController::Attach(const std::string& id) {
-  if (vehicles_.count(id)) return;
+  if (index_.count(id)) return;
   const std::string type = libsumo::Vehicle::getTypeID(id);
   int model = ModelForType(type);
   if (model < 0 && options_.share > 0 &&
@@ -80,90 +80,94 @@ void AgentController::Attach(const std::string& id) {
   }
   if (model < 0) return;
   Vehicle v;
+  v.id = id;
   v.model = model;
   v.agent = models_[model].factory->Make();
   v.agent->Reset();
-  v.rng.seed(VehicleSeed(options_.seed, id));
+  v.rng = std::make_unique<std::mt19937_64>(VehicleSeed(options_.seed, id));
   v.min_gap_m = libsumo::Vehicle::getMinGap(id);
   libsumo::Vehicle::setSpeedMode(id, options_.speed_mode);
   if (options_.lane_change_mode >= 0) libsumo::Vehicle::setLaneChangeMode(id, options_.lane_change_mode);
-  vehicles_.emplace(id, std::move(v));
-  order_.push_back(id);
+  index_[id] = vehicles_.size();
+  vehicles_.push_back(std::move(v));
   ++summary_.vehicles_by_model[models_[model].path];
 }
 
 void AgentController::Release(const std::string& id, long ControllerSummary::*counter) {
-  if (vehicles_.erase(id) == 0) return;
-  order_.erase(std::find(order_.begin(), order_.end(), id));
+  const auto it = index_.find(id);
+  if (it == index_.end()) return;
+  const std::size_t i = it->second;
+  index_.erase(it);
+  if (i + 1 != vehicles_.size()) {  // swap-remove; the order of vehicles does not change any result
+    vehicles_[i] = std::move(vehicles_.back());
+    index_[vehicles_[i].id] = i;
+  }
+  vehicles_.pop_back();
   ++(summary_.*counter);
 }
 
+void AgentController::Report(const Vehicle& v, double speed_after_mps) {
+  const double realised_mps2 = (speed_after_mps - v.speed_mps) / step_s_;
+  ++summary_.agent_steps;
+  summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
+  speed_sum_mps_ += speed_after_mps;
+  summary_.mean_controlled_speed_mps = speed_sum_mps_ / static_cast<double>(summary_.agent_steps);
+  if (!callback_) return;
+  ControlledStep s;
+  s.time_s = v.step_time_s;
+  s.vehicle = &v.id;
+  s.model = &models_[v.model].path;
+  s.leader = &v.leader;
+  s.observation = v.observation;
+  s.commanded_accel_mps2 = v.commanded_accel_mps2;
+  s.realised_accel_mps2 = realised_mps2;
+  s.speed_mps = speed_after_mps;
+  s.agent = v.agent.get();
+  callback_(s);
+}
+
 void AgentController::BeforeStep() {
-  time_s_ = libsumo::Simulation::getTime();
+  const double time_s = libsumo::Simulation::getTime();
+  // Phase 1: read every vehicle and its leader from SUMO; report the outcome of the previous step.
   std::vector<std::string> vanished;
-  for (const std::string& id : order_) {
-    Vehicle& v = vehicles_.at(id);
+  for (Vehicle& v : vehicles_) {
     try {
-      const double speed = libsumo::Vehicle::getSpeed(id);
-      const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(id, features::kNoLeadGap_m);
+      const double speed = libsumo::Vehicle::getSpeed(v.id);
+      if (v.commanded) Report(v, speed);
+      v.speed_mps = speed;
+      const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(v.id, features::kNoLeadGap_m);
       const double gap_m = leader.second + v.min_gap_m;  // getLeader excludes the ego's minGap
       if (leader.first.empty() || gap_m > features::kNoLeadGap_m) {
         v.leader.clear();
         v.observation = features::ObserveNoLead(speed);
       } else {
-        v.leader = leader.first;
-        v.observation = features::ObserveGap(gap_m, speed, libsumo::Vehicle::getSpeed(leader.first),
-                                             libsumo::Vehicle::getWidth(leader.first));
+        if (leader.first != v.leader) {
+          v.leader = leader.first;
+          v.leader_width_m = libsumo::Vehicle::getWidth(v.leader);
+        }
+        v.observation = features::ObserveGap(gap_m, speed, libsumo::Vehicle::getSpeed(v.leader), v.leader_width_m);
       }
-      v.agent->Observe(v.observation);
-      const double accel_mps2 = v.agent->SampleAcceleration(v.rng);
-      const double commanded_mps = std::max(0.0, speed + accel_mps2 * step_s_);
-      libsumo::Vehicle::setSpeed(id, commanded_mps);
-      v.speed_before_mps = speed;
-      v.commanded_accel_mps2 = (commanded_mps - speed) / step_s_;
-      v.commanded = true;
     } catch (const libsumo::TraCIException&) {
-      vanished.push_back(id);  // removed behind our back (e.g. by the embedding program)
+      vanished.push_back(v.id);  // removed behind our back (e.g. by the embedding program)
     }
   }
   for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished);
+  // Phase 2: every agent acts.
+  for (Vehicle& v : vehicles_) {
+    v.agent->Observe(v.observation);
+    const double accel_mps2 = v.agent->SampleAcceleration(*v.rng);
+    v.commanded_mps = std::max(0.0, v.speed_mps + accel_mps2 * step_s_);
+    v.commanded_accel_mps2 = (v.commanded_mps - v.speed_mps) / step_s_;
+    v.step_time_s = time_s;
+    v.commanded = true;
+  }
+  // Phase 3: command.
+  for (const Vehicle& v : vehicles_) libsumo::Vehicle::setSpeed(v.id, v.commanded_mps);
 }
 
 void AgentController::AfterStep() {
   for (const std::string& id : libsumo::Simulation::getArrivedIDList()) Release(id, &ControllerSummary::released_arrived);
   for (const std::string& id : libsumo::Simulation::getStartingTeleportIDList()) Release(id, &ControllerSummary::released_teleported);
-  std::vector<std::string> vanished;
-  for (const std::string& id : order_) {
-    Vehicle& v = vehicles_.at(id);
-    if (!v.commanded) continue;  // attached after BeforeStep
-    v.commanded = false;
-    double speed = 0;
-    try {
-      speed = libsumo::Vehicle::getSpeed(id);
-    } catch (const libsumo::TraCIException&) {
-      vanished.push_back(id);
-      continue;
-    }
-    const double realised_mps2 = (speed - v.speed_before_mps) / step_s_;
-    ++summary_.agent_steps;
-    summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
-    speed_sum_mps_ += speed;
-    if (callback_) {
-      ControlledStep s;
-      s.time_s = time_s_;
-      s.vehicle = &id;
-      s.model = &models_[v.model].path;
-      s.leader = &v.leader;
-      s.observation = v.observation;
-      s.commanded_accel_mps2 = v.commanded_accel_mps2;
-      s.realised_accel_mps2 = realised_mps2;
-      s.speed_mps = speed;
-      s.agent = v.agent.get();
-      callback_(s);
-    }
-  }
-  for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished);
-  summary_.mean_controlled_speed_mps = summary_.agent_steps > 0 ? speed_sum_mps_ / static_cast<double>(summary_.agent_steps) : 0.0;
   // Contacts are counted once, when they start (with --collision.action warn they last while overlapping).
   std::vector<std::pair<std::string, std::string>> now;
   for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions()) {

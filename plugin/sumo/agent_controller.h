@@ -14,7 +14,9 @@
 // Each step, per controlled vehicle: speed v and leader from SUMO (getLeader's gap excludes the ego's minGap;
 // the bridge adds it back once, giving the bumper gap preprocessing computes; no leader within 60 m is the
 // no-lead observation), the agent's acceleration a, and setSpeed(max(0, v + a dt)) under the configured
-// speed mode. After the step the realised acceleration (v' - v) / dt is recorded beside the commanded one.
+// speed mode. The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
+// reported then (step callback) beside the commanded one. BeforeStep works in phases (read all vehicles
+// from SUMO, run all agents, command all speeds) so the models' parameters stay in cache across agents.
 #pragma once
 
 #include <cstdint>
@@ -45,7 +47,8 @@ struct ControllerOptions {
   std::uint64_t seed = 0;     // each vehicle's sampling stream: seed and vehicle id
 };
 
-// One controlled vehicle's step, reported after SUMO moved it.
+// One controlled vehicle's step, reported when the next step reads its outcome (so a vehicle's last step
+// before it arrives is not reported).
 struct ControlledStep {
   double time_s = 0;  // start of the step
   const std::string* vehicle = nullptr;
@@ -75,7 +78,7 @@ class AgentController {
 
   // Before libsumo's step: agents for vehicles that departed, releases, observe, act, command.
   void BeforeStep();
-  // After libsumo's step: realised accelerations, collisions, arrivals and teleports.
+  // After libsumo's step: collisions, arrivals, teleports and departures.
   void AfterStep();
   // BeforeStep, libsumo::Simulation::step, AfterStep.
   void Step();
@@ -84,7 +87,7 @@ class AgentController {
   const ControllerSummary& summary() const { return summary_; }
   std::size_t num_controlled() const { return vehicles_.size(); }
   // True when `vehicle` is driven by an agent now.
-  bool controls(const std::string& vehicle) const { return vehicles_.count(vehicle) > 0; }
+  bool controls(const std::string& vehicle) const { return index_.count(vehicle) > 0; }
   double step_s() const { return step_s_; }
 
  private:
@@ -93,13 +96,17 @@ class AgentController {
     std::unique_ptr<model_io::AgentFactory> factory;
   };
   struct Vehicle {
+    std::string id;
     int model = -1;
     std::unique_ptr<models::DriverAgent> agent;
-    std::mt19937_64 rng;
+    std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
     double min_gap_m = 0;
-    double speed_before_mps = 0, commanded_accel_mps2 = 0;
-    bool commanded = false;  // BeforeStep commanded it this step
+    double speed_mps = 0;                  // at the start of this step
+    double commanded_mps = 0, commanded_accel_mps2 = 0;
+    bool commanded = false;                // commanded in the previous step (its outcome is pending)
+    double step_time_s = 0;                // start of the commanded step
     std::string leader;
+    double leader_width_m = 0;             // cached while the leader stays the same
     features::CarFollowingObservation observation;
   };
 
@@ -107,18 +114,18 @@ class AgentController {
   int ModelForType(const std::string& type_id);  // -1 when the type names none
   void Attach(const std::string& vehicle);
   void Release(const std::string& vehicle, long ControllerSummary::*counter);
+  void Report(const Vehicle& v, double speed_after_mps);
 
   ControllerOptions options_;
   double step_s_ = 0.1;
   std::vector<Model> models_;
   std::unordered_map<std::string, int> model_of_type_;  // cached per vType
-  std::unordered_map<std::string, Vehicle> vehicles_;
-  std::vector<std::string> order_;  // controlled vehicle ids in attach order (deterministic iteration)
+  std::vector<Vehicle> vehicles_;                       // controlled now; order follows attach/release events
+  std::unordered_map<std::string, std::size_t> index_;  // id -> position in vehicles_
   std::vector<std::pair<std::string, std::string>> colliding_;  // contacts of the previous step
   std::function<void(const ControlledStep&)> callback_;
   ControllerSummary summary_;
   double speed_sum_mps_ = 0;
-  double time_s_ = 0;
 };
 
 }  // namespace aida::sumo

@@ -25,6 +25,7 @@
 #include "core/random.h"
 #include "evaluation/offline.h"
 #include "evaluation/statistics.h"
+#include "evaluation/test_episodes.h"
 #include "frenet_sim/frenet_simulator.h"
 #include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
@@ -43,24 +44,8 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
-// Test episodes of each lane group; an InputError naming `source` when there are none.
-std::map<std::string, std::vector<const preprocess::Episode*>> TestEpisodesByGroup(const preprocess::Dataset& dataset,
-                                                                                   const std::string& source) {
-  std::map<std::string, std::vector<const preprocess::Episode*>> by_group;
-  for (const auto& e : dataset.episodes) {
-    if (e.split == preprocess::Split::kTest) by_group[e.group].push_back(&e);
-  }
-  if (by_group.empty()) throw InputError({source, 0, "episodes"}, "no test episodes");
-  return by_group;
-}
-
-// 0..n-1 in the order of a Fisher-Yates shuffle by `rng`.
-std::vector<int> SeededOrder(std::size_t n, std::mt19937_64& rng) {
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  SeededShuffle(order, rng);
-  return order;
-}
+using evaluation::SeededOrder;
+using evaluation::TestEpisodesByGroup;
 
 int RunOffline(const EvaluateArgs& a) {
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
@@ -154,10 +139,9 @@ int RunOnline(const EvaluateArgs& a) {
   // The same seeded choice of episodes for every model.
   std::map<std::string, std::vector<frenet_sim::ReplayEpisode>> chosen;
   for (const auto& [group, episodes] : test_by_group) {
-    std::mt19937_64 rng(a.seed);
-    std::vector<int> order = SeededOrder(episodes.size(), rng);
-    order.resize(std::min<std::size_t>(order.size(), static_cast<std::size_t>(a.episodes)));
-    for (int i : order) chosen[group].push_back(frenet_sim::ReplayEpisodeOf(*episodes[i]));
+    for (const preprocess::Episode* e : evaluation::SeededChoice(episodes, a.episodes, a.seed)) {
+      chosen[group].push_back(frenet_sim::ReplayEpisodeOf(*e));
+    }
   }
   std::vector<model_io::AgentFactory> factories;
   for (const std::string& path : a.models) factories.emplace_back(model_io::ReadModelFile(path), path);

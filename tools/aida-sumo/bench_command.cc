@@ -1,0 +1,149 @@
+// `aida-sumo bench`: the cost of model-driven vehicles in SUMO. A 4-lane straight highway with N vehicles
+// (default 1000) in dense traffic at 0.1 s steps, run in this process once with SUMO's built-in IDM and
+// once per agent (our IDM with the same parameters, and the AIDA / BC-RNN model files given) driving every
+// vehicle; repetitions interleaved, medians reported as us per vehicle-step and as the ratio to the
+// built-in run. Targets (issue): IDM agent <= 1.3x, AIDA <= 1.5x, BC-RNN <= 2x.
+#include <fmt/core.h>
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "command.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "model_io/model_file.h"
+#include "sumo/agent_controller.h"
+#include "sumo/straight_network.h"
+#include "sumo/sumo_session.h"
+
+namespace aida::sumo_cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchArgs {
+  int vehicles = 1000, steps = 600, repetitions = 3;
+  std::string aida, bc_rnn, out, work = "/tmp/aida-sumo-bench";
+};
+
+constexpr int kLanes = 4;
+constexpr double kSpacing_m = 24;
+
+// The IDM every variant uses: SUMO's vType attributes and our model file share these values.
+constexpr double kV0 = 20, kTau = 1.2, kMinGap = 2, kAccel = 1.0, kDecel = 2.0;
+
+void WriteIdmModel(const fs::path& path, const std::string& template_model) {
+  model_io::ModelFile m = model_io::ReadModelFile(template_model);  // a valid file for its discretisation
+  m.model_type = "idm";
+  m.hyperparameters = {{"parameter_names", {"v0_mps", "tau_s", "d0_m", "a_max_mps2", "b_mps2", "sigma_mps2"}}};
+  m.parameters.resize(6);
+  m.parameters << kV0, kTau, kMinGap, kAccel, kDecel, 0.3;
+  model_io::WriteModelFile(path, m);
+}
+
+fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std::string& model, int vehicles, double length_m) {
+  const fs::path path = dir / (variant + ".rou.xml");
+  std::ofstream f(path);
+  f << fmt::format("<routes>\n  <vType id=\"car\" carFollowModel=\"IDM\" length=\"4.5\" minGap=\"{}\" maxSpeed=\"{}\" accel=\"{}\" decel=\"{}\" "
+                   "tau=\"{}\" sigma=\"0\" speedDev=\"0\" emergencyDecel=\"9\">\n",
+                   kMinGap, kV0, kAccel, kDecel, kTau);
+  if (!model.empty()) f << fmt::format("    <param key=\"aida.model\" value=\"{}\"/>\n", model);
+  f << "  </vType>\n  <route id=\"r\" edges=\"road0\"/>\n";
+  for (int i = 0; i < vehicles; ++i) {
+    const int lane = i % kLanes, slot = i / kLanes;
+    f << fmt::format("  <vehicle id=\"v{}\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"{}\" departPos=\"{:.1f}\" departSpeed=\"{}\" "
+                     "insertionChecks=\"none\"/>\n",
+                     i, lane, length_m - 50 - slot * kSpacing_m - (lane % 2) * 0.5 * kSpacing_m, 10 + lane);
+  }
+  f << "</routes>\n";
+  return path;
+}
+
+// Wall time per vehicle-step of `steps` steps (after one insertion step), in microseconds.
+double TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int steps) {
+  std::vector<std::string> args = sumo::PinnedSumoOptions(1);
+  args.insert(args.end(), {"-n", net.string(), "-r", routes.string()});
+  sumo::SumoSession session(args);
+  session.Step();
+  std::unique_ptr<sumo::AgentController> controller;
+  if (controlled) controller = std::make_unique<sumo::AgentController>(sumo::ControllerOptions{});
+  long vehicle_steps = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) {
+    vehicle_steps += libsumo::Vehicle::getIDCount();
+    if (controller) {
+      controller->Step();
+    } else {
+      session.Step();
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return 1e6 * wall_s / static_cast<double>(std::max(1L, vehicle_steps));
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+int RunBench(const BenchArgs& a) {
+  const fs::path work = a.work;
+  const double length_m = 100 + (a.vehicles / kLanes + 1) * kSpacing_m;
+  const fs::path net = sumo::BuildStraightNetwork(work, {1, kLanes, length_m + 3000, 30.0, 50.0});
+  struct Variant {
+    std::string name, model;
+    double target;
+    std::vector<double> us;
+    fs::path routes;
+  };
+  std::vector<Variant> variants = {{"sumo-idm", "", 1.0, {}, {}}};
+  const std::string template_model = !a.aida.empty() ? a.aida : a.bc_rnn;
+  if (template_model.empty()) throw InputError({"--aida/--bc-rnn", 0, ""}, "give at least one trained model file (its discretisation is reused)");
+  WriteIdmModel(work / "idm-agent.json", template_model);
+  variants.push_back({"idm-agent", (work / "idm-agent.json").string(), 1.3, {}, {}});
+  if (!a.aida.empty()) variants.push_back({"aida", fs::absolute(a.aida).string(), 1.5, {}, {}});
+  if (!a.bc_rnn.empty()) variants.push_back({"bc-rnn", fs::absolute(a.bc_rnn).string(), 2.0, {}, {}});
+  for (Variant& v : variants) v.routes = WriteRoutes(work, v.name, v.model, a.vehicles, length_m);
+  fmt::print("aida-sumo bench: {} vehicles on {} lanes, {} steps of 0.1 s, {} repetitions (interleaved)\n", a.vehicles, kLanes, a.steps,
+             a.repetitions);
+  for (int r = 0; r < a.repetitions; ++r) {
+    for (Variant& v : variants) v.us.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps));
+  }
+  const double baseline = Median(variants[0].us);
+  nlohmann::json results = nlohmann::json::array();
+  fmt::print("  {:<10} {:>18} {:>10} {:>8} {:>6}\n", "variant", "us/vehicle-step", "ratio", "target", "");
+  bool all_met = true;
+  for (const Variant& v : variants) {
+    const double us = Median(v.us), ratio = us / baseline;
+    const bool met = ratio <= v.target;
+    all_met &= met;
+    fmt::print("  {:<10} {:>18.3f} {:>10.2f} {:>8} {:>6}\n", v.name, us, ratio, v.model.empty() ? "-" : fmt::format("{:.1f}x", v.target),
+               v.model.empty() ? "" : (met ? "ok" : "MISSED"));
+    results.push_back({{"variant", v.name}, {"model", v.model}, {"us_per_vehicle_step", us}, {"runs_us", v.us}, {"ratio", ratio},
+                       {"target_ratio", v.target}});
+  }
+  if (!a.out.empty()) {
+    WriteJsonFile(a.out, {{"vehicles", a.vehicles}, {"steps", a.steps}, {"repetitions", a.repetitions}, {"results", results}}, 1);
+  }
+  return all_met ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+CommandRunner RegisterBench(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "cost of model-driven vehicles against SUMO's built-in IDM (ratio in one run)");
+  cmd->add_option("--vehicles", a->vehicles, "vehicles on the highway")->capture_default_str();
+  cmd->add_option("--steps", a->steps, "timed steps per run")->capture_default_str();
+  cmd->add_option("--repetitions", a->repetitions, "runs per variant (median)")->capture_default_str();
+  cmd->add_option("--aida", a->aida, "AIDA model file");
+  cmd->add_option("--bc-rnn", a->bc_rnn, "BC-RNN model file");
+  cmd->add_option("--out,-o", a->out, "results JSON");
+  cmd->add_option("--work", a->work, "scratch directory for the network and routes")->capture_default_str();
+  return [a] { return RunBench(*a); };
+}
+
+}  // namespace aida::sumo_cli

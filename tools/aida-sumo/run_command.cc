@@ -1,0 +1,225 @@
+// `aida-sumo run`: a SUMO scenario (.sumocfg, or net + routes) in which the vehicles whose vType names a
+// model (<param key="aida.model" .../>, --model TYPE=FILE) or a seeded --share of the others are driven by
+// trained agents; everyone else by SUMO. Outputs in --out: summary.json (vehicles per model, collisions,
+// throughput, speeds, headway quantiles, commanded-vs-realised clipping), headways.csv (1 Hz samples of
+// every vehicle) and, with --fcd, controlled_fcd.csv (every controlled vehicle-step).
+#include <fmt/core.h>
+#include <libsumo/libsumo.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "command.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "core/progress.h"
+#include "sumo/agent_controller.h"
+#include "sumo/sumo_session.h"
+
+namespace aida::sumo_cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunArgs {
+  std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model";
+  std::vector<std::string> models, sumo_options;
+  double share = 0, end_s = -1;
+  int lane_change_mode = -1, seed = 0;
+  bool fcd = false, quiet = false;
+};
+
+// Quantile by linear interpolation of the sorted sample (numpy's default); NaN when empty.
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(pos);
+  const double frac = pos - static_cast<double>(lo);
+  return lo + 1 < v.size() ? v[lo] * (1 - frac) + v[lo + 1] * frac : v[lo];
+}
+
+nlohmann::json Distribution(const std::vector<double>& v) {
+  if (v.empty()) return {{"samples", 0}};
+  return {{"samples", v.size()}, {"mean", std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size())},
+          {"p10", Quantile(v, 0.1)}, {"p50", Quantile(v, 0.5)}, {"p90", Quantile(v, 0.9)}};
+}
+
+// A CSV written to <path>.tmp and renamed over <path> when complete.
+class CsvOut {
+ public:
+  CsvOut() = default;
+  void Open(const fs::path& path, const std::string& header) {
+    path_ = path;
+    file_.open(path.string() + ".tmp");
+    if (!file_) throw InputError({path.string(), 0, ""}, "cannot write");
+    file_ << header << '\n';
+  }
+  bool is_open() const { return file_.is_open(); }
+  std::ofstream& stream() { return file_; }
+  void Commit() {
+    if (!file_.is_open()) return;
+    file_.close();
+    if (!file_) throw InputError({path_.string(), 0, ""}, "write failed");
+    fs::rename(path_.string() + ".tmp", path_);
+  }
+  ~CsvOut() {
+    if (file_.is_open()) {  // not committed: an error ended the run
+      file_.close();
+      std::error_code ec;
+      fs::remove(path_.string() + ".tmp", ec);
+    }
+  }
+
+ private:
+  fs::path path_;
+  std::ofstream file_;
+};
+
+int RunScenario(const RunArgs& a) {
+  std::vector<std::string> args = sumo::PinnedSumoOptions(a.seed);
+  if (!a.config.empty()) {
+    args.insert(args.end(), {"-c", a.config});
+  } else {
+    if (a.net.empty() || a.routes.empty()) throw InputError({"command line", 0, "--net/--routes"}, "give -c CONFIG or --net and --routes");
+    args.insert(args.end(), {"-n", a.net, "-r", a.routes});
+    if (!a.additional.empty()) args.insert(args.end(), {"-a", a.additional});
+  }
+  args.insert(args.end(), a.sumo_options.begin(), a.sumo_options.end());
+  sumo::ControllerOptions options;
+  for (const std::string& m : a.models) {
+    const std::size_t eq = m.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == m.size()) throw InputError({"--model", 0, m}, "expected VTYPE=MODEL_FILE");
+    options.model_by_type[m.substr(0, eq)] = m.substr(eq + 1);
+  }
+  options.share = a.share;
+  options.share_model = a.share_model;
+  options.share_vclass = a.share_vclass == "all" ? "" : a.share_vclass;
+  options.speed_mode = ParseSpeedMode(a.speed_mode);
+  options.lane_change_mode = a.lane_change_mode;
+  options.seed = static_cast<std::uint64_t>(a.seed);
+
+  sumo::SumoSession session(args);
+  sumo::AgentController controller(options);  // fails here for a bad model
+  CsvOut fcd, headways;
+  if (!a.out.empty()) {
+    fs::create_directories(a.out);
+    headways.Open(fs::path(a.out) / "headways.csv", "time_s,vehicle,controlled,speed_mps,gap_m,time_headway_s");
+    if (a.fcd) {
+      fcd.Open(fs::path(a.out) / "controlled_fcd.csv",
+               "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader");
+      controller.set_step_callback([&fcd](const sumo::ControlledStep& s) {
+        const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(*s.vehicle);
+        fcd.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{}\n", s.time_s, *s.vehicle,
+                                    fs::path(*s.model).stem().string(), p.x, p.y, s.speed_mps, s.observation.gap_m,
+                                    s.observation.rel_speed_mps, s.observation.tau_inv_per_s, s.commanded_accel_mps2,
+                                    s.realised_accel_mps2, *s.leader);
+      });
+    }
+  }
+  const double begin_s = session.time_s();
+  const long total_s = a.end_s > 0 ? static_cast<long>(a.end_s - begin_s) : 0;
+  Progress progress("aida-sumo", total_s, "simulated s", !a.quiet);
+  std::vector<double> speeds_all, speeds_controlled, headway_controlled, headway_sumo;
+  long arrived = 0, steps = 0, vehicle_steps = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (session.min_expected_vehicles() > 0 && (a.end_s < 0 || session.time_s() < a.end_s - 1e-9)) {
+    controller.Step();
+    ++steps;
+    arrived += libsumo::Simulation::getArrivedNumber();
+    vehicle_steps += libsumo::Vehicle::getIDCount();
+    if (steps % 10 != 0) continue;
+    // 1 Hz traffic sample: speeds and time headways of every vehicle.
+    const double t = session.time_s();
+    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+      const double v = libsumo::Vehicle::getSpeed(id);
+      const bool controlled = controller.controls(id);
+      speeds_all.push_back(v);
+      if (controlled) speeds_controlled.push_back(v);
+      const auto leader = libsumo::Vehicle::getLeader(id, 100.0);
+      if (leader.first.empty()) continue;
+      const double gap_m = leader.second + libsumo::Vehicle::getMinGap(id);
+      const double headway_s = v > 1.0 ? gap_m / v : std::nan("");
+      if (v > 1.0) (controlled ? headway_controlled : headway_sumo).push_back(headway_s);
+      if (headways.is_open()) {
+        headways.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.3f}\n", t, id, controlled ? 1 : 0, v, gap_m, headway_s);
+      }
+    }
+    if (total_s > 0) progress.Update(std::min(total_s, static_cast<long>(t - begin_s)), fmt::format("{} vehicles", libsumo::Vehicle::getIDCount()));
+  }
+  progress.Finish();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double simulated_s = session.time_s() - begin_s;
+  const sumo::ControllerSummary& s = controller.summary();
+
+  nlohmann::json by_model = nlohmann::json::object();
+  for (const auto& [model, count] : s.vehicles_by_model) by_model[model] = count;
+  const nlohmann::json summary = {
+      {"sumo_arguments", args},
+      {"simulated_s", simulated_s},
+      {"wall_s", wall_s},
+      {"us_per_vehicle_step", vehicle_steps > 0 ? 1e6 * wall_s / static_cast<double>(vehicle_steps) : 0.0},
+      {"vehicles_by_model", by_model},
+      {"agent_steps", s.agent_steps},
+      {"clipped_share", s.agent_steps > 0 ? static_cast<double>(s.clipped_steps) / static_cast<double>(s.agent_steps) : 0.0},
+      {"released", {{"arrived", s.released_arrived}, {"teleported", s.released_teleported}, {"vanished", s.released_vanished}}},
+      {"collisions", s.collisions},
+      {"collisions_involving_controlled", s.controlled_collisions},
+      {"sumo_collisions_total", session.num_collisions()},
+      {"arrived", arrived},
+      {"throughput_veh_per_h", simulated_s > 0 ? 3600.0 * static_cast<double>(arrived) / simulated_s : 0.0},
+      {"speed_mps", {{"all", Distribution(speeds_all)}, {"controlled", Distribution(speeds_controlled)}}},
+      {"time_headway_s", {{"controlled", Distribution(headway_controlled)}, {"sumo", Distribution(headway_sumo)}}},
+      {"speed_mode", options.speed_mode},
+      {"seed", a.seed}};
+  fcd.Commit();
+  headways.Commit();
+  if (!a.out.empty()) WriteJsonFile(fs::path(a.out) / "summary.json", summary, 1);
+
+  fmt::print("aida-sumo run: {:.0f} s simulated in {:.1f} s wall ({:.2f} us per vehicle-step), speed mode {}\n", simulated_s, wall_s,
+             summary["us_per_vehicle_step"].get<double>(), options.speed_mode);
+  fmt::print("  {:<44} {:>9}\n", "model", "vehicles");
+  for (const auto& [model, count] : s.vehicles_by_model) fmt::print("  {:<44} {:>9}\n", model, count);
+  fmt::print("  agent-steps {}, clipped (realised != commanded) {:.2f} %, released: {} arrived, {} teleported, {} vanished\n", s.agent_steps,
+             100.0 * summary["clipped_share"].get<double>(), s.released_arrived, s.released_teleported, s.released_vanished);
+  fmt::print("  collisions {} ({} involving model-driven vehicles); throughput {:.0f} veh/h\n", s.collisions, s.controlled_collisions,
+             summary["throughput_veh_per_h"].get<double>());
+  const auto mean_of = [](const nlohmann::json& d) { return d.contains("mean") ? d["mean"].get<double>() : std::nan(""); };
+  fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway: model-driven {:.2f} s, SUMO {:.2f} s\n",
+             mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), Quantile(headway_controlled, 0.5),
+             Quantile(headway_sumo, 0.5));
+  if (!a.out.empty()) fmt::print("  -> {}/{{summary.json, headways.csv{}}}\n", a.out, a.fcd ? ", controlled_fcd.csv" : "");
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner RegisterRun(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "run a SUMO scenario with model-driven vehicles");
+  cmd->add_option("-c,--config", a->config, "SUMO configuration (.sumocfg)");
+  cmd->add_option("--net", a->net, "network file (instead of -c)");
+  cmd->add_option("--routes", a->routes, "route/demand file (instead of -c)");
+  cmd->add_option("--additional", a->additional, "additional files (with --net)");
+  cmd->add_option("--model", a->models, "VTYPE=MODEL_FILE: vehicles of this vType are driven by the model (repeatable)");
+  cmd->add_option("--share", a->share, "share of the other vehicles (of --share-vclass) driven by --share-model")->capture_default_str();
+  cmd->add_option("--share-model", a->share_model, "model file for the share");
+  cmd->add_option("--share-vclass", a->share_vclass, "vClass that joins the share, or 'all'")->capture_default_str();
+  cmd->add_option("--speed-mode", a->speed_mode, "model (the model alone), safe (SUMO's safety envelope kept) or a SUMO speed mode")
+      ->capture_default_str();
+  cmd->add_option("--lane-change-mode", a->lane_change_mode, "SUMO lane-change mode of model-driven vehicles (-1: SUMO's default)")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "SUMO seed and the agents' sampling seed")->capture_default_str();
+  cmd->add_option("--end", a->end_s, "stop at this simulation time (s); default: when no vehicles are left");
+  cmd->add_option("--out,-o", a->out, "output directory (summary.json, headways.csv, controlled_fcd.csv)");
+  cmd->add_flag("--fcd", a->fcd, "write every model-driven vehicle-step to controlled_fcd.csv");
+  cmd->add_option("--sumo-option", a->sumo_options, "extra SUMO option, e.g. --sumo-option=--scale --sumo-option=1.5 (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
+  return [a] { return RunScenario(*a); };
+}
+
+}  // namespace aida::sumo_cli
