@@ -41,3 +41,7 @@ aida_add_test(sumo_controller_test SOURCES plugin/sumo/agent_controller_test.cc 
 aida_add_test(sumo_replay_test SOURCES plugin/sumo/sumo_replay_test.cc LIBS aida::sumo_controller aida::test_util LABELS integration)
 aida_add_test(sumo_network_test SOURCES plugin/sumo/lanelet_to_sumo_test.cc
               LIBS aida::sumo_network aida::recorder LABELS integration)
+aida_add_test(aida_sumo_cli_test SOURCES tools/aida_sumo_cli_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
+target_compile_definitions(aida_sumo_cli_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>" AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>"
+                           AIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(aida_sumo_cli_test aida aida-sumo)

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -137,6 +139,23 @@ inline double LaneCentreY(int lane) { return (lane + 0.5) * kLaneWidth_m; }
 inline std::filesystem::path TestData(const std::string& relative) {
   const char* root = std::getenv("AIDA_SOURCE_DIR");
   return std::filesystem::path(root ? root : ".") / "tests" / "data" / relative;
+}
+
+// Followers behind leads whose speed oscillates, one pair per lane and 300 m apart: a small dataset with
+// enough car-following episodes for every training command.
+inline void WriteFollowingScene(const std::filesystem::path& dir) {
+  WriteStraightRoad(dir / "road.osm", 2, 2500.0, 5);
+  std::vector<ScriptedVehicle> vehicles;
+  int id = 1;
+  for (int pair = 0; pair < 6; ++pair) {
+    const double x0 = 20.0 + 300.0 * (pair / 2), speed = 8.0 + pair, amplitude = 0.5 + 0.2 * pair;
+    const double y = LaneCentreY(pair % 2), gap = 12.0 + 2.0 * pair, lag = 1.0 + 0.1 * pair;
+    // Lead: x(t) = x0 + gap + v t + (A / w) sin(w t); follower: the lead's path delayed by `lag`.
+    const auto lead_x = [=](double t) { return x0 + gap + speed * t + amplitude / 0.3 * std::sin(0.3 * t); };
+    vehicles.push_back({id++, 1, 400, 4.0, 1.8, lead_x, Constant(y)});
+    vehicles.push_back({id++, 1, 400, 4.0, 1.8, [=](double t) { return lead_x(t - lag) - gap; }, Constant(y)});
+  }
+  std::ofstream(dir / "vehicle_tracks_000.csv") << interaction::FormatTrackCsv(RowsOf(vehicles), 6);
 }
 
 }  // namespace aida::testing

@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
 #include "core/json_file.h"
+#include "test_util/run_program.h"
 #include "test_util/synthetic_road.h"
 
 namespace aida {
@@ -21,22 +22,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code = 0;
-  std::string output;  // stdout and stderr
-};
+using testing::RunResult;
 
-RunResult RunAida(const std::string& args) {
-  const std::string command = std::string(AIDA_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  RunResult r;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+RunResult RunAida(const std::string& args) { return testing::RunProgram(AIDA_BINARY, args); }
 
 TEST(AidaCli, HelpOnEverySubcommand) {
   EXPECT_EQ(RunAida("--help").exit_code, 0);
@@ -84,26 +72,9 @@ TEST(AidaCli, MissingMapFailsWithItsPath) {
 namespace aida {
 namespace {
 
-// Followers behind leads whose speed oscillates, one pair per lane and 300 m apart: a small dataset with
-// enough car-following episodes for every training command.
-void WriteFollowingScene(const std::filesystem::path& dir) {
-  testing::WriteStraightRoad(dir / "road.osm", 2, 2500.0, 5);
-  std::vector<testing::ScriptedVehicle> vehicles;
-  int id = 1;
-  for (int pair = 0; pair < 6; ++pair) {
-    const double x0 = 20.0 + 300.0 * (pair / 2), speed = 8.0 + pair, amplitude = 0.5 + 0.2 * pair;
-    const double y = testing::LaneCentreY(pair % 2), gap = 12.0 + 2.0 * pair, lag = 1.0 + 0.1 * pair;
-    // Lead: x(t) = x0 + gap + v t + (A / w) sin(w t); follower: the lead's path delayed by `lag`.
-    const auto lead_x = [=](double t) { return x0 + gap + speed * t + amplitude / 0.3 * std::sin(0.3 * t); };
-    vehicles.push_back({id++, 1, 400, 4.0, 1.8, lead_x, testing::Constant(y)});
-    vehicles.push_back({id++, 1, 400, 4.0, 1.8, [=](double t) { return lead_x(t - lag) - gap; }, testing::Constant(y)});
-  }
-  std::ofstream(dir / "vehicle_tracks_000.csv") << interaction::FormatTrackCsv(testing::RowsOf(vehicles), 6);
-}
-
 TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   testing::TempDir dir;
-  WriteFollowingScene(dir.path());
+  testing::WriteFollowingScene(dir.path());
   const std::string d = dir.path().string();
   RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -163,7 +134,7 @@ double WelchT(const std::vector<double>& a, const std::vector<double>& b) {
 
 TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
   testing::TempDir dir;
-  WriteFollowingScene(dir.path());
+  testing::WriteFollowingScene(dir.path());
   const std::string d = dir.path().string();
   RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -1,0 +1,77 @@
+// End-to-end checks of `aida-sumo`: a mixed-traffic run on the default highway, determinism, bad input,
+// and replayed leads from a preprocessed dataset.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/atomic_file.h"
+#include "core/json_file.h"
+#include "test_util/model_files.h"
+#include "test_util/run_program.h"
+#include "test_util/synthetic_road.h"
+
+namespace aida {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+testing::RunResult RunAidaSumo(const std::string& args) { return testing::RunProgram(AIDA_SUMO_BINARY, args); }
+
+const std::string kTraffic = std::string(AIDA_SOURCE_DIR) + "/scenarios/merging_zs/traffic.sumocfg";
+
+TEST(AidaSumoCli, MixedTrafficRunIsReportedAndDeterministic) {
+  testing::TempDir dir;
+  testing::WriteRandomMlpModel(dir / "mlp.json", 3);
+  const std::string common = "run -q -c " + kTraffic + " --share 0.5 --share-model " + (dir / "mlp.json").string() +
+                             " --speed-mode safe --end 90 --seed 4 --fcd --out ";
+  testing::RunResult r = RunAidaSumo(common + (dir / "a").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("mlp.json"));
+  const nlohmann::json summary = ReadJsonFile(dir / "a/summary.json");
+  EXPECT_GT(summary["vehicles_by_model"][(dir / "mlp.json").string()].get<int>(), 5);
+  EXPECT_GT(summary["agent_steps"].get<long>(), 1000);
+  EXPECT_EQ(summary["collisions_involving_controlled"].get<long>(), 0);  // SUMO's safety envelope kept
+  EXPECT_GT(summary["clipped_share"].get<double>(), 0.0);               // ... and it did intervene
+  EXPECT_THAT(ReadWholeFile(dir / "a/controlled_fcd.csv"), HasSubstr("commanded_accel_mps2,realised_accel_mps2"));
+  EXPECT_THAT(ReadWholeFile(dir / "a/headways.csv"), HasSubstr("time_headway_s"));
+  r = RunAidaSumo(common + (dir / "b").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadWholeFile(dir / "a/controlled_fcd.csv"), ReadWholeFile(dir / "b/controlled_fcd.csv"));
+}
+
+TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {
+  testing::TempDir dir;
+  testing::RunResult r = RunAidaSumo("run -q -c " + kTraffic + " --share 0.2 --share-model " + (dir / "nope.json").string() + " --out " +
+                                     (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("nope.json"));
+  EXPECT_FALSE(fs::exists(dir / "out/summary.json"));
+  r = RunAidaSumo("run -q -c " + kTraffic + " --model car_idm --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("VTYPE=MODEL_FILE"));
+}
+
+TEST(AidaSumoCli, ReplaysRecordedLeadsInSumo) {
+  testing::TempDir dir;
+  testing::WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  testing::RunResult r = testing::RunProgram(AIDA_BINARY, "preprocess -q --map " + d + "/road.osm --tracks " + d +
+                                                              "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::RunProgram(AIDA_BINARY, "train -q --model idm --k 3 --data " + d + "/ds.aidads --out " + d + "/idm.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAidaSumo("replay --data " + d + "/ds.aidads --model " + d + "/idm.json --episodes 4 --out " + d + "/replay");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("ADE IQM"));
+  const nlohmann::json replay = ReadJsonFile(dir / "replay/replay.json");
+  for (const auto& [group, g] : replay["results"]["idm"].items()) {
+    EXPECT_GT(g["episodes"].get<int>(), 0) << group;
+    EXPECT_LT(g["lead_max_error_m"].get<double>(), 0.01) << group;  // the lead replays its recording within 1 cm
+    EXPECT_TRUE(std::isfinite(g["ade_iqm_m"].get<double>()));
+  }
+}
+
+}  // namespace
+}  // namespace aida
