@@ -91,9 +91,27 @@ void AgentController::Attach(const std::string& id) {
   index_[id] = vehicles_.size();
   vehicles_.push_back(std::move(v));
   ++summary_.vehicles_by_model[models_[model].path];
+  Notify(ControllerEvent::Kind::kAttach, id, "", models_[model].path);
 }
 
-void AgentController::Release(const std::string& id, long ControllerSummary::*counter) {
+std::vector<std::pair<std::string, const model_io::ModelFile*>> AgentController::models() const {
+  std::vector<std::pair<std::string, const model_io::ModelFile*>> out;
+  for (const Model& m : models_) out.emplace_back(m.path, &m.factory->model());
+  return out;
+}
+
+void AgentController::Notify(ControllerEvent::Kind kind, const std::string& vehicle, const std::string& other, const std::string& detail) {
+  if (!event_callback_) return;
+  ControllerEvent e;
+  e.kind = kind;
+  e.time_s = libsumo::Simulation::getTime();
+  e.vehicle = vehicle;
+  e.other = other;
+  e.detail = detail;
+  event_callback_(e);
+}
+
+void AgentController::Release(const std::string& id, long ControllerSummary::*counter, const char* reason) {
   const auto it = index_.find(id);
   if (it == index_.end()) return;
   const std::size_t i = it->second;
@@ -104,6 +122,7 @@ void AgentController::Release(const std::string& id, long ControllerSummary::*co
   }
   vehicles_.pop_back();
   ++(summary_.*counter);
+  Notify(ControllerEvent::Kind::kDetach, id, "", reason);
 }
 
 void AgentController::Report(const Vehicle& v, double speed_after_mps) {
@@ -119,6 +138,7 @@ void AgentController::Report(const Vehicle& v, double speed_after_mps) {
   s.model = &models_[v.model].path;
   s.leader = &v.leader;
   s.observation = v.observation;
+  s.sampled_accel_mps2 = v.sampled_accel_mps2;
   s.commanded_accel_mps2 = v.commanded_accel_mps2;
   s.realised_accel_mps2 = realised_mps2;
   s.speed_mps = speed_after_mps;
@@ -151,11 +171,12 @@ void AgentController::BeforeStep() {
       vanished.push_back(v.id);  // removed behind our back (e.g. by the embedding program)
     }
   }
-  for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished);
+  for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished, "vanished");
   // Phase 2: every agent acts.
   for (Vehicle& v : vehicles_) {
     v.agent->Observe(v.observation);
     const double accel_mps2 = v.agent->SampleAcceleration(*v.rng);
+    v.sampled_accel_mps2 = accel_mps2;
     v.commanded_mps = std::max(0.0, v.speed_mps + accel_mps2 * step_s_);
     v.commanded_accel_mps2 = (v.commanded_mps - v.speed_mps) / step_s_;
     v.step_time_s = time_s;
@@ -166,8 +187,8 @@ void AgentController::BeforeStep() {
 }
 
 void AgentController::AfterStep() {
-  for (const std::string& id : libsumo::Simulation::getArrivedIDList()) Release(id, &ControllerSummary::released_arrived);
-  for (const std::string& id : libsumo::Simulation::getStartingTeleportIDList()) Release(id, &ControllerSummary::released_teleported);
+  for (const std::string& id : libsumo::Simulation::getArrivedIDList()) Release(id, &ControllerSummary::released_arrived, "arrived");
+  for (const std::string& id : libsumo::Simulation::getStartingTeleportIDList()) Release(id, &ControllerSummary::released_teleported, "teleported");
   // Contacts are counted once, when they start (with --collision.action warn they last while overlapping).
   std::vector<std::pair<std::string, std::string>> now;
   for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions()) {
@@ -175,6 +196,7 @@ void AgentController::AfterStep() {
     if (std::find(colliding_.begin(), colliding_.end(), now.back()) != colliding_.end()) continue;
     ++summary_.collisions;
     summary_.controlled_collisions += controls(c.collider) || controls(c.victim);
+    Notify(ControllerEvent::Kind::kCollision, c.collider, c.victim, c.type);
   }
   colliding_ = std::move(now);
   for (const std::string& id : libsumo::Simulation::getDepartedIDList()) Attach(id);

@@ -55,9 +55,18 @@ struct ControlledStep {
   const std::string* model = nullptr;  // model file
   const std::string* leader = nullptr; // empty when none within 60 m
   features::CarFollowingObservation observation;
+  double sampled_accel_mps2 = 0;  // the agent's acceleration (an action's mean), before the v >= 0 clip
   double commanded_accel_mps2 = 0, realised_accel_mps2 = 0;
   double speed_mps = 0;  // after the step
   const models::DriverAgent* agent = nullptr;  // belief and action distribution of this step
+};
+
+// Agent lifetime and contacts, as they happen.
+struct ControllerEvent {
+  enum class Kind { kAttach, kDetach, kCollision } kind = Kind::kAttach;
+  double time_s = 0;
+  std::string vehicle, other;  // other: the victim of a collision
+  std::string detail;          // attach: the model file; detach: arrived, teleported or vanished
 };
 
 struct ControllerSummary {
@@ -84,6 +93,9 @@ class AgentController {
   void Step();
 
   void set_step_callback(std::function<void(const ControlledStep&)> callback) { callback_ = std::move(callback); }
+  void set_event_callback(std::function<void(const ControllerEvent&)> callback) { event_callback_ = std::move(callback); }
+  // The loaded models: file and contents, in the order they were first needed.
+  std::vector<std::pair<std::string, const model_io::ModelFile*>> models() const;
   const ControllerSummary& summary() const { return summary_; }
   std::size_t num_controlled() const { return vehicles_.size(); }
   // True when `vehicle` is driven by an agent now.
@@ -102,7 +114,7 @@ class AgentController {
     std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
     double min_gap_m = 0;
     double speed_mps = 0;                  // at the start of this step
-    double commanded_mps = 0, commanded_accel_mps2 = 0;
+    double commanded_mps = 0, commanded_accel_mps2 = 0, sampled_accel_mps2 = 0;
     bool commanded = false;                // commanded in the previous step (its outcome is pending)
     double step_time_s = 0;                // start of the commanded step
     std::string leader;
@@ -113,7 +125,8 @@ class AgentController {
   int ModelIndex(const std::string& path, const std::string& context);
   int ModelForType(const std::string& type_id);  // -1 when the type names none
   void Attach(const std::string& vehicle);
-  void Release(const std::string& vehicle, long ControllerSummary::*counter);
+  void Release(const std::string& vehicle, long ControllerSummary::*counter, const char* reason);
+  void Notify(ControllerEvent::Kind kind, const std::string& vehicle, const std::string& other, const std::string& detail);
   void Report(const Vehicle& v, double speed_after_mps);
 
   ControllerOptions options_;
@@ -124,6 +137,7 @@ class AgentController {
   std::unordered_map<std::string, std::size_t> index_;  // id -> position in vehicles_
   std::vector<std::pair<std::string, std::string>> colliding_;  // contacts of the previous step
   std::function<void(const ControlledStep&)> callback_;
+  std::function<void(const ControllerEvent&)> event_callback_;
   ControllerSummary summary_;
   double speed_sum_mps_ = 0;
 };

@@ -1,11 +1,16 @@
 // Runs one of the project's programs for end-to-end tests, capturing its exit code and output.
 #pragma once
 
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <string>
+
+extern char** environ;
 
 namespace aida::testing {
 
@@ -25,6 +30,22 @@ inline RunResult RunProgram(const std::string& binary, const std::string& args) 
   const int status = ::pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+// Starts `binary args` in the background with its output in `log`; returns the pid.
+inline pid_t StartProgram(const std::string& binary, const std::string& args, const std::string& log) {
+  const std::string command = "exec " + binary + " " + args + " > '" + log + "' 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return -1;
+  return pid;
+}
+
+// Waits for `pid`; its exit code, or -signal when a signal ended it.
+inline int WaitProgram(pid_t pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) < 0) return -1000;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
 }
 
 }  // namespace aida::testing

@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <unordered_map>
 
 #include "command.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/progress.h"
+#include "dds/dds_publisher.h"
 #include "sumo/agent_controller.h"
 #include "sumo/sumo_session.h"
 
@@ -29,7 +31,8 @@ struct RunArgs {
   std::vector<std::string> models, sumo_options;
   double share = 0, end_s = -1;
   int lane_change_mode = -1, seed = 0;
-  bool fcd = false, quiet = false;
+  bool fcd = false, quiet = false, dds = false;
+  int dds_domain = 0;
 };
 
 // Quantile by linear interpolation of the sorted sample (numpy's default); NaN when empty.
@@ -111,14 +114,41 @@ int RunScenario(const RunArgs& a) {
     if (a.fcd) {
       fcd.Open(fs::path(a.out) / "controlled_fcd.csv",
                "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader");
-      controller.set_step_callback([&fcd](const sumo::ControlledStep& s) {
+    }
+  }
+  // Streaming (--dds): every agent step, model metadata and agent/collision events.
+  std::unique_ptr<dds::StepPublisher> publisher;
+  std::unordered_map<std::string, std::uint32_t> model_ids;
+  if (a.dds) {
+    publisher = std::make_unique<dds::StepPublisher>(
+        dds::PublisherOptions{a.dds_domain, "aida-sumo", a.config.empty() ? a.net : a.config, static_cast<std::uint64_t>(a.seed), controller.step_s()});
+    controller.set_event_callback([&publisher](const sumo::ControllerEvent& e) {
+      const dds::EventKind kind = e.kind == sumo::ControllerEvent::Kind::kAttach   ? dds::EventKind::kAttach
+                                  : e.kind == sumo::ControllerEvent::Kind::kDetach ? dds::EventKind::kDetach
+                                                                                   : dds::EventKind::kCollision;
+      publisher->PublishEvent(kind, e.vehicle, e.time_s, e.other, e.detail);
+    });
+  }
+  if (fcd.is_open() || publisher) {
+    controller.set_step_callback([&](const sumo::ControlledStep& s) {
+      if (fcd.is_open()) {
         const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(*s.vehicle);
         fcd.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{}\n", s.time_s, *s.vehicle,
                                     fs::path(*s.model).stem().string(), p.x, p.y, s.speed_mps, s.observation.gap_m,
                                     s.observation.rel_speed_mps, s.observation.tau_inv_per_s, s.commanded_accel_mps2,
                                     s.realised_accel_mps2, *s.leader);
-      });
-    }
+      }
+      if (publisher) {
+        auto id = model_ids.find(*s.model);
+        if (id == model_ids.end()) {  // first step of a model: announce it
+          for (const auto& [path, model] : controller.models()) {
+            if (path == *s.model) id = model_ids.emplace(path, publisher->AddModel(path, *model)).first;
+          }
+        }
+        publisher->PublishStep(*s.vehicle, id->second, s.time_s, s.observation, *s.agent, s.sampled_accel_mps2, s.commanded_accel_mps2,
+                               s.realised_accel_mps2);
+      }
+    });
   }
   const double begin_s = session.time_s();
   const long total_s = a.end_s > 0 ? static_cast<long>(a.end_s - begin_s) : 0;
@@ -191,6 +221,10 @@ int RunScenario(const RunArgs& a) {
   fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway: model-driven {:.2f} s, SUMO {:.2f} s\n",
              mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), Quantile(headway_controlled, 0.5),
              Quantile(headway_sumo, 0.5));
+  if (publisher) {
+    fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample)\n", publisher->samples(), a.dds_domain,
+               publisher->samples() > 0 ? static_cast<double>(publisher->payload_bytes()) / static_cast<double>(publisher->samples()) : 0.0);
+  }
   if (!a.out.empty()) fmt::print("  -> {}/{{summary.json, headways.csv{}}}\n", a.out, a.fcd ? ", controlled_fcd.csv" : "");
   return kExitOk;
 }
@@ -218,6 +252,8 @@ CommandRunner RegisterRun(CLI::App& app) {
   cmd->add_flag("--fcd", a->fcd, "write every model-driven vehicle-step to controlled_fcd.csv");
   cmd->add_option("--sumo-option", a->sumo_options, "extra SUMO option, e.g. --sumo-option=--scale --sumo-option=1.5 (repeatable)")
       ->allow_extra_args(false);
+  cmd->add_flag("--dds", a->dds, "publish every agent step, model metadata and events on Cyclone DDS (loopback config by default)");
+  cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id")->capture_default_str();
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   return [a] { return RunScenario(*a); };
 }
