@@ -72,18 +72,25 @@ std::string UseLoopbackConfigUnlessSet() {
 StepPublisher::StepPublisher(PublisherOptions options) : options_(std::move(options)) {
   UseLoopbackConfigUnlessSet();
   participant_ = Check(dds_create_participant(options_.domain, nullptr, nullptr), "participant");
+  dds_write_set_batch(true);  // applies to the domains that exist, so after the participant; see Flush()
   step_writer_ = Writer(participant_, &aida_dds_AgentStep_desc, kStepTopic, StepQos());
   model_writer_ = Writer(participant_, &aida_dds_ModelInfo_desc, kModelTopic, MetadataQos());
   run_writer_ = Writer(participant_, &aida_dds_RunInfo_desc, kRunTopic, MetadataQos());
   event_writer_ = Writer(participant_, &aida_dds_Event_desc, kEventTopic, EventQos());
   PublishRun(true);
   PublishEvent(EventKind::kRunStart, "", 0.0, "", options_.scenario);
+  Flush();
+}
+
+void StepPublisher::Flush() {
+  for (int writer : {step_writer_, event_writer_, model_writer_, run_writer_}) dds_write_flush(writer);
 }
 
 StepPublisher::~StepPublisher() {
   try {
     PublishEvent(EventKind::kRunEnd, "", 0.0, "", options_.scenario);
     PublishRun(false);
+    Flush();
   } catch (...) {
     // Never throw from a destructor; the participant goes away below.
   }
@@ -122,6 +129,7 @@ std::uint32_t StepPublisher::AddModel(const std::string& file, const model_io::M
   info.feature_names._buffer = names;
   info.feature_names._length = info.feature_names._maximum = 4;
   Check(dds_write(model_writer_, &info), kModelTopic);
+  dds_write_flush(model_writer_);  // a model is announced at once, before its first steps
   return id;
 }
 

@@ -57,6 +57,10 @@ class StepPublisher {
   void PublishEvent(EventKind kind, const std::string& vehicle, double time_s, const std::string& other = {},
                     const std::string& detail = {});
 
+  // Sends what was written since the last flush. Writes are batched (one datagram for many samples,
+  // instead of a system call per sample); call once per simulation step.
+  void Flush();
+
   long samples() const { return samples_; }
   // Payload bytes of the published step samples (fixed fields plus the sequences), for the bench.
   long payload_bytes() const { return payload_bytes_; }

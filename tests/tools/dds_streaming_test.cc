@@ -96,8 +96,9 @@ class MonitoredRun {
 
 TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   const int domain = Domain(1);
+  constexpr double kEnd_s = 3600;  // over 20 s of wall time here: the stopped monitor resumes before the end
   const auto run = [&](const std::string& name) {
-    const pid_t sim = testing::StartProgram(kSumo, RunArgs(domain, 1200, (dir_ / name).string()), (dir_ / (name + ".log")).string());
+    const pid_t sim = testing::StartProgram(kSumo, RunArgs(domain, kEnd_s, (dir_ / name).string()), (dir_ / (name + ".log")).string());
     return sim;
   };
   // Baseline: a live monitor.
@@ -105,14 +106,15 @@ TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   EXPECT_EQ(testing::WaitProgram(run("with_live")), 0);
   EXPECT_EQ(live.Finish(), 0);
   const double live_s = WallOf(dir_ / "with_live/summary.json");
-  // Stopped for 15 s, starting 2 s into the run.
+  // Stopped for 15 s, starting 1 s into the run; it resumes while the run still publishes.
   MonitoredRun stopped(dir_, "stopped", domain);
   const pid_t sim = run("with_stopped");
-  std::this_thread::sleep_for(2s);
+  std::this_thread::sleep_for(1s);
   ::kill(stopped.monitor(), SIGSTOP);
-  const auto stop_start = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(15s);
+  ::kill(stopped.monitor(), SIGCONT);
   EXPECT_EQ(testing::WaitProgram(sim), 0) << ReadWholeFile(dir_ / "with_stopped.log");
-  std::this_thread::sleep_until(stop_start + 15s);
+  std::this_thread::sleep_for(1s);
   EXPECT_EQ(stopped.Finish(), 0) << ReadWholeFile(dir_ / "stopped-monitor.log");
   const double stopped_s = WallOf(dir_ / "with_stopped/summary.json");
   // Killed 2 s into the run.
@@ -124,7 +126,7 @@ TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   EXPECT_EQ(testing::WaitProgram(sim2), 0) << ReadWholeFile(dir_ / "with_killed.log");
   const double killed_s = WallOf(dir_ / "with_killed/summary.json");
   // No monitor: DDS has no reader to send to.
-  ASSERT_EQ(testing::RunProgram(kSumo, RunArgs(domain, 1200, (dir_ / "alone").string())).exit_code, 0);
+  ASSERT_EQ(testing::RunProgram(kSumo, RunArgs(domain, kEnd_s, (dir_ / "alone").string())).exit_code, 0);
   std::printf("simulation wall time: live monitor %.2f s, stopped %.2f s, killed %.2f s, none %.2f s\n", live_s, stopped_s, killed_s,
               WallOf(dir_ / "alone/summary.json"));
   EXPECT_LT(stopped_s, 1.25 * live_s + 0.5);

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/json_file.h"
 #include "model_io/model_file.h"
+#include "streaming.h"
 #include "sumo/agent_controller.h"
 #include "sumo/straight_network.h"
 #include "sumo/sumo_session.h"
@@ -27,6 +28,7 @@ namespace fs = std::filesystem;
 struct BenchArgs {
   int vehicles = 1000, steps = 600, repetitions = 3;
   std::string aida, bc_rnn, out, work = "/tmp/aida-sumo-bench";
+  bool dds = false;
 };
 
 constexpr int kLanes = 4;
@@ -62,20 +64,23 @@ fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std:
   return path;
 }
 
-// Wall time per vehicle-step of `steps` steps (after one insertion step), in microseconds.
-double TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int steps) {
+// Wall time per vehicle-step of `steps` steps (after one insertion step), in microseconds. With
+// `publisher`, every agent step is published on DDS.
+double TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int steps, dds::StepPublisher* publisher = nullptr) {
   std::vector<std::string> args = sumo::PinnedSumoOptions(1);
   args.insert(args.end(), {"-n", net.string(), "-r", routes.string()});
   sumo::SumoSession session(args);
   session.Step();
   std::unique_ptr<sumo::AgentController> controller;
   if (controlled) controller = std::make_unique<sumo::AgentController>(sumo::ControllerOptions{});
+  if (controller && publisher) StreamController(*controller, *publisher);
   long vehicle_steps = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int s = 0; s < steps; ++s) {
     vehicle_steps += libsumo::Vehicle::getIDCount();
     if (controller) {
       controller->Step();
+      if (publisher) publisher->Flush();
     } else {
       session.Step();
     }
@@ -95,9 +100,10 @@ int RunBench(const BenchArgs& a) {
   const fs::path net = sumo::BuildStraightNetwork(work, {1, kLanes, length_m + 3000, 30.0, 50.0});
   struct Variant {
     std::string name, model;
-    double target;
+    double target;  // ratio to the built-in run (with DDS: to the same model without DDS)
     std::vector<double> us;
     fs::path routes;
+    bool dds = false;
   };
   std::vector<Variant> variants = {{"sumo-idm", "", 1.0, {}, {}}};
   const std::string template_model = !a.aida.empty() ? a.aida : a.bc_rnn;
@@ -106,24 +112,36 @@ int RunBench(const BenchArgs& a) {
   variants.push_back({"idm-agent", (work / "idm-agent.json").string(), 1.3, {}, {}});
   if (!a.aida.empty()) variants.push_back({"aida", fs::absolute(a.aida).string(), 1.5, {}, {}});
   if (!a.bc_rnn.empty()) variants.push_back({"bc-rnn", fs::absolute(a.bc_rnn).string(), 2.0, {}, {}});
+  // Publishing every AIDA step (a monitor may subscribe: aida-monitor -q, same domain 0).
+  std::unique_ptr<dds::StepPublisher> publisher;
+  if (a.dds && !a.aida.empty()) {
+    variants.push_back({"aida+dds", fs::absolute(a.aida).string(), 1.10, {}, {}, true});
+    publisher = std::make_unique<dds::StepPublisher>(dds::PublisherOptions{0, "aida-sumo-bench", "bench highway", 1, 0.1});
+  }
   for (Variant& v : variants) v.routes = WriteRoutes(work, v.name, v.model, a.vehicles, length_m);
   fmt::print("aida-sumo bench: {} vehicles on {} lanes, {} steps of 0.1 s, {} repetitions (interleaved)\n", a.vehicles, kLanes, a.steps,
              a.repetitions);
   for (int r = 0; r < a.repetitions; ++r) {
-    for (Variant& v : variants) v.us.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps));
+    for (Variant& v : variants) v.us.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps, v.dds ? publisher.get() : nullptr));
   }
   const double baseline = Median(variants[0].us);
   nlohmann::json results = nlohmann::json::array();
   fmt::print("  {:<10} {:>18} {:>10} {:>8} {:>6}\n", "variant", "us/vehicle-step", "ratio", "target", "");
   bool all_met = true;
   for (const Variant& v : variants) {
-    const double us = Median(v.us), ratio = us / baseline;
+    const double reference = v.dds ? Median(std::find_if(variants.begin(), variants.end(), [](const Variant& x) { return x.name == "aida"; })->us)
+                                   : baseline;
+    const double us = Median(v.us), ratio = us / reference;
     const bool met = ratio <= v.target;
     all_met &= met;
-    fmt::print("  {:<10} {:>18.3f} {:>10.2f} {:>8} {:>6}\n", v.name, us, ratio, v.model.empty() ? "-" : fmt::format("{:.1f}x", v.target),
+    fmt::print("  {:<10} {:>18.3f} {:>10.2f} {:>8} {:>6}\n", v.name, us, ratio, v.model.empty() ? "-" : fmt::format("{:.2f}x", v.target),
                v.model.empty() ? "" : (met ? "ok" : "MISSED"));
     results.push_back({{"variant", v.name}, {"model", v.model}, {"us_per_vehicle_step", us}, {"runs_us", v.us}, {"ratio", ratio},
                        {"target_ratio", v.target}});
+  }
+  if (publisher) {
+    fmt::print("  aida+dds: ratio to aida without DDS; {} samples published, {:.0f} payload bytes per sample\n", publisher->samples(),
+               static_cast<double>(publisher->payload_bytes()) / static_cast<double>(std::max(1L, publisher->samples())));
   }
   if (!a.out.empty()) {
     WriteJsonFile(a.out, {{"vehicles", a.vehicles}, {"steps", a.steps}, {"repetitions", a.repetitions}, {"results", results}}, 1);
@@ -142,6 +160,7 @@ CommandRunner RegisterBench(CLI::App& app) {
   cmd->add_option("--aida", a->aida, "AIDA model file");
   cmd->add_option("--bc-rnn", a->bc_rnn, "BC-RNN model file");
   cmd->add_option("--out,-o", a->out, "results JSON");
+  cmd->add_flag("--dds", a->dds, "also time AIDA with every step published on DDS (domain 0; run aida-monitor -q to subscribe)");
   cmd->add_option("--work", a->work, "scratch directory for the network and routes")->capture_default_str();
   return [a] { return RunBench(*a); };
 }

@@ -11,13 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
-#include <unordered_map>
 
 #include "command.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/progress.h"
 #include "dds/dds_publisher.h"
+#include "streaming.h"
 #include "sumo/agent_controller.h"
 #include "sumo/sumo_session.h"
 
@@ -116,39 +116,20 @@ int RunScenario(const RunArgs& a) {
                "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader");
     }
   }
+  const auto write_fcd = [&fcd](const sumo::ControlledStep& s) {
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(*s.vehicle);
+    fcd.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{}\n", s.time_s, *s.vehicle,
+                                fs::path(*s.model).stem().string(), p.x, p.y, s.speed_mps, s.observation.gap_m, s.observation.rel_speed_mps,
+                                s.observation.tau_inv_per_s, s.commanded_accel_mps2, s.realised_accel_mps2, *s.leader);
+  };
   // Streaming (--dds): every agent step, model metadata and agent/collision events.
   std::unique_ptr<dds::StepPublisher> publisher;
-  std::unordered_map<std::string, std::uint32_t> model_ids;
   if (a.dds) {
     publisher = std::make_unique<dds::StepPublisher>(
         dds::PublisherOptions{a.dds_domain, "aida-sumo", a.config.empty() ? a.net : a.config, static_cast<std::uint64_t>(a.seed), controller.step_s()});
-    controller.set_event_callback([&publisher](const sumo::ControllerEvent& e) {
-      const dds::EventKind kind = e.kind == sumo::ControllerEvent::Kind::kAttach   ? dds::EventKind::kAttach
-                                  : e.kind == sumo::ControllerEvent::Kind::kDetach ? dds::EventKind::kDetach
-                                                                                   : dds::EventKind::kCollision;
-      publisher->PublishEvent(kind, e.vehicle, e.time_s, e.other, e.detail);
-    });
-  }
-  if (fcd.is_open() || publisher) {
-    controller.set_step_callback([&](const sumo::ControlledStep& s) {
-      if (fcd.is_open()) {
-        const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(*s.vehicle);
-        fcd.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{}\n", s.time_s, *s.vehicle,
-                                    fs::path(*s.model).stem().string(), p.x, p.y, s.speed_mps, s.observation.gap_m,
-                                    s.observation.rel_speed_mps, s.observation.tau_inv_per_s, s.commanded_accel_mps2,
-                                    s.realised_accel_mps2, *s.leader);
-      }
-      if (publisher) {
-        auto id = model_ids.find(*s.model);
-        if (id == model_ids.end()) {  // first step of a model: announce it
-          for (const auto& [path, model] : controller.models()) {
-            if (path == *s.model) id = model_ids.emplace(path, publisher->AddModel(path, *model)).first;
-          }
-        }
-        publisher->PublishStep(*s.vehicle, id->second, s.time_s, s.observation, *s.agent, s.sampled_accel_mps2, s.commanded_accel_mps2,
-                               s.realised_accel_mps2);
-      }
-    });
+    StreamController(controller, *publisher, fcd.is_open() ? std::function<void(const sumo::ControlledStep&)>(write_fcd) : nullptr);
+  } else if (fcd.is_open()) {
+    controller.set_step_callback(write_fcd);
   }
   const double begin_s = session.time_s();
   const long total_s = a.end_s > 0 ? static_cast<long>(a.end_s - begin_s) : 0;
@@ -158,6 +139,7 @@ int RunScenario(const RunArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   while (session.min_expected_vehicles() > 0 && (a.end_s < 0 || session.time_s() < a.end_s - 1e-9)) {
     controller.Step();
+    if (publisher) publisher->Flush();
     ++steps;
     arrived += libsumo::Simulation::getArrivedNumber();
     vehicle_steps += libsumo::Vehicle::getIDCount();

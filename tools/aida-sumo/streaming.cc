@@ -1,0 +1,30 @@
+#include "streaming.h"
+
+#include <memory>
+#include <unordered_map>
+
+namespace aida::sumo_cli {
+
+void StreamController(sumo::AgentController& controller, dds::StepPublisher& publisher,
+                      std::function<void(const sumo::ControlledStep&)> also) {
+  controller.set_event_callback([&publisher](const sumo::ControllerEvent& e) {
+    const dds::EventKind kind = e.kind == sumo::ControllerEvent::Kind::kAttach   ? dds::EventKind::kAttach
+                                : e.kind == sumo::ControllerEvent::Kind::kDetach ? dds::EventKind::kDetach
+                                                                                 : dds::EventKind::kCollision;
+    publisher.PublishEvent(kind, e.vehicle, e.time_s, e.other, e.detail);
+  });
+  auto model_ids = std::make_shared<std::unordered_map<std::string, std::uint32_t>>();
+  controller.set_step_callback([&controller, &publisher, model_ids, also](const sumo::ControlledStep& s) {
+    if (also) also(s);
+    auto id = model_ids->find(*s.model);
+    if (id == model_ids->end()) {  // the model's first step: announce it
+      for (const auto& [path, model] : controller.models()) {
+        if (path == *s.model) id = model_ids->emplace(path, publisher.AddModel(path, *model)).first;
+      }
+    }
+    publisher.PublishStep(*s.vehicle, id->second, s.time_s, s.observation, *s.agent, s.sampled_accel_mps2, s.commanded_accel_mps2,
+                          s.realised_accel_mps2);
+  });
+}
+
+}  // namespace aida::sumo_cli

@@ -1,0 +1,17 @@
+// Connects the agent controller to the DDS publisher: every reported agent step, each model on its first
+// step (ModelInfo), and the controller's attach/detach/collision events.
+#pragma once
+
+#include <functional>
+
+#include "dds/dds_publisher.h"
+#include "sumo/agent_controller.h"
+
+namespace aida::sumo_cli {
+
+// Installs the controller's step and event callbacks; `also` (optional) is called on every step too
+// (e.g. FCD output). `publisher` must outlive the controller's use.
+void StreamController(sumo::AgentController& controller, dds::StepPublisher& publisher,
+                      std::function<void(const sumo::ControlledStep&)> also = {});
+
+}  // namespace aida::sumo_cli
