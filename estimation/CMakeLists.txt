@@ -1,6 +1,6 @@
 # Estimation: ingestion, preprocessing, model maths (shared with the plugin), training and evaluation.
 
-add_library(aida_core core/atomic_file.cc core/csv_table.cc core/progress.cc)
+add_library(aida_core core/atomic_file.cc core/child_process.cc core/csv_table.cc core/progress.cc)
 add_library(aida::core ALIAS aida_core)
 target_include_directories(aida_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_core PUBLIC nlohmann_json::nlohmann_json PRIVATE aida::compile_options)

@@ -1,46 +1,16 @@
 #include "job_pool.h"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <map>
 
+#include "core/child_process.h"
 #include "core/error.h"
 #include "core/progress.h"
 
-extern char** environ;
-
 namespace aida::cli {
-namespace {
-
-// Starts argv with stdout and stderr appended to `log`; returns the child's pid.
-pid_t Spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw InputError({argv[0], 0, ""}, std::string("cannot start: ") + std::strerror(rc));
-  return pid;
-}
-
-int ExitStatusOf(int wait_status) {
-  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
-  if (WIFSIGNALED(wait_status)) return 128 + WTERMSIG(wait_status);
-  return 255;
-}
-
-}  // namespace
 
 std::vector<JobOutcome> RunJobs(const std::vector<Job>& jobs, int parallel, const std::string& label, bool progress) {
   using Clock = std::chrono::steady_clock;
@@ -54,7 +24,7 @@ std::vector<JobOutcome> RunJobs(const std::vector<Job>& jobs, int parallel, cons
   std::size_t next = 0, finished = 0;
   Progress bar(label, static_cast<long>(jobs.size()), "jobs", progress);
   const auto start_command = [&](std::size_t job, std::size_t command, Clock::time_point started) {
-    running[Spawn(jobs[job].commands[command], jobs[job].log)] = {job, command, started};
+    running[SpawnWithLog(jobs[job].commands[command], jobs[job].log, /*append=*/true)] = {job, command, started};
   };
   const auto finish = [&](std::size_t job, Clock::time_point started) {
     outcomes[job].name = jobs[job].name;

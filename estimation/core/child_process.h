@@ -1,0 +1,23 @@
+// Starting programs as child processes with their output in a log file: the one place that does it (the
+// paper's job pool, netconvert).
+#pragma once
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace aida {
+
+// Starts `argv` (argv[0] a path, or a name searched on PATH) with stdout and stderr written to `log`
+// (appended or truncated); returns the pid. Throws InputError naming argv[0] when it cannot start.
+pid_t SpawnWithLog(const std::vector<std::string>& argv, const std::filesystem::path& log, bool append);
+
+// The exit code of a waitpid status, or 128 + signal when a signal ended the child.
+int ExitStatusOf(int wait_status);
+
+// Waits for `pid` (retrying on EINTR) and returns ExitStatusOf its status.
+int WaitForExit(pid_t pid);
+
+}  // namespace aida
