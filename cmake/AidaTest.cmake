@@ -1,10 +1,15 @@
 include(GoogleTest)
 
-# aida_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+# aida_add_test(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [SERIAL])
 # One GoogleTest executable per component test; every TEST becomes a CTest case with the labels given
 # ("unit" by default; integration tests say "integration" so `ctest -LE integration` stays fast).
 function(aida_add_test name)
-  cmake_parse_arguments(arg "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  # SERIAL: the tests compare wall times, so ctest runs them alone (nothing else in parallel).
+  cmake_parse_arguments(arg "SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  set(serial FALSE)
+  if(arg_SERIAL)
+    set(serial TRUE)
+  endif()
   if(NOT arg_LABELS)
     set(arg_LABELS unit)
   endif()
@@ -13,7 +18,7 @@ function(aida_add_test name)
                                         aida::compile_options)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-    PROPERTIES LABELS "${arg_LABELS}"
+    PROPERTIES LABELS "${arg_LABELS}" RUN_SERIAL ${serial}
                ENVIRONMENT "AIDA_SOURCE_DIR=${PROJECT_SOURCE_DIR};AIDA_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
     DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -82,6 +82,17 @@ StepPublisher::StepPublisher(PublisherOptions options) : options_(std::move(opti
   Flush();
 }
 
+bool StepPublisher::WaitForSubscriber(double timeout_s) {
+  const auto deadline = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  while (true) {
+    dds_publication_matched_status_t status{};
+    dds_get_publication_matched_status(step_writer_, &status);
+    if (status.current_count > 0) return true;
+    if (dds_time() >= deadline) return false;
+    dds_sleepfor(DDS_MSECS(20));
+  }
+}
+
 void StepPublisher::Flush() {
   for (int writer : {step_writer_, event_writer_, model_writer_, run_writer_}) dds_write_flush(writer);
 }
@@ -91,6 +102,8 @@ StepPublisher::~StepPublisher() {
     PublishEvent(EventKind::kRunEnd, "", 0.0, "", options_.scenario);
     PublishRun(false);
     Flush();
+    dds_wait_for_acks(event_writer_, DDS_SECS(1));
+    dds_wait_for_acks(run_writer_, DDS_SECS(1));
   } catch (...) {
     // Never throw from a destructor; the participant goes away below.
   }

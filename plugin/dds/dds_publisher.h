@@ -43,7 +43,8 @@ class StepPublisher {
   // Creates the participant, topics and writers and publishes RunInfo and a RUN_START event. Throws
   // InputError (field "dds") when DDS cannot start, e.g. a malformed CYCLONEDDS_URI configuration.
   explicit StepPublisher(PublisherOptions options);
-  // Publishes RunInfo(running = false) and RUN_END, then deletes the participant.
+  // Publishes RunInfo(running = false) and RUN_END, waits (at most 1 s) until matched subscribers
+  // acknowledged them, then deletes the participant.
   ~StepPublisher();
   StepPublisher(const StepPublisher&) = delete;
   StepPublisher& operator=(const StepPublisher&) = delete;
@@ -57,8 +58,13 @@ class StepPublisher {
   void PublishEvent(EventKind kind, const std::string& vehicle, double time_s, const std::string& other = {},
                     const std::string& detail = {});
 
+  // Waits until a subscriber matched the step topic, at most `timeout_s`; true when one did. For short runs
+  // (discovery over loopback takes about a second, and samples written before it are not delivered).
+  bool WaitForSubscriber(double timeout_s);
+
   // Sends what was written since the last flush. Writes are batched (one datagram for many samples,
-  // instead of a system call per sample); call once per simulation step.
+  // instead of a system call per sample); call once per simulation step, and between two samples of one
+  // vehicle (the step topic keeps only a vehicle's last unsent sample).
   void Flush();
 
   long samples() const { return samples_; }

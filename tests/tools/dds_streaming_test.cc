@@ -167,5 +167,25 @@ TEST_F(DdsStreaming, IncompatibleQosAndMalformedConfigurationAreReported) {
   EXPECT_THAT(bad.output, HasSubstr("Cyclone DDS"));
 }
 
+// The Frenet simulator of the online evaluation publishes the same topics.
+TEST_F(DdsStreaming, FrenetSimulatorPublishesToo) {
+  const int domain = Domain(4);
+  testing::WriteFollowingScene(dir_.path());
+  const std::string d = dir_.path().string(), aida = AIDA_BINARY;
+  ASSERT_EQ(testing::RunProgram(aida, "preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d +
+                                          "/ds.aidads").exit_code, 0);
+  ASSERT_EQ(testing::RunProgram(aida, "train -q --model idm --k 3 --data " + d + "/ds.aidads --out " + d + "/idm.json").exit_code, 0);
+  const pid_t mon = testing::StartProgram(kMonitor, "-q --duration 8 --domain " + std::to_string(domain) + " --record " + d + "/rec",
+                                          d + "/mon.log");
+  std::this_thread::sleep_for(2s);
+  const testing::RunResult r = testing::RunProgram(aida, "evaluate online --dds --dds-wait 5 --dds-domain " + std::to_string(domain) +
+                                                             " --episodes 4 --data " + d + "/ds.aidads --model " + d + "/idm.json --out " + d + "/eval");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(testing::WaitProgram(mon), 0) << ReadWholeFile(dir_ / "mon.log");
+  EXPECT_GT(ReadJsonFile(dir_ / "rec/summary.json")["received"].get<long>(), 50);
+  EXPECT_THAT(ReadWholeFile(dir_ / "rec/events.csv"), HasSubstr(",attach,idm/"));
+  EXPECT_EQ(ReadJsonFile(dir_ / "rec/models.json")[0]["model_type"], "idm");
+}
+
 }  // namespace
 }  // namespace aida

@@ -95,7 +95,7 @@ Subscriber::Subscriber(int domain, bool reliable_steps) {
   dds::UseLoopbackConfigUnlessSet();
   participant_ = Check(dds_create_participant(domain, nullptr, nullptr), "participant");
   step_reader_ = Reader(participant_, &aida_dds_AgentStep_desc, dds::kStepTopic,
-                        Qos(reliable_steps ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 16));
+                        Qos(reliable_steps ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 64));
   model_reader_ = Reader(participant_, &aida_dds_ModelInfo_desc, dds::kModelTopic,
                          Qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1));
   run_reader_ = Reader(participant_, &aida_dds_RunInfo_desc, dds::kRunTopic, Qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1));

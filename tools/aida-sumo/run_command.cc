@@ -33,6 +33,7 @@ struct RunArgs {
   int lane_change_mode = -1, seed = 0;
   bool fcd = false, quiet = false, dds = false;
   int dds_domain = 0;
+  double dds_wait_s = 0;
 };
 
 // Quantile by linear interpolation of the sorted sample (numpy's default); NaN when empty.
@@ -128,6 +129,7 @@ int RunScenario(const RunArgs& a) {
     publisher = std::make_unique<dds::StepPublisher>(
         dds::PublisherOptions{a.dds_domain, "aida-sumo", a.config.empty() ? a.net : a.config, static_cast<std::uint64_t>(a.seed), controller.step_s()});
     StreamController(controller, *publisher, fcd.is_open() ? std::function<void(const sumo::ControlledStep&)>(write_fcd) : nullptr);
+    if (a.dds_wait_s > 0 && !publisher->WaitForSubscriber(a.dds_wait_s)) fmt::print("  DDS: no subscriber after {:.1f} s; publishing anyway\n", a.dds_wait_s);
   } else if (fcd.is_open()) {
     controller.set_step_callback(write_fcd);
   }
@@ -236,6 +238,7 @@ CommandRunner RegisterRun(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_flag("--dds", a->dds, "publish every agent step, model metadata and events on Cyclone DDS (loopback config by default)");
   cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id")->capture_default_str();
+  cmd->add_option("--dds-wait", a->dds_wait_s, "wait up to this many seconds for a subscriber before simulating");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   return [a] { return RunScenario(*a); };
 }

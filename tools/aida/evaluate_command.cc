@@ -23,6 +23,7 @@
 #include "core/json_file.h"
 #include "core/progress.h"
 #include "core/random.h"
+#include "dds/dds_publisher.h"
 #include "evaluation/offline.h"
 #include "evaluation/statistics.h"
 #include "evaluation/test_episodes.h"
@@ -41,7 +42,9 @@ struct EvaluateArgs {
   int samples = 30, trace_episodes = 3, episodes = 100;
   std::uint64_t seed = 0;
   std::int64_t trace_seed = -1;  // seed of the traced episodes' choice; -1: `seed`
-  bool quiet = false;
+  bool quiet = false, dds = false;
+  int dds_domain = 0;
+  double dds_wait_s = 0;
 };
 
 using evaluation::SeededOrder;
@@ -153,15 +156,31 @@ int RunOnline(const EvaluateArgs& a) {
   over_time_csv << "model,group,t_s,mean_deviation_m,episodes\n";
   fmt::print("aida evaluate online: {} model(s), up to {} episodes per group, seed {}\n", a.models.size(), a.episodes, a.seed);
   fmt::print("  {:<28} {:<8} {:>9} {:>12} {:>12} {:>14}\n", "model", "group", "episodes", "ADE IQM m", "ADE mean m", "collisions %");
+  // --dds: every simulated step on the DDS topics; the vehicle id is "<model>/<episode>", the simulation time
+  // the time since the episode's start.
+  std::unique_ptr<dds::StepPublisher> publisher;
+  if (a.dds) {
+    publisher = std::make_unique<dds::StepPublisher>(dds::PublisherOptions{a.dds_domain, "aida evaluate online", a.data, a.seed, 0.1});
+    if (a.dds_wait_s > 0 && !publisher->WaitForSubscriber(a.dds_wait_s)) fmt::print("  DDS: no subscriber after {:.1f} s; publishing anyway\n", a.dds_wait_s);
+  }
+  std::string vehicle;
+  std::uint32_t model_id = 0;
   for (std::size_t m = 0; m < factories.size(); ++m) {
+    if (publisher) model_id = publisher->AddModel(a.models[m], factories[m].model());
     const auto agent = factories[m].Make();
     const std::string name = fs::path(a.models[m]).stem().string();
     // AIDA agents are traced; the trace is kept for collisions and the worst-ADE episode.
     const bool traced = factories[m].model().model_type == "aida";
     std::ostringstream beliefs_csv;
     BeliefTrace trace, worst_trace;
-    const frenet_sim::StepObserver record = [&trace](int, const features::CarFollowingObservation& o,
-                                                     const models::DriverAgent& driver, double accel_mps2) {
+    const frenet_sim::StepObserver record = [&, traced](int step, const features::CarFollowingObservation& o,
+                                                        const models::DriverAgent& driver, double accel_mps2) {
+      if (publisher) {
+        // Flushed per sample: the step topic keeps the last sample per vehicle, and one vehicle steps here.
+        publisher->PublishStep(vehicle, model_id, 0.1 * step, o, driver, accel_mps2, accel_mps2, accel_mps2);
+        publisher->Flush();
+      }
+      if (!traced) return;
       trace.observations.push_back(o);
       trace.accel_mps2.push_back(accel_mps2);
       trace.beliefs.push_back(driver.Belief());
@@ -181,7 +200,16 @@ int RunOnline(const EvaluateArgs& a) {
       double worst_ade_m = -1;
       for (const auto& replay : replays) {
         trace.Clear();
-        const frenet_sim::OnlineResult r = frenet_sim::Simulate(*agent, replay, rng, {}, traced ? &record : nullptr);
+        if (publisher) {
+          vehicle = fmt::format("{}/{}", name, replay.dataset_episode);
+          publisher->PublishEvent(dds::EventKind::kAttach, vehicle, 0.0, "", a.models[m]);
+        }
+        const frenet_sim::OnlineResult r = frenet_sim::Simulate(*agent, replay, rng, {}, traced || publisher ? &record : nullptr);
+        if (publisher) {
+          if (r.collision) publisher->PublishEvent(dds::EventKind::kCollision, vehicle, r.first_collision_s, "lead", "frenet");
+          publisher->PublishEvent(dds::EventKind::kDetach, vehicle, 0.1 * r.steps, "", frenet_sim::EndReasonName(r.end));
+          publisher->Flush();
+        }
         ades.push_back(r.ade_m);
         if (traced && r.collision && collisions < kTracedCollisions) {
           AppendBeliefTrace(beliefs_csv, fmt::format("{},{},{},collision", name, group, r.dataset_episode), trace);
@@ -256,6 +284,9 @@ CommandRunner RegisterEvaluate(CLI::App& app) {
   online->add_option("--out,-o", a->out, "output directory")->required();
   online->add_option("--episodes", a->episodes, "random test episodes per lane group")->capture_default_str();
   online->add_option("--seed", a->seed, "seed of the episode choice and the agents' sampling")->capture_default_str();
+  online->add_flag("--dds", a->dds, "publish every simulated step on Cyclone DDS (loopback config by default)");
+  online->add_option("--dds-domain", a->dds_domain, "DDS domain id")->capture_default_str();
+  online->add_option("--dds-wait", a->dds_wait_s, "wait up to this many seconds for a subscriber before simulating");
   return [a, offline, online] {
     if (offline->parsed()) return RunOffline(*a);
     if (online->parsed()) return RunOnline(*a);
