@@ -35,9 +35,9 @@ class DdsStreaming : public ::testing::Test {
     testing::WriteRandomMlpModel(dir_ / "mlp.json", 5);
   }
   // A mixed-traffic run with a third of the cars model-driven, `end_s` simulated seconds.
-  std::string RunArgs(int domain, double end_s, const std::string& out, bool dds = true) const {
+  std::string RunArgs(int domain, double end_s, const std::string& out, bool dds = true, const std::string& extra = "") const {
     return "run -q -c " + kTraffic + " --share 0.35 --share-model " + (dir_ / "mlp.json").string() + " --seed 2 --end " +
-           std::to_string(end_s) + " --fcd --out " + out + (dds ? " --dds --dds-domain " + std::to_string(domain) : "");
+           std::to_string(end_s) + " --fcd --out " + out + (dds ? " --dds --dds-domain " + std::to_string(domain) : "") + extra;
   }
   static double WallOf(const fs::path& summary) { return ReadJsonFile(summary)["wall_s"].get<double>(); }
   testing::TempDir dir_;
@@ -45,7 +45,7 @@ class DdsStreaming : public ::testing::Test {
 
 TEST_F(DdsStreaming, MonitorReceivesStepsAndLateJoinerGetsMetadata) {
   const int domain = Domain(0);
-  const pid_t sim = testing::StartProgram(kSumo, RunArgs(domain, 900, (dir_ / "sim").string()), (dir_ / "sim.log").string());
+  const pid_t sim = testing::StartProgram(kSumo, RunArgs(domain, 3600, (dir_ / "sim").string()), (dir_ / "sim.log").string());
   std::this_thread::sleep_for(3s);  // the model and run info were published well before the monitor exists
   const testing::RunResult mon = testing::RunProgram(
       kMonitor, "-q --domain " + std::to_string(domain) + " --duration 4 --record " + (dir_ / "rec").string());
@@ -58,7 +58,7 @@ TEST_F(DdsStreaming, MonitorReceivesStepsAndLateJoinerGetsMetadata) {
   ASSERT_EQ(models.size(), 1u);  // transient-local: a late monitor still learns the model
   EXPECT_EQ(models[0]["model_type"], "bc-mlp");
   EXPECT_EQ(models[0]["num_actions"].get<int>(), 3);
-  EXPECT_EQ(ReadJsonFile(dir_ / "rec/run.json")["running"], true);
+  EXPECT_THAT(ReadJsonFile(dir_ / "rec/run.json")["scenario"].get<std::string>(), HasSubstr("traffic.sumocfg"));
   EXPECT_THAT(ReadWholeFile(dir_ / "rec/steps.csv"), HasSubstr(",0,"));  // model id 0 on the samples
   // A recorded vehicle plots as heat maps.
   const std::string steps = ReadWholeFile(dir_ / "rec/steps.csv");
@@ -96,9 +96,10 @@ class MonitoredRun {
 
 TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   const int domain = Domain(1);
-  constexpr double kEnd_s = 3600;  // over 20 s of wall time here: the stopped monitor resumes before the end
+  constexpr double kEnd_s = 3600;  // about 20 s of wall time here
   const auto run = [&](const std::string& name) {
-    const pid_t sim = testing::StartProgram(kSumo, RunArgs(domain, kEnd_s, (dir_ / name).string()), (dir_ / (name + ".log")).string());
+    const pid_t sim =
+        testing::StartProgram(kSumo, RunArgs(domain, kEnd_s, (dir_ / name).string()), (dir_ / (name + ".log")).string());
     return sim;
   };
   // Baseline: a live monitor.
@@ -131,8 +132,18 @@ TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
               WallOf(dir_ / "alone/summary.json"));
   EXPECT_LT(stopped_s, 1.25 * live_s + 0.5);
   EXPECT_LT(killed_s, 1.25 * live_s + 0.5);
-  // The stopped monitor saw samples before the stop and lost the ones in between: visible by sequence.
-  const nlohmann::json rec = ReadJsonFile(dir_ / "stopped-rec/summary.json");
+  EXPECT_GT(ReadJsonFile(dir_ / "stopped-rec/summary.json")["received"].get<long>(), 0);
+  // A monitor paused for 3 s in the middle of a run misses samples: visible as gaps in the sequence numbers.
+  MonitoredRun paused(dir_, "paused", domain);
+  const pid_t sim3 = run("with_paused");
+  std::this_thread::sleep_for(3s);
+  ::kill(paused.monitor(), SIGSTOP);
+  std::this_thread::sleep_for(3s);
+  ::kill(paused.monitor(), SIGCONT);
+  EXPECT_EQ(testing::WaitProgram(sim3), 0);
+  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(paused.Finish(), 0);
+  const nlohmann::json rec = ReadJsonFile(dir_ / "paused-rec/summary.json");
   EXPECT_GT(rec["received"].get<long>(), 0);
   EXPECT_GT(rec["lost"].get<long>(), 0);
   // The live monitor kept up with (nearly) every sample it could see.
