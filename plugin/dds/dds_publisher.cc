@@ -28,30 +28,6 @@ void CopyBounded(char* out, std::size_t capacity, const std::string& text) {
 
 std::int64_t Milliseconds(double time_s) { return std::llround(time_s * 1000.0); }
 
-dds_qos_t* StepQos() {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  return q;
-}
-
-dds_qos_t* MetadataQos() {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
-  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
-  return q;
-}
-
-dds_qos_t* EventQos() {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 64);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  return q;
-}
-
 int Writer(int participant, const dds_topic_descriptor_t* type, const char* name, dds_qos_t* qos) {
   const int topic = Check(dds_create_topic(participant, type, name, qos, nullptr), name);
   const int writer = Check(dds_create_writer(participant, topic, qos, nullptr), name);
@@ -60,6 +36,15 @@ int Writer(int participant, const dds_topic_descriptor_t* type, const char* name
 }
 
 }  // namespace
+
+dds_qos_t* TopicQos(TopicKind kind) {
+  dds_qos_t* q = dds_create_qos();
+  const bool step = kind == TopicKind::kStep;
+  dds_qset_reliability(q, step ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE, step ? 0 : DDS_MSECS(100));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kind == TopicKind::kEvent ? 64 : 1);
+  dds_qset_durability(q, kind == TopicKind::kMetadata ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  return q;
+}
 
 std::string LoopbackConfigPath() { return AIDA_DDS_CONFIG; }
 
@@ -73,10 +58,10 @@ StepPublisher::StepPublisher(PublisherOptions options) : options_(std::move(opti
   UseLoopbackConfigUnlessSet();
   participant_ = Check(dds_create_participant(options_.domain, nullptr, nullptr), "participant");
   dds_write_set_batch(true);  // applies to the domains that exist, so after the participant; see Flush()
-  step_writer_ = Writer(participant_, &aida_dds_AgentStep_desc, kStepTopic, StepQos());
-  model_writer_ = Writer(participant_, &aida_dds_ModelInfo_desc, kModelTopic, MetadataQos());
-  run_writer_ = Writer(participant_, &aida_dds_RunInfo_desc, kRunTopic, MetadataQos());
-  event_writer_ = Writer(participant_, &aida_dds_Event_desc, kEventTopic, EventQos());
+  step_writer_ = Writer(participant_, &aida_dds_AgentStep_desc, kStepTopic, TopicQos(TopicKind::kStep));
+  model_writer_ = Writer(participant_, &aida_dds_ModelInfo_desc, kModelTopic, TopicQos(TopicKind::kMetadata));
+  run_writer_ = Writer(participant_, &aida_dds_RunInfo_desc, kRunTopic, TopicQos(TopicKind::kMetadata));
+  event_writer_ = Writer(participant_, &aida_dds_Event_desc, kEventTopic, TopicQos(TopicKind::kEvent));
   PublishRun(true);
   PublishEvent(EventKind::kRunStart, "", 0.0, "", options_.scenario);
   Flush();

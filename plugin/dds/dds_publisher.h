@@ -14,6 +14,8 @@
 #include "model_io/model_file.h"
 #include "models/agent.h"
 
+struct dds_qos;  // Cyclone's dds_qos_t
+
 namespace aida::dds {
 
 // The loopback-only Cyclone configuration shipped in plugin/dds/ (only `lo`, no multicast, peer 127.0.0.1).
@@ -28,6 +30,12 @@ inline constexpr const char* kStepTopic = "aida/agent_step";
 inline constexpr const char* kModelTopic = "aida/model_info";
 inline constexpr const char* kRunTopic = "aida/run_info";
 inline constexpr const char* kEventTopic = "aida/event";
+
+// The QoS of each kind of topic, for writers and readers alike (a reader requests what the writer offers):
+// steps best effort, volatile, KEEP_LAST 1; metadata reliable, transient-local, KEEP_LAST 1; events
+// reliable, volatile, KEEP_LAST 64. The caller owns the result (dds_delete_qos).
+enum class TopicKind { kStep, kMetadata, kEvent };
+dds_qos* TopicQos(TopicKind kind);
 
 enum class EventKind { kRunStart = 0, kRunEnd = 1, kAttach = 2, kDetach = 3, kCollision = 4 };
 

@@ -49,11 +49,12 @@ int Reader(int participant, const dds_topic_descriptor_t* type, const char* name
   return reader;
 }
 
-dds_qos_t* Qos(dds_reliability_kind_t reliability, dds_durability_kind_t durability, int depth) {
-  dds_qos_t* q = dds_create_qos();
-  dds_qset_reliability(q, reliability, DDS_MSECS(100));
-  dds_qset_durability(q, durability);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+// The step reader keeps up to 64 samples per vehicle (the writer keeps 1), so a monitor that falls briefly
+// behind loses nothing; `reliable` requests what the writer cannot offer (reported as incompatible QoS).
+dds_qos_t* StepReaderQos(bool reliable) {
+  dds_qos_t* q = dds::TopicQos(dds::TopicKind::kStep);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 64);
+  if (reliable) dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   return q;
 }
 
@@ -94,12 +95,10 @@ int TakeAll(int reader, F&& handle) {
 Subscriber::Subscriber(int domain, bool reliable_steps) {
   dds::UseLoopbackConfigUnlessSet();
   participant_ = Check(dds_create_participant(domain, nullptr, nullptr), "participant");
-  step_reader_ = Reader(participant_, &aida_dds_AgentStep_desc, dds::kStepTopic,
-                        Qos(reliable_steps ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE, 64));
-  model_reader_ = Reader(participant_, &aida_dds_ModelInfo_desc, dds::kModelTopic,
-                         Qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1));
-  run_reader_ = Reader(participant_, &aida_dds_RunInfo_desc, dds::kRunTopic, Qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, 1));
-  event_reader_ = Reader(participant_, &aida_dds_Event_desc, dds::kEventTopic, Qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, 64));
+  step_reader_ = Reader(participant_, &aida_dds_AgentStep_desc, dds::kStepTopic, StepReaderQos(reliable_steps));
+  model_reader_ = Reader(participant_, &aida_dds_ModelInfo_desc, dds::kModelTopic, dds::TopicQos(dds::TopicKind::kMetadata));
+  run_reader_ = Reader(participant_, &aida_dds_RunInfo_desc, dds::kRunTopic, dds::TopicQos(dds::TopicKind::kMetadata));
+  event_reader_ = Reader(participant_, &aida_dds_Event_desc, dds::kEventTopic, dds::TopicQos(dds::TopicKind::kEvent));
   waitset_ = Check(dds_create_waitset(participant_), "waitset");
   for (int reader : {step_reader_, model_reader_, run_reader_, event_reader_}) {
     const int condition = Check(dds_create_readcondition(reader, DDS_ANY_STATE), "read condition");
