@@ -19,7 +19,13 @@ namespace aida::models {
 // z-scoring of the BC/AIDA inputs (gap, rel_speed, tau_inv).
 struct InputScaling {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sd = Eigen::Vector3d::Ones();
+  // ((gap, rel_speed, tau_inv) - mean) / sd
+  Eigen::Vector3d Scale(const features::CarFollowingObservation& o) const {
+    return (Eigen::Vector3d(o.gap_m, o.rel_speed_mps, o.tau_inv_per_s) - mean).cwiseQuotient(sd);
+  }
 };
+
+class FleetObserver;
 
 class DriverAgent {
  public:
@@ -36,6 +42,8 @@ class DriverAgent {
   virtual void SetTakenAction(int /*action*/) {}
   // Belief over hidden states after the latest Observe (AIDA); empty for the others.
   virtual const Eigen::VectorXd& Belief() const { return EmptyVector(); }
+  // A fleet stepper for agents of this one's model (see FleetObserver); by default one Observe per agent.
+  virtual std::unique_ptr<FleetObserver> MakeFleetObserver() const;
 
  protected:
   static const Eigen::VectorXd& EmptyVector() {
@@ -59,6 +67,18 @@ class IdmAgent final : public DriverAgent {
   features::CarFollowingObservation observation_;
 };
 
+// Many agents of one model stepped together, as the SUMO controller steps its vehicles. An agent's Observe
+// is a chain of matrix-vector products with parameters shared by all agents of the model; a fleet stacks
+// the agents' inputs and states as columns, so each layer is one matrix-matrix product over the fleet (the
+// BC models: several times cheaper per agent). Results equal each agent's own Observe to rounding.
+class FleetObserver {
+ public:
+  virtual ~FleetObserver() = default;
+  // agents[i]->Observe(observations[i]) for i < n. Every agent must be of the model the fleet was made from
+  // (checked; AIDA_ASSERT aborts otherwise). Allocates only when n exceeds every earlier n.
+  virtual void Observe(DriverAgent* const* agents, const features::CarFollowingObservation* observations, std::size_t n) = 0;
+};
+
 // Draws an index from a probability vector with one uniform number (inverse CDF).
 int SampleCategorical(const Eigen::VectorXd& probabilities, std::mt19937_64& rng);
 
@@ -76,6 +96,8 @@ class MlpEvaluator {
   // Softmax of the MLP's output for `input`, written to `probabilities`.
   void Probabilities(const Eigen::VectorXd& input, Eigen::VectorXd& probabilities);
   const MlpLayout& layout() const { return layout_; }
+  const SharedParameters& parameters() const { return parameters_; }
+  Eigen::Index offset() const { return theta_ - parameters_->data(); }
 
  private:
   MlpLayout layout_;
@@ -83,6 +105,28 @@ class MlpEvaluator {
   const double* theta_;  // parameters_->data() + offset
   std::vector<Eigen::VectorXd> buffers_;  // one per layer output
 };
+
+// The MLP on many inputs at once: column i of the input is one sample (rows = first layer).
+class MlpColumns {
+ public:
+  MlpColumns(MlpLayout layout, SharedParameters parameters, Eigen::Index offset = 0);
+  // Outputs for the first n columns of `input`, in the first n columns of the returned matrix; valid until
+  // the next call.
+  const Eigen::MatrixXd& Evaluate(const Eigen::MatrixXd& input, Eigen::Index n);
+
+ private:
+  MlpLayout layout_;
+  SharedParameters parameters_;
+  const double* theta_;
+  std::vector<Eigen::MatrixXd> buffers_;  // one per layer output, columns grown on demand
+};
+
+// probabilities = softmax(logits), max-shifted.
+template <typename Logits>
+void SoftmaxInto(const Logits& logits, Eigen::VectorXd& probabilities) {
+  probabilities = (logits.array() - logits.maxCoeff()).exp();
+  probabilities /= probabilities.sum();
+}
 
 class BcMlpAgent final : public DriverAgent {
  public:
@@ -93,8 +137,10 @@ class BcMlpAgent final : public DriverAgent {
   void Observe(const features::CarFollowingObservation& o) override;
   const Eigen::VectorXd& ActionProbabilities() const override { return probabilities_; }
   double SampleAcceleration(std::mt19937_64& rng) override { return action_means_[SampleCategorical(probabilities_, rng)]; }
+  std::unique_ptr<FleetObserver> MakeFleetObserver() const override;
 
  private:
+  friend class BcMlpFleet;
   MlpEvaluator mlp_;
   InputScaling scaling_;
   Eigen::VectorXd action_means_, input_, probabilities_;
@@ -109,13 +155,15 @@ class BcRnnAgent final : public DriverAgent {
   void Observe(const features::CarFollowingObservation& o) override;
   const Eigen::VectorXd& ActionProbabilities() const override { return probabilities_; }
   double SampleAcceleration(std::mt19937_64& rng) override { return action_means_[SampleCategorical(probabilities_, rng)]; }
+  std::unique_ptr<FleetObserver> MakeFleetObserver() const override;
 
  private:
+  friend class BcRnnFleet;
   BcRnnLayout layout_;
   SharedParameters theta_;
   MlpEvaluator head_;
   InputScaling scaling_;
-  Eigen::VectorXd action_means_, input_, h_, gates_i_, gates_h_, probabilities_;
+  Eigen::VectorXd action_means_, input_, h_, gates_i_, gates_h_, rz_, n_, probabilities_;
 };
 
 }  // namespace aida::models

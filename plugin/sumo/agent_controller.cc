@@ -47,6 +47,7 @@ int AgentController::ModelIndex(const std::string& path, const std::string& cont
     Model m;
     m.path = path;
     m.factory = std::make_unique<model_io::AgentFactory>(model_io::ReadModelFile(path), path);
+    m.fleet = m.factory->Make()->MakeFleetObserver();
     models_.push_back(std::move(m));
   } catch (const InputError& e) {
     throw InputError({context, 0, kModelParameter}, std::string("cannot drive with this model: ") + e.what());
@@ -146,35 +147,57 @@ void AgentController::Report(const Vehicle& v, double speed_after_mps) {
   callback_(s);
 }
 
+const AgentController::Vehicle* AgentController::ControlledLeader(Vehicle& v) const {
+  // The slot remembered from the last step is checked first (it moves only on a release).
+  if (v.leader_slot < vehicles_.size() && vehicles_[v.leader_slot].id == v.leader) return &vehicles_[v.leader_slot];
+  const auto it = index_.find(v.leader);
+  if (it == index_.end()) return nullptr;
+  v.leader_slot = it->second;
+  return &vehicles_[it->second];
+}
+
 void AgentController::BeforeStep() {
   const double time_s = libsumo::Simulation::getTime();
-  // Phase 1: read every vehicle and its leader from SUMO; report the outcome of the previous step.
+  // Phase 1: read every vehicle's speed from SUMO and report the outcome of the previous step; then the
+  // leaders (a controlled leader's speed comes from this table: one libsumo lookup less per vehicle).
   std::vector<std::string> vanished;
   for (Vehicle& v : vehicles_) {
     try {
       const double speed = libsumo::Vehicle::getSpeed(v.id);
       if (v.commanded) Report(v, speed);
       v.speed_mps = speed;
-      const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(v.id, features::kNoLeadGap_m);
-      const double gap_m = leader.second + v.min_gap_m;  // getLeader excludes the ego's minGap
-      if (leader.first.empty() || gap_m > features::kNoLeadGap_m) {
-        v.leader.clear();
-        v.observation = features::ObserveNoLead(speed);
-      } else {
-        if (leader.first != v.leader) {
-          v.leader = leader.first;
-          v.leader_width_m = libsumo::Vehicle::getWidth(v.leader);
-        }
-        v.observation = features::ObserveGap(gap_m, speed, libsumo::Vehicle::getSpeed(v.leader), v.leader_width_m);
-      }
     } catch (const libsumo::TraCIException&) {
       vanished.push_back(v.id);  // removed behind our back (e.g. by the embedding program)
     }
   }
   for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished, "vanished");
-  // Phase 2: every agent acts.
   for (Vehicle& v : vehicles_) {
-    v.agent->Observe(v.observation);
+    const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(v.id, features::kNoLeadGap_m);
+    const double gap_m = leader.second + v.min_gap_m;  // getLeader excludes the ego's minGap
+    if (leader.first.empty() || gap_m > features::kNoLeadGap_m) {
+      v.leader.clear();
+      v.observation = features::ObserveNoLead(v.speed_mps);
+      continue;
+    }
+    if (leader.first != v.leader) {
+      v.leader = leader.first;
+      v.leader_width_m = libsumo::Vehicle::getWidth(v.leader);
+    }
+    const Vehicle* controlled_leader = ControlledLeader(v);
+    const double leader_speed_mps = controlled_leader ? controlled_leader->speed_mps : libsumo::Vehicle::getSpeed(v.leader);
+    v.observation = features::ObserveGap(gap_m, v.speed_mps, leader_speed_mps, v.leader_width_m);
+  }
+  // Phase 2: the agents of each model observe together; then every agent acts.
+  for (Model& m : models_) {
+    m.members.clear();
+    m.observations.clear();
+  }
+  for (Vehicle& v : vehicles_) {
+    models_[v.model].members.push_back(v.agent.get());
+    models_[v.model].observations.push_back(v.observation);
+  }
+  for (Model& m : models_) m.fleet->Observe(m.members.data(), m.observations.data(), m.members.size());
+  for (Vehicle& v : vehicles_) {
     const double accel_mps2 = v.agent->SampleAcceleration(*v.rng);
     v.sampled_accel_mps2 = accel_mps2;
     v.commanded_mps = std::max(0.0, v.speed_mps + accel_mps2 * step_s_);

@@ -15,8 +15,9 @@
 // the bridge adds it back once, giving the bumper gap preprocessing computes; no leader within 60 m is the
 // no-lead observation), the agent's acceleration a, and setSpeed(max(0, v + a dt)) under the configured
 // speed mode. The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
-// reported then (step callback) beside the commanded one. BeforeStep works in phases (read all vehicles
-// from SUMO, run all agents, command all speeds) so the models' parameters stay in cache across agents.
+// reported then (step callback) beside the commanded one. BeforeStep works in phases: read all vehicles
+// from SUMO, step all agents of each model together (models::FleetObserver: one matrix-matrix product per
+// layer for the BC networks), sample and command all speeds.
 #pragma once
 
 #include <cstdint>
@@ -106,6 +107,10 @@ class AgentController {
   struct Model {
     std::string path;
     std::unique_ptr<model_io::AgentFactory> factory;
+    std::unique_ptr<models::FleetObserver> fleet;  // steps all of this model's agents together
+    // This step's members of the fleet and their observations (capacity kept across steps).
+    std::vector<models::DriverAgent*> members;
+    std::vector<features::CarFollowingObservation> observations;
   };
   struct Vehicle {
     std::string id;
@@ -119,6 +124,7 @@ class AgentController {
     double step_time_s = 0;                // start of the commanded step
     std::string leader;
     double leader_width_m = 0;             // cached while the leader stays the same
+    std::size_t leader_slot = SIZE_MAX;    // the leader's slot in vehicles_ when last found there
     features::CarFollowingObservation observation;
   };
 
@@ -128,6 +134,8 @@ class AgentController {
   void Release(const std::string& vehicle, long ControllerSummary::*counter, const char* reason);
   void Notify(ControllerEvent::Kind kind, const std::string& vehicle, const std::string& other, const std::string& detail);
   void Report(const Vehicle& v, double speed_after_mps);
+  // v's leader when it is controlled too (its speed is then in the table), else nullptr.
+  const Vehicle* ControlledLeader(Vehicle& v) const;
 
   ControllerOptions options_;
   double step_s_ = 0.1;

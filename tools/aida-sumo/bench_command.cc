@@ -1,5 +1,7 @@
-// `aida-sumo bench`: the cost of model-driven vehicles in SUMO. A 4-lane straight highway with N vehicles
-// (default 1000) in dense traffic at 0.1 s steps, run in this process once with SUMO's built-in IDM and
+// `aida-sumo bench`: the cost of model-driven vehicles in SUMO. A 4-lane straight highway of 500 m edges
+// (as imported highways are split; SUMO's own step then includes edge transitions and route look-ahead)
+// with N vehicles (default 1000) in dense traffic at 0.1 s steps, lane changes by SUMO's LC2013 in every
+// variant, run in this process once with SUMO's built-in IDM and
 // once per agent (our IDM with the same parameters, and the AIDA / BC-RNN model files given) driving every
 // vehicle; repetitions interleaved, medians reported as us per vehicle-step and as the ratio to the
 // built-in run. Targets (issue): IDM agent <= 1.3x, AIDA <= 1.5x, BC-RNN <= 2x.
@@ -32,7 +34,7 @@ struct BenchArgs {
 };
 
 constexpr int kLanes = 4;
-constexpr double kSpacing_m = 24;
+constexpr double kSpacing_m = 24, kSegment_m = 500;
 
 // The IDM every variant uses: SUMO's vType attributes and our model file share these values.
 constexpr double kV0 = 20, kTau = 1.2, kMinGap = 2, kAccel = 1.0, kDecel = 2.0;
@@ -46,19 +48,22 @@ void WriteIdmModel(const fs::path& path, const std::string& template_model) {
   model_io::WriteModelFile(path, m);
 }
 
-fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std::string& model, int vehicles, double length_m) {
+fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std::string& model, int vehicles,
+                     const sumo::StraightNetworkSpec& road, double front_m) {
   const fs::path path = dir / (variant + ".rou.xml");
   std::ofstream f(path);
   f << fmt::format("<routes>\n  <vType id=\"car\" carFollowModel=\"IDM\" length=\"4.5\" minGap=\"{}\" maxSpeed=\"{}\" accel=\"{}\" decel=\"{}\" "
                    "tau=\"{}\" sigma=\"0\" speedDev=\"0\" emergencyDecel=\"9\">\n",
                    kMinGap, kV0, kAccel, kDecel, kTau);
   if (!model.empty()) f << fmt::format("    <param key=\"aida.model\" value=\"{}\"/>\n", model);
-  f << "  </vType>\n  <route id=\"r\" edges=\"road0\"/>\n";
+  f << "  </vType>\n";
   for (int i = 0; i < vehicles; ++i) {
     const int lane = i % kLanes, slot = i / kLanes;
-    f << fmt::format("  <vehicle id=\"v{}\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"{}\" departPos=\"{:.1f}\" departSpeed=\"{}\" "
-                     "insertionChecks=\"none\"/>\n",
-                     i, lane, length_m - 50 - slot * kSpacing_m - (lane % 2) * 0.5 * kSpacing_m, 10 + lane);
+    const double x_m = front_m - slot * kSpacing_m - (lane % 2) * 0.5 * kSpacing_m;
+    const sumo::StraightPosition at = sumo::PositionOnStraightRoad(road, 0, x_m);
+    f << fmt::format("  <vehicle id=\"v{}\" type=\"car\" depart=\"0\" departLane=\"{}\" departPos=\"{:.1f}\" departSpeed=\"{}\" "
+                     "insertionChecks=\"none\">\n    <route edges=\"{}\"/>\n  </vehicle>\n",
+                     i, lane, at.pos_m, 10 + lane, sumo::RouteFromStraightPosition(road, 0, x_m));
   }
   f << "</routes>\n";
   return path;
@@ -96,8 +101,10 @@ double Median(std::vector<double> v) {
 
 int RunBench(const BenchArgs& a) {
   const fs::path work = a.work;
-  const double length_m = 100 + (a.vehicles / kLanes + 1) * kSpacing_m;
-  const fs::path net = sumo::BuildStraightNetwork(work, {1, kLanes, length_m + 3000, 30.0, 50.0});
+  // The platoon's front starts 50 m past its tail's length; 3 km of road ahead.
+  const double front_m = 50 + (a.vehicles / kLanes + 1) * kSpacing_m;
+  const sumo::StraightNetworkSpec road{1, kLanes, front_m + 3000, 30.0, 50.0, kSegment_m};
+  const fs::path net = sumo::BuildStraightNetwork(work, road);
   struct Variant {
     std::string name, model;
     double target;  // ratio to the built-in run (with DDS: to the same model without DDS)
@@ -118,9 +125,9 @@ int RunBench(const BenchArgs& a) {
     variants.push_back({"aida+dds", fs::absolute(a.aida).string(), 1.10, {}, {}, true});
     publisher = std::make_unique<dds::StepPublisher>(dds::PublisherOptions{0, "aida-sumo-bench", "bench highway", 1, 0.1});
   }
-  for (Variant& v : variants) v.routes = WriteRoutes(work, v.name, v.model, a.vehicles, length_m);
-  fmt::print("aida-sumo bench: {} vehicles on {} lanes, {} steps of 0.1 s, {} repetitions (interleaved)\n", a.vehicles, kLanes, a.steps,
-             a.repetitions);
+  for (Variant& v : variants) v.routes = WriteRoutes(work, v.name, v.model, a.vehicles, road, front_m);
+  fmt::print("aida-sumo bench: {} vehicles on {} lanes ({:.1f} km in {:.0f} m edges), {} steps of 0.1 s, {} repetitions (interleaved)\n",
+             a.vehicles, kLanes, road.length_m / 1000, kSegment_m, a.steps, a.repetitions);
   for (int r = 0; r < a.repetitions; ++r) {
     for (Variant& v : variants) v.us.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps, v.dds ? publisher.get() : nullptr));
   }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -129,6 +130,84 @@ TEST(DriverAgents, SteppingAllocatesNothing) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+// A fleet of agents of one model stepped together gives each agent the probabilities (and, for the GRU,
+// the hidden state that carries into later steps) of its own Observe. Fleet members join and leave between
+// steps, so columns change owners; the fleet allocates only when it grows past its largest size.
+template <typename MakeAgent>
+void ExpectFleetMatchesSingleSteps(MakeAgent make) {
+  constexpr int kAgents = 7, kSteps = 12;
+  std::vector<std::unique_ptr<DriverAgent>> fleet, alone;
+  for (int i = 0; i < kAgents; ++i) {
+    fleet.push_back(make());
+    alone.push_back(make());
+  }
+  const std::unique_ptr<FleetObserver> observer = fleet[0]->MakeFleetObserver();
+  const auto obs = Observations(kAgents * kSteps);
+  long allocations_after_growth = 0;
+  for (int t = 0; t < kSteps; ++t) {
+    // Step t drives agents (t % 3) .. kAgents-1, in reverse order at odd steps.
+    std::vector<DriverAgent*> members;
+    std::vector<features::CarFollowingObservation> member_obs;
+    for (int i = t % 3; i < kAgents; ++i) {
+      members.push_back(fleet[i].get());
+      member_obs.push_back(obs[t * kAgents + i]);
+      alone[i]->Observe(obs[t * kAgents + i]);
+    }
+    if (t % 2) {
+      std::reverse(members.begin(), members.end());
+      std::reverse(member_obs.begin(), member_obs.end());
+    }
+    const long before = g_allocations.load();
+    observer->Observe(members.data(), member_obs.data(), members.size());
+    if (t > 0) allocations_after_growth += g_allocations.load() - before;
+    for (int i = t % 3; i < kAgents; ++i) {
+      const Eigen::VectorXd &p = fleet[i]->ActionProbabilities(), &q = alone[i]->ActionProbabilities();
+      ASSERT_EQ(p.size(), q.size());
+      if (p.size() > 0) {
+        ASSERT_LT((p - q).cwiseAbs().maxCoeff(), 1e-12) << "step " << t << " agent " << i;
+      }
+      std::mt19937_64 rng_p(t), rng_q(t);
+      ASSERT_EQ(fleet[i]->SampleAcceleration(rng_p), alone[i]->SampleAcceleration(rng_q)) << "step " << t << " agent " << i;
+    }
+  }
+  EXPECT_EQ(allocations_after_growth, 0);  // the largest fleet came first
+}
+
+TEST(FleetObserver, BcMlpFleetEqualsEachAgentsObserve) {
+  const MlpLayout mlp({3, 9, 8, 5});
+  const SharedParameters theta = std::make_shared<const Eigen::VectorXd>(InitialiseMlp(mlp, 1));
+  ExpectFleetMatchesSingleSteps([&] { return std::make_unique<BcMlpAgent>(mlp, theta, Scaling(), Eigen::VectorXd::LinSpaced(5, -1, 1)); });
+}
+
+TEST(FleetObserver, BcRnnFleetEqualsEachAgentsObserveAcrossSteps) {
+  const BcRnnLayout rnn(3, 6, {7}, 4);
+  Eigen::VectorXd theta(rnn.num_parameters());
+  theta << InitialiseGru(rnn.gru, 1), InitialiseMlp(rnn.head, 2);
+  theta.segment(rnn.gru.h0(), 6).setConstant(0.3);
+  const SharedParameters shared = std::make_shared<const Eigen::VectorXd>(theta);
+  ExpectFleetMatchesSingleSteps([&] { return std::make_unique<BcRnnAgent>(rnn, shared, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1)); });
+}
+
+TEST(FleetObserver, OtherModelsStepOneByOne) {
+  ExpectFleetMatchesSingleSteps([] { return std::make_unique<IdmAgent>(IdmParameters{14, 1.1, 2.0, 1.2, 1.8}); });
+}
+
+TEST(FleetObserverDeathTest, AnAgentOfAnotherModelAborts) {
+  const BcRnnLayout rnn(3, 6, {7}, 4);
+  Eigen::VectorXd theta(rnn.num_parameters());
+  theta << InitialiseGru(rnn.gru, 1), InitialiseMlp(rnn.head, 2);
+  BcRnnAgent mine(rnn, theta, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1));
+  BcRnnAgent other(rnn, theta, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1));  // same values, another model
+  IdmAgent idm({14, 1.1, 2.0, 1.2, 1.8});
+  const auto observer = mine.MakeFleetObserver();
+  const features::CarFollowingObservation o{20, 0, 0, 10};
+  for (DriverAgent* foreign : std::initializer_list<DriverAgent*>{&other, &idm}) {
+    DriverAgent* members[] = {&mine, foreign};
+    const features::CarFollowingObservation observations[] = {o, o};
+    EXPECT_DEATH(observer->Observe(members, observations, 2), "another");
+  }
 }
 
 }  // namespace
