@@ -65,6 +65,7 @@ StepPublisher::StepPublisher(PublisherOptions options) : options_(std::move(opti
   PublishRun(true);
   PublishEvent(EventKind::kRunStart, "", 0.0, "", options_.scenario);
   Flush();
+  writer_ = std::thread([this] { WriterLoop(); });
 }
 
 bool StepPublisher::WaitForSubscriber(double timeout_s) {
@@ -79,10 +80,117 @@ bool StepPublisher::WaitForSubscriber(double timeout_s) {
 }
 
 void StepPublisher::Flush() {
-  for (int writer : {step_writer_, event_writer_, model_writer_, run_writer_}) dds_write_flush(writer);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!writer_error_.empty()) throw InputError({"dds", 0, kStepTopic}, "writing step samples failed: " + writer_error_);
+    if (queued_.records.size() + filling_.records.size() > kMaxQueuedRecords) {
+      // The writer thread is far behind: the queued steps are dropped (their retirements carried over).
+      for (const StepRecord& r : queued_.records) {
+        if (r.retire) filling_.records.push_back(r);
+      }
+      dropped_ += static_cast<long>(std::count_if(queued_.records.begin(), queued_.records.end(), [](const StepRecord& r) { return !r.retire; }));
+      queued_.clear();
+    }
+    queued_.Append(filling_);
+  }
+  wake_.notify_one();
+  filling_.clear();
+  for (int writer : {event_writer_, model_writer_, run_writer_}) dds_write_flush(writer);
+}
+
+void StepPublisher::StepBatch::Append(const StepBatch& other) {
+  const auto offset = static_cast<std::uint32_t>(values.size());
+  const std::size_t first = records.size();
+  records.insert(records.end(), other.records.begin(), other.records.end());
+  values.insert(values.end(), other.values.begin(), other.values.end());
+  for (std::size_t i = first; i < records.size(); ++i) {
+    records[i].belief_begin += offset;
+    records[i].probabilities_begin += offset;
+  }
+  // Samples of one Flush are sent together; between Flushes the writer flushes (a vehicle may recur).
+  if (!other.records.empty()) flush_points.push_back(records.size());
+}
+
+void StepPublisher::WriterLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    wake_.wait(lock, [this] { return !queued_.records.empty() || stop_; });
+    if (queued_.records.empty()) return;  // stopped, and every step handed over is written
+    std::swap(queued_, writing_);
+    queued_.clear();
+    lock.unlock();
+    try {
+      WriteBatch(writing_);
+    } catch (const std::exception& e) {
+      lock.lock();
+      writer_error_ = e.what();  // reported by the next Flush
+      continue;
+    }
+    lock.lock();
+  }
+}
+
+void StepPublisher::WriteBatch(StepBatch& batch) {
+  long written = 0, bytes = 0;
+  std::size_t next_flush = 0;
+  for (std::size_t i = 0; i < batch.records.size(); ++i) {
+    if (next_flush < batch.flush_points.size() && i == batch.flush_points[next_flush]) {
+      dds_write_flush(step_writer_);
+      ++next_flush;
+    }
+    const StepRecord& r = batch.records[i];
+    if (r.retire) {
+      const auto it = instances_.find(r.vehicle);
+      if (it != instances_.end()) {
+        dds_write_flush(step_writer_);  // the vehicle's last samples go out before the unregistration
+        dds_unregister_instance_ih(step_writer_, it->second);
+        instances_.erase(it);
+      }
+      continue;
+    }
+    aida_dds_AgentStep s{};
+    std::memcpy(s.vehicle, r.vehicle, sizeof s.vehicle);
+    s.sim_time_ms = r.sim_time_ms;
+    s.sequence_number = r.sequence_number;
+    s.model_id = r.model_id;
+    s.gap_m = r.observation[0];
+    s.rel_speed_mps = r.observation[1];
+    s.tau_inv_per_s = r.observation[2];
+    s.speed_mps = r.observation[3];
+    s.belief._buffer = batch.values.data() + r.belief_begin;
+    s.belief._length = s.belief._maximum = r.belief_size;
+    s.action_probabilities._buffer = batch.values.data() + r.probabilities_begin;
+    s.action_probabilities._length = s.action_probabilities._maximum = r.probabilities_size;
+    s.action = r.action;
+    s.commanded_accel_mps2 = r.commanded_accel_mps2;
+    s.realised_accel_mps2 = r.realised_accel_mps2;
+    auto [instance, first] = instances_.try_emplace(r.vehicle, 0);
+    if (first) {
+      // Registered once, the instance stays in the writer's table: otherwise Cyclone drops an instance
+      // with no unacknowledged data after each best-effort write and rebuilds it (key hash, allocations).
+      Check(dds_register_instance(step_writer_, &instance->second, &s), kStepTopic);
+    }
+    Check(dds_write(step_writer_, &s), kStepTopic);
+    ++written;
+    bytes += static_cast<long>(std::strlen(r.vehicle) + 8 + 8 + 4 + 16 + 4 * (r.belief_size + r.probabilities_size) + 8 + 2 + 8);
+  }
+  dds_write_flush(step_writer_);
+  samples_ += written;
+  payload_bytes_ += bytes;
 }
 
 StepPublisher::~StepPublisher() {
+  try {
+    Flush();  // the last batch
+  } catch (...) {
+    // Never throw from a destructor.
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  writer_.join();
   try {
     PublishEvent(EventKind::kRunEnd, "", 0.0, "", options_.scenario);
     PublishRun(false);
@@ -90,7 +198,7 @@ StepPublisher::~StepPublisher() {
     dds_wait_for_acks(event_writer_, DDS_SECS(1));
     dds_wait_for_acks(run_writer_, DDS_SECS(1));
   } catch (...) {
-    // Never throw from a destructor; the participant goes away below.
+    // The participant goes away below.
   }
   dds_delete(participant_);
 }
@@ -133,34 +241,29 @@ std::uint32_t StepPublisher::AddModel(const std::string& file, const model_io::M
 
 void StepPublisher::PublishStep(const std::string& vehicle, std::uint32_t model_id, double time_s, const features::CarFollowingObservation& o,
                                 const models::DriverAgent& agent, double accel_mps2, double commanded_accel_mps2, double realised_accel_mps2) {
-  aida_dds_AgentStep s{};
-  CopyBounded(s.vehicle, sizeof s.vehicle, vehicle);
-  s.sim_time_ms = Milliseconds(time_s);
-  s.sequence_number = sequence_[vehicle]++;
-  s.model_id = model_id;
-  s.gap_m = static_cast<float>(o.gap_m);
-  s.rel_speed_mps = static_cast<float>(o.rel_speed_mps);
-  s.tau_inv_per_s = static_cast<float>(o.tau_inv_per_s);
-  s.speed_mps = static_cast<float>(o.speed_mps);
-  const Eigen::VectorXd& belief = agent.Belief();
-  const Eigen::VectorXd& pi = agent.ActionProbabilities();
-  belief_.assign(belief.data(), belief.data() + std::min<Eigen::Index>(belief.size(), 256));
-  probabilities_.assign(pi.data(), pi.data() + std::min<Eigen::Index>(pi.size(), 64));
-  s.belief._buffer = belief_.data();
-  s.belief._length = s.belief._maximum = static_cast<std::uint32_t>(belief_.size());
-  s.action_probabilities._buffer = probabilities_.data();
-  s.action_probabilities._length = s.action_probabilities._maximum = static_cast<std::uint32_t>(probabilities_.size());
-  s.action = -1;
-  if (!probabilities_.empty() && model_id < action_means_.size()) {
+  StepRecord& r = filling_.records.emplace_back();
+  CopyBounded(r.vehicle, sizeof r.vehicle, vehicle);
+  r.sim_time_ms = Milliseconds(time_s);
+  r.sequence_number = sequence_[vehicle]++;
+  r.model_id = model_id;
+  r.observation[0] = static_cast<float>(o.gap_m);
+  r.observation[1] = static_cast<float>(o.rel_speed_mps);
+  r.observation[2] = static_cast<float>(o.tau_inv_per_s);
+  r.observation[3] = static_cast<float>(o.speed_mps);
+  const auto append = [&values = filling_.values](const Eigen::VectorXd& v, Eigen::Index max, std::uint32_t& begin, std::uint32_t& size) {
+    begin = static_cast<std::uint32_t>(values.size());
+    size = static_cast<std::uint32_t>(std::min(v.size(), max));
+    values.insert(values.end(), v.data(), v.data() + size);
+  };
+  append(agent.Belief(), 256, r.belief_begin, r.belief_size);
+  append(agent.ActionProbabilities(), 64, r.probabilities_begin, r.probabilities_size);
+  if (r.probabilities_size > 0 && model_id < action_means_.size()) {
     const auto& means = action_means_[model_id];
     const auto it = std::find(means.begin(), means.end(), accel_mps2);
-    if (it != means.end()) s.action = static_cast<std::int16_t>(it - means.begin());
+    if (it != means.end()) r.action = static_cast<std::int16_t>(it - means.begin());
   }
-  s.commanded_accel_mps2 = static_cast<float>(commanded_accel_mps2);
-  s.realised_accel_mps2 = static_cast<float>(realised_accel_mps2);
-  Check(dds_write(step_writer_, &s), kStepTopic);
-  ++samples_;
-  payload_bytes_ += static_cast<long>(vehicle.size() + 8 + 8 + 4 + 16 + 4 * (belief_.size() + probabilities_.size()) + 8 + 2 + 8);
+  r.commanded_accel_mps2 = static_cast<float>(commanded_accel_mps2);
+  r.realised_accel_mps2 = static_cast<float>(realised_accel_mps2);
 }
 
 void StepPublisher::PublishEvent(EventKind kind, const std::string& vehicle, double time_s, const std::string& other,
@@ -172,6 +275,11 @@ void StepPublisher::PublishEvent(EventKind kind, const std::string& vehicle, dou
   CopyBounded(e.other, sizeof e.other, other);
   e.detail = const_cast<char*>(detail.c_str());
   Check(dds_write(event_writer_, &e), kEventTopic);
+  if (kind == EventKind::kDetach && sequence_.erase(vehicle) > 0) {
+    StepRecord& r = filling_.records.emplace_back();
+    CopyBounded(r.vehicle, sizeof r.vehicle, vehicle);
+    r.retire = true;
+  }
 }
 
 }  // namespace aida::dds

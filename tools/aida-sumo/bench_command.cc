@@ -69,9 +69,14 @@ fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std:
   return path;
 }
 
-// Wall time per vehicle-step of `steps` steps (after one insertion step), in microseconds. With
-// `publisher`, every agent step is published on DDS.
-double TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int steps, dds::StepPublisher* publisher = nullptr) {
+// Wall time per vehicle-step of `steps` steps (after one insertion step), in microseconds: in total and
+// within libsumo's step (the rest is the controller: reading SUMO, the agents, commanding, publishing).
+// With `publisher`, every agent step is published on DDS.
+struct RunTime {
+  double total_us = 0, sumo_step_us = 0;
+};
+
+RunTime TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int steps, dds::StepPublisher* publisher = nullptr) {
   std::vector<std::string> args = sumo::PinnedSumoOptions(1);
   args.insert(args.end(), {"-n", net.string(), "-r", routes.string()});
   sumo::SumoSession session(args);
@@ -79,19 +84,21 @@ double TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int
   std::unique_ptr<sumo::AgentController> controller;
   if (controlled) controller = std::make_unique<sumo::AgentController>(sumo::ControllerOptions{});
   if (controller && publisher) StreamController(*controller, *publisher);
+  using Clock = std::chrono::steady_clock;
   long vehicle_steps = 0;
-  const auto start = std::chrono::steady_clock::now();
+  Clock::duration in_step{};
+  const auto start = Clock::now();
   for (int s = 0; s < steps; ++s) {
     vehicle_steps += libsumo::Vehicle::getIDCount();
-    if (controller) {
-      controller->Step();
-      if (publisher) publisher->Flush();
-    } else {
-      session.Step();
-    }
+    if (controller) controller->BeforeStep();
+    const auto step_start = Clock::now();
+    session.Step();
+    in_step += Clock::now() - step_start;
+    if (controller) controller->AfterStep();
+    if (publisher) publisher->Flush();
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return 1e6 * wall_s / static_cast<double>(std::max(1L, vehicle_steps));
+  const double n = static_cast<double>(std::max(1L, vehicle_steps));
+  return {1e6 * std::chrono::duration<double>(Clock::now() - start).count() / n, 1e6 * std::chrono::duration<double>(in_step).count() / n};
 }
 
 double Median(std::vector<double> v) {
@@ -108,7 +115,7 @@ int RunBench(const BenchArgs& a) {
   struct Variant {
     std::string name, model;
     double target;  // ratio to the built-in run (with DDS: to the same model without DDS)
-    std::vector<double> us;
+    std::vector<RunTime> runs;
     fs::path routes;
     bool dds = false;
   };
@@ -129,25 +136,42 @@ int RunBench(const BenchArgs& a) {
   fmt::print("aida-sumo bench: {} vehicles on {} lanes ({:.1f} km in {:.0f} m edges), {} steps of 0.1 s, {} repetitions (interleaved)\n",
              a.vehicles, kLanes, road.length_m / 1000, kSegment_m, a.steps, a.repetitions);
   for (int r = 0; r < a.repetitions; ++r) {
-    for (Variant& v : variants) v.us.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps, v.dds ? publisher.get() : nullptr));
+    for (Variant& v : variants) v.runs.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps, v.dds ? publisher.get() : nullptr));
+    fmt::print("  repetition {}/{} done\n", r + 1, a.repetitions);
   }
-  const double baseline = Median(variants[0].us);
+  // Ratios are paired: each repetition's run over the same repetition's reference run (the machine's speed
+  // drifts between repetitions more than between neighbouring runs), then the median.
+  const auto reference_of = [&](const Variant& v) -> const Variant& {
+    return v.dds ? *std::find_if(variants.begin(), variants.end(), [](const Variant& x) { return x.name == "aida"; }) : variants[0];
+  };
   nlohmann::json results = nlohmann::json::array();
-  fmt::print("  {:<10} {:>18} {:>10} {:>8} {:>6}\n", "variant", "us/vehicle-step", "ratio", "target", "");
+  fmt::print("  {:<10} {:>16} {:>16} {:>16} {:>8} {:>8} {:>6}\n", "variant", "us/vehicle-step", "in SUMO's step", "in controller", "ratio",
+             "target", "");
   bool all_met = true;
   for (const Variant& v : variants) {
-    const double reference = v.dds ? Median(std::find_if(variants.begin(), variants.end(), [](const Variant& x) { return x.name == "aida"; })->us)
-                                   : baseline;
-    const double us = Median(v.us), ratio = us / reference;
+    const Variant& reference = reference_of(v);
+    std::vector<double> total, step, ratios;
+    for (std::size_t r = 0; r < v.runs.size(); ++r) {
+      total.push_back(v.runs[r].total_us);
+      step.push_back(v.runs[r].sumo_step_us);
+      ratios.push_back(v.runs[r].total_us / reference.runs[r].total_us);
+    }
+    const double us = Median(total), ratio = Median(ratios);
     const bool met = ratio <= v.target;
     all_met &= met;
-    fmt::print("  {:<10} {:>18.3f} {:>10.2f} {:>8} {:>6}\n", v.name, us, ratio, v.model.empty() ? "-" : fmt::format("{:.2f}x", v.target),
-               v.model.empty() ? "" : (met ? "ok" : "MISSED"));
-    results.push_back({{"variant", v.name}, {"model", v.model}, {"us_per_vehicle_step", us}, {"runs_us", v.us}, {"ratio", ratio},
-                       {"target_ratio", v.target}});
+    fmt::print("  {:<10} {:>16.3f} {:>16.3f} {:>16.3f} {:>8.2f} {:>8} {:>6}\n", v.name, us, Median(step), us - Median(step), ratio,
+               v.model.empty() ? "-" : fmt::format("{:.2f}x", v.target), v.model.empty() ? "" : (met ? "ok" : "MISSED"));
+    results.push_back({{"variant", v.name}, {"model", v.model}, {"us_per_vehicle_step", us}, {"runs_us", total}, {"sumo_step_us", step},
+                       {"ratios", ratios}, {"ratio", ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met}});
   }
   if (publisher) {
-    fmt::print("  aida+dds: ratio to aida without DDS; {} samples published, {:.0f} payload bytes per sample\n", publisher->samples(),
+    const Variant& dds_run = variants.back();
+    std::vector<double> totals;
+    for (const RunTime& r : dds_run.runs) totals.push_back(r.total_us);
+    // One sample per vehicle-step: samples per second of simulation wall time.
+    fmt::print("  aida+dds: ratio to aida without DDS; {} samples written ({:.0f} per second), {} dropped by the writer thread, {:.0f} payload "
+               "bytes per sample\n",
+               publisher->samples(), 1e6 / Median(totals), publisher->dropped_samples(),
                static_cast<double>(publisher->payload_bytes()) / static_cast<double>(std::max(1L, publisher->samples())));
   }
   if (!a.out.empty()) {
