@@ -1,7 +1,6 @@
 #include "models/agent.h"
 
 #include <cmath>
-#include <typeinfo>
 
 #include "core/error.h"
 #include "core/random.h"
@@ -57,20 +56,6 @@ void GruUpdate(const A& a, const C& c, RZ& rz, N& n, Hidden& h) {
   rz = (1.0 + (-(a.topRows(2 * H) + c.topRows(2 * H))).array().exp()).inverse().matrix();
   n = (2.0 * (1.0 + (-2.0 * (a.bottomRows(H).array() + rz.topRows(H).array() * c.bottomRows(H).array())).exp()).inverse() - 1.0).matrix();
   h = ((1.0 - rz.bottomRows(H).array()) * n.array() + rz.bottomRows(H).array() * h.array()).matrix();
-}
-
-// Resizes `m` to `rows` x (at least n) columns, doubling, so a slowly growing fleet reallocates rarely.
-void EnsureColumns(Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index n) {
-  if (m.rows() != rows || m.cols() < n) m.resize(rows, std::max(n, 2 * m.cols()));
-}
-
-// Agents of other types or models must not enter a fleet: its parameters would be applied to them.
-template <typename Agent, typename ParametersOf>
-Agent& FleetMember(DriverAgent* agent, const SharedParameters& parameters, ParametersOf parameters_of) {
-  AIDA_ASSERT(typeid(*agent) == typeid(Agent), "an agent of another type in a fleet");
-  Agent& a = static_cast<Agent&>(*agent);
-  AIDA_ASSERT(parameters_of(a) == parameters, "an agent of another model in a fleet");
-  return a;
 }
 
 // One Observe per agent: models whose step has no batched form.

@@ -4,10 +4,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <typeinfo>
 #include <vector>
+
+#include "core/error.h"
 
 #include "features/car_following_features.h"
 #include "models/bc_rnn.h"
@@ -78,6 +82,23 @@ class FleetObserver {
   // (checked; AIDA_ASSERT aborts otherwise). Allocates only when n exceeds every earlier n.
   virtual void Observe(DriverAgent* const* agents, const features::CarFollowingObservation* observations, std::size_t n) = 0;
 };
+
+// For fleet implementations: resizes `m` to `rows` x (at least n) columns, doubling, so a slowly growing
+// fleet reallocates rarely.
+inline void EnsureColumns(Eigen::MatrixXd& m, Eigen::Index rows, Eigen::Index n) {
+  if (m.rows() != rows || m.cols() < n) m.resize(rows, std::max(n, 2 * m.cols()));
+}
+
+// For fleet implementations: `agent` as an Agent of the fleet's model (its shared parameters, given by
+// parameters_of, are the fleet's). Agents of other types or models must not enter a fleet: its parameters
+// would be applied to them.
+template <typename Agent, typename Parameters, typename ParametersOf>
+Agent& FleetMember(DriverAgent* agent, const Parameters& parameters, ParametersOf parameters_of) {
+  AIDA_ASSERT(typeid(*agent) == typeid(Agent), "an agent of another type in a fleet");
+  Agent& a = static_cast<Agent&>(*agent);
+  AIDA_ASSERT(parameters_of(a) == parameters, "an agent of another model in a fleet");
+  return a;
+}
 
 // Draws an index from a probability vector with one uniform number (inverse CDF).
 int SampleCategorical(const Eigen::VectorXd& probabilities, std::mt19937_64& rng);

@@ -28,10 +28,10 @@ void AidaAgent::Reset() {
   probabilities_.setConstant(1.0 / layout_.num_actions);
 }
 
-void AidaAgent::Observe(const features::CarFollowingObservation& o) {
+template <typename Out>
+void AidaAgent::Features(const features::CarFollowingObservation& o, Out&& phi) {
   const int D = layout_.obs_dim;
-  input_ << o.gap_m, o.rel_speed_mps, o.tau_inv_per_s;
-  input_ = (input_ - scaling_.mean).cwiseQuotient(scaling_.sd);
+  input_ = scaling_.Scale(o);
   if (flow_) {
     // x_i = (o_i - m_i) exp(-alpha_i) (gaussian_observation.h). The flow's log-determinant is common to all
     // states and cancels in the normalised belief.
@@ -40,20 +40,58 @@ void AidaAgent::Observe(const features::CarFollowingObservation& o) {
   } else {
     x_ = input_;
   }
-  QuadraticFeatures(x_, phi_);
-  loglik_.noalias() = plan_->quadratic * phi_;
+  QuadraticFeatures(x_, phi);
+}
+
+void AidaAgent::UpdateBelief(const Eigen::Ref<const Eigen::VectorXd>& loglik) {
   if (previous_action_ < 0) {
     prediction_ = plan_->initial;
   } else {
     prediction_.noalias() = plan_->transition[previous_action_].transpose() * belief_;
   }
-  const double m = loglik_.maxCoeff();
-  belief_ = ((loglik_.array() - m).exp() * prediction_.array()).matrix();
+  const double m = loglik.maxCoeff();
+  belief_ = ((loglik.array() - m).exp() * prediction_.array()).matrix();
   belief_ /= belief_.sum();
-  q_.noalias() = plan_->q1().transpose() * belief_;
-  probabilities_ = (q_.array() - q_.maxCoeff()).exp();
-  probabilities_ /= probabilities_.sum();
 }
+
+void AidaAgent::Observe(const features::CarFollowingObservation& o) {
+  Features(o, phi_);
+  loglik_.noalias() = plan_->quadratic * phi_;
+  UpdateBelief(loglik_);
+  q_.noalias() = plan_->q1().transpose() * belief_;
+  SoftmaxInto(q_, probabilities_);
+}
+
+// Columns are agents: Phi (F x n) -> L = C Phi (S x n); each agent's belief update; B (S x n) -> Q_1^T B.
+class AidaFleet final : public FleetObserver {
+ public:
+  explicit AidaFleet(const AidaAgent& model) : plan_(model.plan_), layout_(model.layout_) {}
+
+  void Observe(DriverAgent* const* agents, const features::CarFollowingObservation* observations, std::size_t count) override {
+    const auto n = static_cast<Eigen::Index>(count);
+    EnsureColumns(phi_, NumQuadraticFeatures(layout_.obs_dim), n);
+    EnsureColumns(loglik_, layout_.num_states, n);
+    EnsureColumns(belief_, layout_.num_states, n);
+    EnsureColumns(q_, layout_.num_actions, n);
+    const auto plan_of = [](const AidaAgent& a) -> const std::shared_ptr<const AidaPlan>& { return a.plan_; };
+    for (Eigen::Index i = 0; i < n; ++i) FleetMember<AidaAgent>(agents[i], plan_, plan_of).Features(observations[i], phi_.col(i));
+    loglik_.leftCols(n).noalias() = plan_->quadratic * phi_.leftCols(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      auto& a = static_cast<AidaAgent&>(*agents[i]);
+      a.UpdateBelief(loglik_.col(i));
+      belief_.col(i) = a.belief_;
+    }
+    q_.leftCols(n).noalias() = plan_->q1().transpose() * belief_.leftCols(n);
+    for (Eigen::Index i = 0; i < n; ++i) SoftmaxInto(q_.col(i), static_cast<AidaAgent&>(*agents[i]).probabilities_);
+  }
+
+ private:
+  std::shared_ptr<const AidaPlan> plan_;
+  AidaLayout layout_;
+  Eigen::MatrixXd phi_, loglik_, belief_, q_;
+};
+
+std::unique_ptr<FleetObserver> AidaAgent::MakeFleetObserver() const { return std::make_unique<AidaFleet>(*this); }
 
 double AidaAgent::SampleAcceleration(std::mt19937_64& rng) {
   previous_action_ = SampleCategorical(probabilities_, rng);

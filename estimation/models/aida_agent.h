@@ -26,8 +26,18 @@ class AidaAgent final : public DriverAgent {
   void SetTakenAction(int action) override { previous_action_ = action; }
   const Eigen::VectorXd& Belief() const override { return belief_; }
   int previous_action() const { return previous_action_; }
+  // Stacks the agents' quadratic features and beliefs as columns: the likelihoods and Q_1^T b of the whole
+  // fleet are one matrix product each.
+  std::unique_ptr<FleetObserver> MakeFleetObserver() const override;
 
  private:
+  friend class AidaFleet;
+  // phi(x(o)) into `phi` (size F).
+  template <typename Out>
+  void Features(const features::CarFollowingObservation& o, Out&& phi);
+  // p = T[a_prev]^T b (p_0 after Reset); b = normalise(exp(l - max l) * p).
+  void UpdateBelief(const Eigen::Ref<const Eigen::VectorXd>& loglik);
+
   AidaLayout layout_;
   std::shared_ptr<const AidaPlan> plan_;
   std::optional<MlpEvaluator> flow_;

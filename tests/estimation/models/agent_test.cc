@@ -190,6 +190,24 @@ TEST(FleetObserver, BcRnnFleetEqualsEachAgentsObserveAcrossSteps) {
   ExpectFleetMatchesSingleSteps([&] { return std::make_unique<BcRnnAgent>(rnn, shared, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1)); });
 }
 
+// AIDA's belief carries across steps through the action taken; SampleAcceleration sets it in both copies.
+TEST(FleetObserver, AidaFleetEqualsEachAgentsObserveWithAndWithoutFlow) {
+  for (int flow_hidden : {0, 6}) {
+    AidaLayout layout;
+    layout.num_states = 5;
+    layout.num_actions = 4;
+    layout.flow_hidden = flow_hidden;
+    std::mt19937_64 rng(4);
+    std::normal_distribution<double> normal(0.0, 0.3);
+    Eigen::VectorXd theta(layout.num_parameters());
+    for (Eigen::Index k = 0; k < theta.size(); ++k) theta[k] = normal(rng);
+    auto plan = std::make_shared<AidaPlan>();
+    ComputePlan(layout, theta.data(), *plan);
+    const std::shared_ptr<const AidaPlan> shared = plan;
+    ExpectFleetMatchesSingleSteps([&] { return std::make_unique<AidaAgent>(layout, shared, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1)); });
+  }
+}
+
 TEST(FleetObserver, OtherModelsStepOneByOne) {
   ExpectFleetMatchesSingleSteps([] { return std::make_unique<IdmAgent>(IdmParameters{14, 1.1, 2.0, 1.2, 1.8}); });
 }
