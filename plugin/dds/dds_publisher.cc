@@ -118,16 +118,24 @@ void StepPublisher::WriterLoop() {
     if (queued_.records.empty()) return;  // stopped, and every step handed over is written
     std::swap(queued_, writing_);
     queued_.clear();
+    writing_busy_ = true;
     lock.unlock();
+    std::string error;
     try {
       WriteBatch(writing_);
     } catch (const std::exception& e) {
-      lock.lock();
-      writer_error_ = e.what();  // reported by the next Flush
-      continue;
+      error = e.what();
     }
     lock.lock();
+    if (!error.empty() && writer_error_.empty()) writer_error_ = error;  // reported by the next Flush
+    writing_busy_ = false;
+    written_.notify_all();
   }
+}
+
+void StepPublisher::WaitUntilWritten() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  written_.wait(lock, [this] { return queued_.records.empty() && !writing_busy_; });
 }
 
 void StepPublisher::WriteBatch(StepBatch& batch) {

@@ -88,6 +88,9 @@ class StepPublisher {
   // samples of one vehicle (the step topic keeps only a vehicle's last unsent sample).
   void Flush();
 
+  // Blocks until the writer thread has written every step flushed so far (for final counts).
+  void WaitUntilWritten();
+
   // Step samples written to DDS so far, and those dropped because the writer thread fell behind.
   long samples() const { return samples_.load(); }
   long dropped_samples() const { return dropped_.load(); }
@@ -134,9 +137,9 @@ class StepPublisher {
   StepBatch filling_;
   // Hand-over: the steps flushed but not yet taken by the writer thread.
   std::mutex mutex_;
-  std::condition_variable wake_;
+  std::condition_variable wake_, written_;
   StepBatch queued_;
-  bool stop_ = false;
+  bool stop_ = false, writing_busy_ = false;
   // Writer thread: the batch being written and the registered instance of each vehicle.
   StepBatch writing_;
   std::unordered_map<std::string, std::uint64_t> instances_;

@@ -165,6 +165,7 @@ int RunBench(const BenchArgs& a) {
                        {"ratios", ratios}, {"ratio", ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met}});
   }
   if (publisher) {
+    publisher->WaitUntilWritten();
     const Variant& dds_run = variants.back();
     std::vector<double> totals;
     for (const RunTime& r : dds_run.runs) totals.push_back(r.total_us);

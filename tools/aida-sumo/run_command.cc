@@ -206,8 +206,11 @@ int RunScenario(const RunArgs& a) {
              mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), Quantile(headway_controlled, 0.5),
              Quantile(headway_sumo, 0.5));
   if (publisher) {
-    fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample)\n", publisher->samples(), a.dds_domain,
-               publisher->samples() > 0 ? static_cast<double>(publisher->payload_bytes()) / static_cast<double>(publisher->samples()) : 0.0);
+    publisher->WaitUntilWritten();
+    fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample), {} dropped by the writer thread\n",
+               publisher->samples(), a.dds_domain,
+               publisher->samples() > 0 ? static_cast<double>(publisher->payload_bytes()) / static_cast<double>(publisher->samples()) : 0.0,
+               publisher->dropped_samples());
   }
   if (!a.out.empty()) fmt::print("  -> {}/{{summary.json, headways.csv{}}}\n", a.out, a.fcd ? ", controlled_fcd.csv" : "");
   return kExitOk;
