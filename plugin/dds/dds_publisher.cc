@@ -91,7 +91,11 @@ void StepPublisher::Flush() {
       dropped_ += static_cast<long>(std::count_if(queued_.records.begin(), queued_.records.end(), [](const StepRecord& r) { return !r.retire; }));
       queued_.clear();
     }
-    queued_.Append(filling_);
+    if (queued_.records.empty()) {
+      std::swap(queued_, filling_);  // the usual case: the writer took the previous steps already
+    } else {
+      queued_.Append(filling_);
+    }
   }
   wake_.notify_one();
   filling_.clear();
