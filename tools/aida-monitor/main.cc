@@ -3,7 +3,8 @@
 // chart, and records everything (--record DIR: steps.csv, events.csv, models.json, run.json, summary.json).
 // Stops by itself with --count / --duration, or on SIGINT/SIGTERM. `aida-monitor plot` turns a recording
 // into the paper's belief and action heat maps for one vehicle.
-#include <fmt/core.h>
+#include <fmt/compile.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -52,10 +53,12 @@ int Argmax(const std::vector<float>& v) {
   return best;
 }
 
-std::string Joined(const std::vector<float>& v) {
-  std::string s;
-  for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{:.5g}", i ? " " : "", v[i]);
-  return s;
+// Appends v as space-separated values, each the shortest text that reads back as the same float.
+void AppendJoined(fmt::memory_buffer& out, const std::vector<float>& v) {
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) out.push_back(' ');
+    fmt::format_to(fmt::appender(out), FMT_COMPILE("{}"), v[i]);
+  }
 }
 
 int RunMonitor(const MonitorArgs& a) {
@@ -77,6 +80,11 @@ int RunMonitor(const MonitorArgs& a) {
                  "commanded_accel_mps2,realised_accel_mps2,belief,action_probabilities\n";
     events_csv << "sim_time_ms,kind,vehicle,other,detail\n";
   }
+  fmt::memory_buffer rows;
+  const auto write_rows = [&] {
+    steps_csv.write(rows.data(), static_cast<std::streamsize>(rows.size()));
+    rows.clear();
+  };
   sub.on_model = [&](const ModelInfo& m) { models[m.model_id] = m; };
   sub.on_run = [&](const RunInfo& r) {
     run = r;
@@ -86,9 +94,17 @@ int RunMonitor(const MonitorArgs& a) {
     ++steps;
     latest[s.vehicle] = s;
     if (steps_csv.is_open()) {
-      steps_csv << fmt::format("{},{},{},{},{:.4f},{:.4f},{:.5f},{:.4f},{},{:.4f},{:.4f},{},{}\n", s.sim_time_ms, s.vehicle, s.sequence_number,
-                               s.model_id, s.gap_m, s.rel_speed_mps, s.tau_inv_per_s, s.speed_mps, s.action, s.commanded_accel_mps2,
-                               s.realised_accel_mps2, Joined(s.belief), Joined(s.action_probabilities));
+      // Rows are formatted into one buffer, written out every 64 KiB: no allocation per sample, so the
+      // recording keeps up with 1000 vehicles' steps. Floats are written as the shortest text that reads
+      // back as the received value (exact, and several times faster than a fixed precision).
+      fmt::format_to(fmt::appender(rows), FMT_COMPILE("{},{},{},{},{},{},{},{},{},{},{},"), s.sim_time_ms, s.vehicle,
+                     s.sequence_number, s.model_id, s.gap_m, s.rel_speed_mps, s.tau_inv_per_s, s.speed_mps, s.action, s.commanded_accel_mps2,
+                     s.realised_accel_mps2);
+      AppendJoined(rows, s.belief);
+      rows.push_back(',');
+      AppendJoined(rows, s.action_probabilities);
+      rows.push_back('\n');
+      if (rows.size() > (64 << 10)) write_rows();
     }
   };
   sub.on_event = [&](const EventSample& e) {
@@ -161,6 +177,7 @@ int RunMonitor(const MonitorArgs& a) {
              sub.vehicles().size(), elapsed_s, lost, received + lost > 0 ? 100.0 * lost / static_cast<double>(received + lost) : 0.0, events,
              collisions);
   if (!a.record.empty()) {
+    write_rows();
     steps_csv.close();
     events_csv.close();
     fs::rename(fs::path(a.record) / "steps.csv.tmp", fs::path(a.record) / "steps.csv");

@@ -130,14 +130,14 @@ int Subscriber::Poll(int timeout_ms) {
     if (on_run) on_run({r.run_id, r.scenario, r.code_version, r.seed, r.step_s, r.running});
   });
   n += TakeAll<aida_dds_AgentStep>(step_reader_, [&](const aida_dds_AgentStep& s) {
-    VehicleStats& stats = vehicles_[s.vehicle];
+    step_.vehicle = s.vehicle;  // reuses the string's capacity
+    VehicleStats& stats = vehicles_[step_.vehicle];
     const auto sequence = static_cast<std::int64_t>(s.sequence_number);
     if (stats.last_sequence >= 0 && sequence > stats.last_sequence + 1) stats.lost += static_cast<std::uint64_t>(sequence - stats.last_sequence - 1);
     stats.last_sequence = std::max(stats.last_sequence, sequence);
     ++stats.received;
     if (!on_step) return;
-    StepSample out;
-    out.vehicle = s.vehicle;
+    StepSample& out = step_;
     out.sim_time_ms = s.sim_time_ms;
     out.sequence_number = s.sequence_number;
     out.model_id = s.model_id;

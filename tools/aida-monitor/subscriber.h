@@ -72,6 +72,7 @@ class Subscriber {
   int participant_ = 0, waitset_ = 0;
   int step_reader_ = 0, model_reader_ = 0, run_reader_ = 0, event_reader_ = 0;
   std::map<std::string, VehicleStats> vehicles_;
+  StepSample step_;  // reused for every step sample: its vectors keep their capacity
 };
 
 }  // namespace aida::monitor
