@@ -6,7 +6,7 @@ target_include_directories(aida_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_core PUBLIC nlohmann_json::nlohmann_json PRIVATE aida::compile_options)
 target_compile_definitions(aida_core PUBLIC AIDA_CODE_VERSION="${AIDA_CODE_VERSION}")
 
-add_library(aida_geometry geometry/polygon.cc geometry/frenet_path.cc)
+add_library(aida_geometry geometry/polygon.cc geometry/polyline.cc geometry/frenet_path.cc)
 add_library(aida::geometry ALIAS aida_geometry)
 target_include_directories(aida_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_geometry PUBLIC Eigen3::Eigen PRIVATE aida::compile_options)

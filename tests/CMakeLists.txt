@@ -4,7 +4,7 @@ target_include_directories(aida_test_util INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_test_util INTERFACE aida::interaction GTest::gtest)
 
 aida_add_test(core_test SOURCES estimation/core/atomic_file_test.cc estimation/core/csv_table_test.cc LIBS aida::core)
-aida_add_test(geometry_test SOURCES estimation/geometry/frenet_path_test.cc estimation/geometry/polygon_test.cc
+aida_add_test(geometry_test SOURCES estimation/geometry/frenet_path_test.cc estimation/geometry/polygon_test.cc estimation/geometry/polyline_test.cc
               LIBS aida::geometry)
 aida_add_test(features_test SOURCES estimation/features/car_following_features_test.cc
               LIBS aida::features Ceres::ceres)

@@ -21,6 +21,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "geometry/polyline.h"
 #include "sumo/netconvert.h"
 
 
@@ -28,27 +29,13 @@ namespace aida::sumo {
 namespace {
 
 namespace fs = std::filesystem;
+using geometry::DistanceToPolyline;
 using geometry::Point;
+using geometry::PolylineLength;
 using interaction::Lanelet;
 
 // Junction end points this close to the line through the two extreme ones make a straight cross-section.
 constexpr double kCollinear_m = 1e-3;
-
-double Length(const std::vector<Point>& line) {
-  double total = 0;
-  for (std::size_t i = 1; i < line.size(); ++i) total += (line[i] - line[i - 1]).norm();
-  return total;
-}
-
-double DistanceToPolyline(const Point& p, const std::vector<Point>& line) {
-  double best = (p - line.front()).norm();
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const Point d = line[i] - line[i - 1];
-    const double t = std::clamp((p - line[i - 1]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (line[i - 1] + t * d - p).norm());
-  }
-  return best;
-}
 
 // Two polylines in the same direction are one line: same end points, every vertex of each near the other.
 bool Coincident(const std::vector<Point>& a, const std::vector<Point>& b) {
@@ -81,7 +68,7 @@ bool LiesLeftOf(const Lanelet& a, const Lanelet& b) {
 double MeanWidth(const Lanelet& l) {
   std::vector<Point> ring = l.left_m;
   ring.insert(ring.end(), l.right_m.rbegin(), l.right_m.rend());
-  return -geometry::SignedArea(ring.data(), static_cast<int>(ring.size())) / Length(l.centreline_m);
+  return -geometry::SignedArea(ring.data(), static_cast<int>(ring.size())) / PolylineLength(l.centreline_m);
 }
 
 class DisjointSets {
@@ -445,7 +432,7 @@ class Converter {
           double x = 0, y = 0;
           if (std::sscanf(xy.c_str(), "%lf,%lf", &x, &y) == 2) shape.emplace_back(x, y);
         }
-        l.shape_length_m = Length(shape);
+        l.shape_length_m = PolylineLength(shape);
         const auto it = lanelet_of_lane_id.find(l.id);
         if (it != lanelet_of_lane_id.end()) {
           l.lanelet_id = L(it->second).id;

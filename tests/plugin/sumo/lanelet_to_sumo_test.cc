@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "geometry/polyline.h"
 #include "interaction/interaction_writer.h"
 #include "interaction/lanelet_map.h"
 #include "recorder/lanelet_export.h"
@@ -25,7 +26,9 @@ namespace aida::sumo {
 namespace {
 
 namespace fs = std::filesystem;
+using geometry::DistanceToPolyline;
 using geometry::Point;
+using geometry::PolylineLength;
 using testing::kLaneWidth_m;
 
 // Lane shapes are the lanelet centrelines; netconvert rounds to 1 mm. The brief's bounds: 5 cm on straight
@@ -35,22 +38,6 @@ constexpr double kArcShapeTolerance_m = 0.1;
 constexpr double kLengthTolerance = 0.005;
 // netconvert writes lengths and widths with 3 decimals.
 constexpr double kOutputRounding_m = 0.0005 + 1e-9;
-
-double Length(const std::vector<Point>& line) {
-  double total = 0;
-  for (std::size_t i = 1; i < line.size(); ++i) total += (line[i] - line[i - 1]).norm();
-  return total;
-}
-
-double DistanceToPolyline(const Point& p, const std::vector<Point>& line) {
-  double best = (p - line.front()).norm();
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const Point d = line[i] - line[i - 1];
-    const double t = std::clamp((p - line[i - 1]).dot(d) / d.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (line[i - 1] + t * d - p).norm());
-  }
-  return best;
-}
 
 // Largest distance from a vertex of `points` to the polyline `line`.
 double MaxDistance(const std::vector<Point>& points, const std::vector<Point>& line) {
@@ -99,9 +86,9 @@ std::map<std::string, LaneGeometry> CheckLanesFollowLanelets(const interaction::
     const LaneGeometry& lane = found->second;
     EXPECT_LT(MaxDistance(l.centreline_m, lane.shape_m), tolerance_m);
     EXPECT_LT(MaxDistance(lane.shape_m, l.centreline_m), tolerance_m);
-    const double centreline_m = Length(l.centreline_m);
-    EXPECT_NEAR(Length(lane.shape_m), centreline_m, kLengthTolerance * centreline_m);
-    EXPECT_NEAR(converted.shape_length_m, Length(lane.shape_m), 1e-9);
+    const double centreline_m = PolylineLength(l.centreline_m);
+    EXPECT_NEAR(PolylineLength(lane.shape_m), centreline_m, kLengthTolerance * centreline_m);
+    EXPECT_NEAR(converted.shape_length_m, PolylineLength(lane.shape_m), 1e-9);
     EXPECT_NEAR(converted.length_m, lane.length_m, kOutputRounding_m);
     std::set<std::string> expected;
     for (const interaction::Lanelet& next : map.lanelets) {
@@ -135,7 +122,7 @@ TEST(LaneletToSumo, StraightTwoLaneRoadGivesOneTwoLaneEdgePerLaneletPairOnTheCen
     SCOPED_TRACE("lanelet " + std::to_string(l.id));
     const LaneGeometry& lane = lanes.at(network.lane_of_lanelet.at(l.id));
     // On a straight road SUMO's length is the centreline's (50 m) and the width the lanelet's.
-    EXPECT_NEAR(lane.length_m, Length(l.centreline_m), kLengthTolerance * Length(l.centreline_m));
+    EXPECT_NEAR(lane.length_m, PolylineLength(l.centreline_m), kLengthTolerance * PolylineLength(l.centreline_m));
     EXPECT_NEAR(lane.length_m, 50.0, kOutputRounding_m);
     EXPECT_NEAR(lane.width_m, kLaneWidth_m, kOutputRounding_m);
     EXPECT_NEAR(lane.shape_m.front().y(), (l.id / 1000 - 0.5) * kLaneWidth_m, kOutputRounding_m);
@@ -159,9 +146,9 @@ TEST(LaneletToSumo, GentleArcKeepsCentrelinesAndSumoGivesBothLanesTheirMeanLengt
     SCOPED_TRACE("lanelet " + std::to_string(l.id));
     const int i = static_cast<int>(l.id / 1000) - 1;
     const LaneGeometry& lane = lanes.at(network.lane_of_lanelet.at(l.id));
-    EXPECT_NEAR(Length(lane.shape_m), angle_rad * (radius_m - (i + 0.5) * kLaneWidth_m), 0.01);
+    EXPECT_NEAR(PolylineLength(lane.shape_m), angle_rad * (radius_m - (i + 0.5) * kLaneWidth_m), 0.01);
     EXPECT_NEAR(lane.length_m, angle_rad * (radius_m - kLaneWidth_m), 0.01);
-    EXPECT_NEAR(lane.length_m / Length(lane.shape_m), (radius_m - kLaneWidth_m) / (radius_m - (i + 0.5) * kLaneWidth_m),
+    EXPECT_NEAR(lane.length_m / PolylineLength(lane.shape_m), (radius_m - kLaneWidth_m) / (radius_m - (i + 0.5) * kLaneWidth_m),
                 1e-4);
   }
 }
@@ -246,7 +233,7 @@ TEST(LaneletToSumo, RoundTripOfTheMergingZsExportReproducesTheMainRoadLanes) {
       const LaneGeometry& lane = lanes.at(converted.id);
       EXPECT_LT(MaxDistance(shape, lane.shape_m), kStraightShapeTolerance_m);
       EXPECT_LT(MaxDistance(lane.shape_m, shape), kStraightShapeTolerance_m);
-      EXPECT_NEAR(lane.length_m, Length(shape), kLengthTolerance * Length(shape));
+      EXPECT_NEAR(lane.length_m, PolylineLength(shape), kLengthTolerance * PolylineLength(shape));
       // Lanes of one original edge share one converted edge, in the original order.
       const std::string original_edge = id.substr(0, id.rfind('_'));
       const auto [it, inserted] = edge_of_original.emplace(original_edge, converted.edge_id);
