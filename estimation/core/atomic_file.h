@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 
 namespace aida {
@@ -14,6 +15,26 @@ namespace aida {
 // rethrown when it was an InputError). Parent directories are created.
 void WriteFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
                          bool binary = false);
+
+// The streaming form, for outputs written over a whole run: Open writes to a temporary file beside `path`,
+// Commit closes and renames it over `path`; destroyed without Commit (an error ended the run), it removes
+// the temporary file, so `path` is never half written. InputError naming `path` when it cannot be written.
+class AtomicFileWriter {
+ public:
+  AtomicFileWriter();
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void Open(const std::filesystem::path& path);
+  bool is_open() const;
+  std::ostream& stream();
+  void Commit();  // no-op when not open
+
+ private:
+  std::filesystem::path path_, tmp_;
+  std::unique_ptr<std::ofstream> file_;
+};
 
 // Reads a whole file into memory; throws InputError naming the path when it cannot be read.
 std::string ReadWholeFile(const std::filesystem::path& path);

@@ -70,19 +70,17 @@ int RunMonitor(const MonitorArgs& a) {
   RunInfo run;
   bool have_run = false;
   long steps = 0, collisions = 0, events = 0;
-  std::ofstream steps_csv, events_csv;
+  AtomicFileWriter steps_csv, events_csv;
   if (!a.record.empty()) {
-    fs::create_directories(a.record);
-    steps_csv.open(fs::path(a.record) / "steps.csv.tmp");
-    events_csv.open(fs::path(a.record) / "events.csv.tmp");
-    if (!steps_csv || !events_csv) throw InputError({a.record, 0, ""}, "cannot write the recording");
-    steps_csv << "sim_time_ms,vehicle,sequence_number,model_id,gap_m,rel_speed_mps,tau_inv_per_s,speed_mps,action,"
-                 "commanded_accel_mps2,realised_accel_mps2,belief,action_probabilities\n";
-    events_csv << "sim_time_ms,kind,vehicle,other,detail\n";
+    steps_csv.Open(fs::path(a.record) / "steps.csv");
+    events_csv.Open(fs::path(a.record) / "events.csv");
+    steps_csv.stream() << "sim_time_ms,vehicle,sequence_number,model_id,gap_m,rel_speed_mps,tau_inv_per_s,speed_mps,action,"
+                          "commanded_accel_mps2,realised_accel_mps2,belief,action_probabilities\n";
+    events_csv.stream() << "sim_time_ms,kind,vehicle,other,detail\n";
   }
   fmt::memory_buffer rows;
   const auto write_rows = [&] {
-    steps_csv.write(rows.data(), static_cast<std::streamsize>(rows.size()));
+    if (steps_csv.is_open()) steps_csv.stream().write(rows.data(), static_cast<std::streamsize>(rows.size()));
     rows.clear();
   };
   sub.on_model = [&](const ModelInfo& m) { models[m.model_id] = m; };
@@ -111,7 +109,7 @@ int RunMonitor(const MonitorArgs& a) {
     ++events;
     collisions += e.kind == "collision";
     if (e.kind == "detach") latest.erase(e.vehicle);
-    if (events_csv.is_open()) events_csv << fmt::format("{},{},{},{},{}\n", e.sim_time_ms, e.kind, e.vehicle, e.other, e.detail);
+    if (events_csv.is_open()) events_csv.stream() << fmt::format("{},{},{},{},{}\n", e.sim_time_ms, e.kind, e.vehicle, e.other, e.detail);
   };
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
   const auto start = std::chrono::steady_clock::now();
@@ -178,10 +176,8 @@ int RunMonitor(const MonitorArgs& a) {
              collisions);
   if (!a.record.empty()) {
     write_rows();
-    steps_csv.close();
-    events_csv.close();
-    fs::rename(fs::path(a.record) / "steps.csv.tmp", fs::path(a.record) / "steps.csv");
-    fs::rename(fs::path(a.record) / "events.csv.tmp", fs::path(a.record) / "events.csv");
+    steps_csv.Commit();
+    events_csv.Commit();
     nlohmann::json model_list = nlohmann::json::array();
     for (const auto& [id, m] : models) {
       model_list.push_back({{"model_id", id}, {"model_file", m.model_file}, {"model_type", m.model_type}, {"num_states", m.num_states},

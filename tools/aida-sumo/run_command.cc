@@ -52,37 +52,6 @@ nlohmann::json Distribution(const std::vector<double>& v) {
           {"p10", Quantile(v, 0.1)}, {"p50", Quantile(v, 0.5)}, {"p90", Quantile(v, 0.9)}};
 }
 
-// A CSV written to <path>.tmp and renamed over <path> when complete.
-class CsvOut {
- public:
-  CsvOut() = default;
-  void Open(const fs::path& path, const std::string& header) {
-    path_ = path;
-    file_.open(path.string() + ".tmp");
-    if (!file_) throw InputError({path.string(), 0, ""}, "cannot write");
-    file_ << header << '\n';
-  }
-  bool is_open() const { return file_.is_open(); }
-  std::ofstream& stream() { return file_; }
-  void Commit() {
-    if (!file_.is_open()) return;
-    file_.close();
-    if (!file_) throw InputError({path_.string(), 0, ""}, "write failed");
-    fs::rename(path_.string() + ".tmp", path_);
-  }
-  ~CsvOut() {
-    if (file_.is_open()) {  // not committed: an error ended the run
-      file_.close();
-      std::error_code ec;
-      fs::remove(path_.string() + ".tmp", ec);
-    }
-  }
-
- private:
-  fs::path path_;
-  std::ofstream file_;
-};
-
 int RunScenario(const RunArgs& a) {
   std::vector<std::string> args = sumo::PinnedSumoOptions(a.seed);
   if (!a.config.empty()) {
@@ -108,13 +77,14 @@ int RunScenario(const RunArgs& a) {
 
   sumo::SumoSession session(args);
   sumo::AgentController controller(options);  // fails here for a bad model
-  CsvOut fcd, headways;
+  AtomicFileWriter fcd, headways;
   if (!a.out.empty()) {
     fs::create_directories(a.out);
-    headways.Open(fs::path(a.out) / "headways.csv", "time_s,vehicle,controlled,speed_mps,gap_m,time_headway_s");
+    headways.Open(fs::path(a.out) / "headways.csv");
+    headways.stream() << "time_s,vehicle,controlled,speed_mps,gap_m,time_headway_s\n";
     if (a.fcd) {
-      fcd.Open(fs::path(a.out) / "controlled_fcd.csv",
-               "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader");
+      fcd.Open(fs::path(a.out) / "controlled_fcd.csv");
+      fcd.stream() << "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader\n";
     }
   }
   const auto write_fcd = [&fcd](const sumo::ControlledStep& s) {

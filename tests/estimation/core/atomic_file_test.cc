@@ -44,6 +44,40 @@ TEST_F(AtomicFile, FailedWriteLeavesPreviousContentAndNoTemporary) {
   EXPECT_EQ(files, 1);
 }
 
+// The streaming writer: nothing at `path` changes until Commit; an uncommitted writer (a run that ended in
+// an error) leaves the previous content and no temporary file.
+TEST_F(AtomicFile, StreamingWriterReplacesOnlyOnCommit) {
+  const fs::path p = dir_ / "rec" / "steps.csv";
+  WriteFileAtomically(p, [](std::ostream& o) { o << "old"; });
+  {
+    AtomicFileWriter w;
+    w.Open(p);
+    w.stream() << "half";
+    EXPECT_EQ(ReadWholeFile(p), "old");
+  }
+  EXPECT_EQ(ReadWholeFile(p), "old");
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(p.parent_path())) ++files;
+  EXPECT_EQ(files, 1);
+  AtomicFileWriter w;
+  w.Open(p);
+  w.stream() << "new";
+  w.Commit();
+  EXPECT_EQ(ReadWholeFile(p), "new");
+  EXPECT_FALSE(w.is_open());
+}
+
+TEST_F(AtomicFile, StreamingWriterNamesAnUnwritablePath) {
+  std::ofstream(dir_ / "blocker") << "file";  // a regular file where a directory is needed
+  try {
+    AtomicFileWriter blocked;
+    blocked.Open(dir_ / "blocker" / "out.csv");
+    FAIL() << "opened a file under a regular file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("blocker"), std::string::npos);
+  }
+}
+
 TEST_F(AtomicFile, MissingFileNamesThePath) {
   try {
     ReadWholeFile(dir_ / "missing.csv");
