@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli_main.h"
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
 #include "core/error.h"
@@ -220,17 +221,7 @@ int main(int argc, char** argv) {
   plot->add_option("--record", plot_record, "recording directory")->required();
   plot->add_option("--vehicle", plot_vehicle, "vehicle id")->required();
   plot->add_option("--out,-o", plot_out, "PNG to write")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? aida::kExitOk : aida::kExitUsage;
-  }
-  try {
-    if (plot->parsed()) return aida::monitor::RunPlot(plot_record, plot_vehicle, plot_out);
-    return aida::monitor::RunMonitor(a);
-  } catch (const aida::InputError& e) {
-    std::fprintf(stderr, "aida-monitor: error: %s\n", e.what());
-    return aida::kExitInputError;
-  }
+  return aida::cli_main::ParseAndRun(app, "aida-monitor", argc, argv, [&] {
+    return plot->parsed() ? aida::monitor::RunPlot(plot_record, plot_vehicle, plot_out) : aida::monitor::RunMonitor(a);
+  });
 }

@@ -1,0 +1,52 @@
+// The common main() of the project's programs (aida, aida-sumo, aida-monitor): parse the command line with
+// CLI11 (--help and --version exit 0, usage errors exit 2), run, and report an InputError as
+// "<program>: error: <file, line, field and message>" with exit code 3 (core/error.h).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <functional>
+#include <initializer_list>
+#include <utility>
+#include <vector>
+
+#include "core/error.h"
+
+namespace aida::cli_main {
+
+// Parses, then calls `run` and returns its exit code.
+inline int ParseAndRun(CLI::App& app, const char* program, int argc, char** argv, const std::function<int()>& run) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  try {
+    return run();
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return kExitInputError;
+  }
+}
+
+// A program made of subcommands: each registrar adds one subcommand to `app` and returns the function that
+// runs it; exactly one subcommand is required.
+using Registrar = std::function<int()> (*)(CLI::App&);
+
+inline int RunSubcommands(CLI::App& app, const char* program, std::initializer_list<Registrar> registrars, int argc, char** argv) {
+  app.require_subcommand(1);
+  std::vector<std::pair<CLI::App*, std::function<int()>>> commands;
+  for (Registrar registrar : registrars) {
+    const std::size_t before = app.get_subcommands({}).size();
+    std::function<int()> run = registrar(app);
+    commands.emplace_back(app.get_subcommands({})[before], std::move(run));
+  }
+  return ParseAndRun(app, program, argc, argv, [&] {
+    for (auto& [sub, run] : commands) {
+      if (sub->parsed()) return run();
+    }
+    return kExitUsage;
+  });
+}
+
+}  // namespace aida::cli_main
