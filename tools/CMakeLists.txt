@@ -1,3 +1,7 @@
+# Shared by the programs: the common main and the belief heat maps.
+add_library(aida_tool_common STATIC common/belief_heat_maps.cc)
+target_include_directories(aida_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aida_tool_common PUBLIC aida::core CLI11::CLI11 fmt::fmt PRIVATE aida::compile_options)
 add_subdirectory(aida)
 add_subdirectory(aida-sumo)
 add_subdirectory(aida-monitor)

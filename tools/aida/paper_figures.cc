@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/belief_heat_maps.h"
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
 #include "core/error.h"
@@ -48,6 +49,8 @@ class FigureWriter {
     return "'" + p.string() + "'";
   }
   std::ostringstream& script() { return script_; }
+  // Prefix of this figure's data files, src/<name>, for writers that name their own suffixes.
+  fs::path DataBase() const { return dir_ / "src" / name_; }
   Figure Finish(std::string title, std::string caption) {
     script_ << "unset output\n";
     WriteFileAtomically(ScriptPath(), [&](std::ostream& os) { os << script_.str(); });
@@ -229,14 +232,9 @@ Figure ObservationScatter(const fs::path& samples_csv, const fs::path& dir, cons
   return f.Finish(title, caption);
 }
 
-// Belief and action heat maps of one AIDA episode (paper Figs. 8, 9): left the observations over time,
-// right the recorded or commanded acceleration, pi(a|b_t) and b_t (states sorted by mean tau^-1).
-struct BeliefEpisode {
-  std::vector<double> t_s, gap_m, rel_speed_mps, tau_inv_per_s, accel_mps2;
-  std::vector<std::vector<double>> belief, policy;
-};
-
-BeliefEpisode ReadBeliefEpisode(const fs::path& csv, const std::string& key_column, const std::string& key, int episode) {
+// Belief and action heat maps of one AIDA episode (paper Figs. 8, 9; common/belief_heat_maps.h), states
+// sorted by their mean tau^-1.
+tools::BeliefSeries ReadBeliefEpisode(const fs::path& csv, const std::string& key_column, const std::string& key, int episode) {
   const CsvTable t = CsvTable::Read(csv);
   const std::size_t ce = t.Column("episode"), ct = t.Column("t"), cd = t.Column("gap_m"), cv = t.Column("rel_speed_mps"),
                     ci = t.Column("tau_inv_per_s"), ca = t.Column("accel_mps2"), ck = t.Column(key_column);
@@ -246,7 +244,7 @@ BeliefEpisode ReadBeliefEpisode(const fs::path& csv, const std::string& key_colu
     if (h.size() > 1 && h[0] == 'b' && std::isdigit(static_cast<unsigned char>(h[1]))) cb.push_back(c);
     if (h.size() > 2 && h.compare(0, 2, "pi") == 0 && std::isdigit(static_cast<unsigned char>(h[2]))) cp.push_back(c);
   }
-  BeliefEpisode e;
+  tools::BeliefSeries e;
   for (std::size_t i = 0; i < t.num_rows(); ++i) {
     if (static_cast<int>(t.Number(i, ce)) != episode || t.Text(i, ck) != key) continue;
     e.t_s.push_back(0.1 * t.Number(i, ct));
@@ -263,54 +261,20 @@ BeliefEpisode ReadBeliefEpisode(const fs::path& csv, const std::string& key_colu
   return e;
 }
 
-// Image data "t index value" with a blank line between time steps, rows in `order`.
-std::string HeatMapData(const std::vector<double>& t_s, const std::vector<std::vector<double>>& values, const std::vector<int>& order) {
-  std::ostringstream data;
-  for (std::size_t k = 0; k < t_s.size(); ++k) {
-    for (std::size_t i = 0; i < order.size(); ++i) data << fmt::format("{:.1f} {} {:.5g}\n", t_s[k], i, values[k][order[i]]);
-    data << "\n";
-  }
-  return data.str();
-}
-
-Figure BeliefHeatMaps(const BeliefEpisode& e, const nlohmann::json& summary, const fs::path& dir, const std::string& name,
+Figure BeliefHeatMaps(const tools::BeliefSeries& e, const nlohmann::json& summary, const fs::path& dir, const std::string& name,
                       bool recorded_actions, const std::string& title, const std::string& caption) {
-  const std::vector<double> action_means = summary.at("action_means_mps2").get<std::vector<double>>();
+  tools::HeatMapStyle style;
+  style.title = title;
+  style.accel_kind = recorded_actions ? "recorded" : "commanded";
+  style.action_means_mps2 = summary.at("action_means_mps2").get<std::vector<double>>();
   std::vector<double> state_tau_inv;
   for (const auto& st : summary.at("states")) state_tau_inv.push_back(st.at("mean_observation").at(2).get<double>());
-  std::vector<int> action_order(action_means.size()), state_order(state_tau_inv.size());
-  std::iota(action_order.begin(), action_order.end(), 0);
-  std::iota(state_order.begin(), state_order.end(), 0);
-  std::sort(action_order.begin(), action_order.end(), [&](int a, int b) { return action_means[a] < action_means[b]; });
-  std::sort(state_order.begin(), state_order.end(), [&](int a, int b) { return state_tau_inv[a] < state_tau_inv[b]; });
+  style.state_order.resize(state_tau_inv.size());
+  std::iota(style.state_order.begin(), style.state_order.end(), 0);
+  std::sort(style.state_order.begin(), style.state_order.end(), [&](int a, int b) { return state_tau_inv[a] < state_tau_inv[b]; });
+  style.state_axis = "state (sorted by mean tau^{-1})";
   FigureWriter f(dir, name, 1300, 900);
-  std::ostringstream obs;
-  obs << "# t_s gap_m rel_speed_mps tau_inv_per_s accel_mps2\n";
-  for (std::size_t k = 0; k < e.t_s.size(); ++k) {
-    obs << fmt::format("{:.1f} {:.6g} {:.6g} {:.6g} {:.6g}\n", e.t_s[k], e.gap_m[k], e.rel_speed_mps[k], e.tau_inv_per_s[k], e.accel_mps2[k]);
-  }
-  const std::string obs_file = f.Data("observations", obs.str());
-  const std::string pi_file = f.Data("policy", HeatMapData(e.t_s, e.policy, action_order));
-  const std::string b_file = f.Data("belief", HeatMapData(e.t_s, e.belief, state_order));
-  std::string action_tics = "set ytics (";
-  for (std::size_t i = 0; i < action_order.size(); ++i) {
-    action_tics += fmt::format("{}'{:.2f}' {}", i ? ", " : "", action_means[action_order[i]], i);
-  }
-  action_tics += ") font ',8'\n";
-  auto& s = f.script();
-  s << fmt::format("set multiplot layout 3,2 columnsfirst title '{}'\nset grid\nset xlabel 't (s)'\n", title);
-  s << fmt::format("set ylabel 'd (m)'\nplot {} using 1:2 with lines lw 2 lc rgb '#1f77b4' notitle\n", obs_file);
-  s << fmt::format("set ylabel 'dv (m/s)'\nplot {} using 1:3 with lines lw 2 lc rgb '#1f77b4' notitle\n", obs_file);
-  s << fmt::format("set ylabel 'tau^{{-1}} (1/s)'\nplot {} using 1:4 with lines lw 2 lc rgb '#1f77b4' notitle\n", obs_file);
-  s << fmt::format("set ylabel '{} acceleration (m/s^2)'\nplot {} using 1:5 with lines lw 2 lc rgb 'black' notitle\n",
-                   recorded_actions ? "recorded" : "commanded", obs_file);
-  s << fmt::format("unset grid\nset palette defined (0 'white', 1 '#08306b')\nset cbrange [0:1]\nset xrange [{:.2f}:{:.2f}]\n",
-                   e.t_s.front() - 0.05, e.t_s.back() + 0.05);
-  s << fmt::format("set yrange [-0.5:{}]\nset ylabel 'action (mean, m/s^2)'\n{}set cblabel 'pi(a|b_t)'\nplot {} using 1:2:3 with image notitle\n",
-                   action_order.size() - 0.5, action_tics, pi_file);
-  s << fmt::format("set yrange [-0.5:{}]\nset ytics autofreq\nset ylabel 'state (sorted by mean tau^{{-1}})'\nset cblabel 'b_t(s)'\n"
-                   "plot {} using 1:2:3 with image notitle\n", state_order.size() - 0.5, b_file);
-  s << "unset multiplot\n";
+  f.script() << tools::WriteBeliefHeatMaps(e, style, f.DataBase().string());
   return f.Finish(title, caption);
 }
 
