@@ -12,6 +12,7 @@
 #include "models/agent.h"
 #include "models/aida_agent.h"
 #include "frenet_sim/frenet_simulator.h"
+#include "test_util/random_aida_plan.h"
 
 namespace aida::models {
 namespace {
@@ -50,12 +51,7 @@ std::vector<std::unique_ptr<DriverAgent>> MakeBenchAgents(int kind, int count) {
   } else {
     AidaLayout layout;
     layout.flow_hidden = kind == 4 ? 30 : 0;
-    std::mt19937_64 rng(4);
-    std::normal_distribution<double> normal(0.0, 0.3);
-    Eigen::VectorXd theta(layout.num_parameters());
-    for (Eigen::Index k = 0; k < theta.size(); ++k) theta[k] = normal(rng);
-    auto plan = std::make_shared<AidaPlan>();
-    ComputePlan(layout, theta.data(), *plan);
+    const auto plan = testing::RandomAidaPlan(layout);
     for (int i = 0; i < count; ++i) agents.push_back(std::make_unique<AidaAgent>(layout, plan, Scaling(), means));
   }
   return agents;

@@ -1,5 +1,6 @@
 #include "models/agent.h"
 #include "models/aida_agent.h"
+#include "test_util/random_aida_plan.h"
 
 #include <gtest/gtest.h>
 
@@ -110,13 +111,7 @@ TEST(DriverAgents, SteppingAllocatesNothing) {
   IdmAgent c({14, 1.1, 2.0, 1.2, 1.8});
   AidaLayout aida_layout;
   aida_layout.flow_hidden = 30;  // the most expensive configuration: flow on
-  std::mt19937_64 theta_rng(4);
-  std::normal_distribution<double> normal(0.0, 0.3);
-  Eigen::VectorXd aida_theta(aida_layout.num_parameters());
-  for (Eigen::Index k = 0; k < aida_theta.size(); ++k) aida_theta[k] = normal(theta_rng);
-  auto plan = std::make_shared<AidaPlan>();
-  ComputePlan(aida_layout, aida_theta.data(), *plan);
-  AidaAgent d(aida_layout, plan, Scaling(), Eigen::VectorXd::LinSpaced(15, -3, 3));
+  AidaAgent d(aida_layout, testing::RandomAidaPlan(aida_layout), Scaling(), Eigen::VectorXd::LinSpaced(15, -3, 3));
   const auto obs = Observations(50);
   std::mt19937_64 rng(3);
   double sink = 0;
@@ -197,13 +192,7 @@ TEST(FleetObserver, AidaFleetEqualsEachAgentsObserveWithAndWithoutFlow) {
     layout.num_states = 5;
     layout.num_actions = 4;
     layout.flow_hidden = flow_hidden;
-    std::mt19937_64 rng(4);
-    std::normal_distribution<double> normal(0.0, 0.3);
-    Eigen::VectorXd theta(layout.num_parameters());
-    for (Eigen::Index k = 0; k < theta.size(); ++k) theta[k] = normal(rng);
-    auto plan = std::make_shared<AidaPlan>();
-    ComputePlan(layout, theta.data(), *plan);
-    const std::shared_ptr<const AidaPlan> shared = plan;
+    const std::shared_ptr<const AidaPlan> shared = testing::RandomAidaPlan(layout);
     ExpectFleetMatchesSingleSteps([&] { return std::make_unique<AidaAgent>(layout, shared, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1)); });
   }
 }
