@@ -74,7 +74,9 @@ MlpColumns::MlpColumns(MlpLayout layout, SharedParameters parameters, Eigen::Ind
     : layout_(std::move(layout)), parameters_(std::move(parameters)), theta_(parameters_->data() + offset), buffers_(layout_.num_layers()) {}
 
 const Eigen::MatrixXd& MlpColumns::Evaluate(const Eigen::MatrixXd& input, Eigen::Index n) {
-  // Y_{l+1} = relu(W_l^T Y_l + b_l 1^T), column by column the same as MlpEvaluator.
+  // Y_{l+1} = relu(W_l^T Y_l + b_l 1^T), column by column the same as MlpEvaluator. Kept apart from
+  // MlpEvaluator's loop: one loop over column blocks would route the single sample through Eigen's
+  // dynamic-width product (measured 10-20 % slower per BC step than the vector product).
   const Eigen::MatrixXd* current = &input;
   for (int l = 0; l < layout_.num_layers(); ++l) {
     const int n_in = layout_.sizes()[l], n_out = layout_.sizes()[l + 1];
@@ -92,21 +94,20 @@ const Eigen::MatrixXd& MlpColumns::Evaluate(const Eigen::MatrixXd& input, Eigen:
 
 class BcMlpFleet final : public FleetObserver {
  public:
-  explicit BcMlpFleet(const BcMlpAgent& model) : parameters_(model.mlp_.parameters()), mlp_(model.mlp_.layout(), parameters_, model.mlp_.offset()) {}
+  explicit BcMlpFleet(const BcMlpAgent& model) : mlp_(model.mlp_.layout(), model.mlp_.parameters(), model.mlp_.offset()) {}
 
   void Observe(DriverAgent* const* agents, const features::CarFollowingObservation* observations, std::size_t count) override {
     const auto n = static_cast<Eigen::Index>(count);
     EnsureColumns(x_, 3, n);
     for (Eigen::Index i = 0; i < n; ++i) {
       const auto parameters_of = [](const BcMlpAgent& a) -> const SharedParameters& { return a.mlp_.parameters(); };
-      x_.col(i) = FleetMember<BcMlpAgent>(agents[i], parameters_, parameters_of).scaling_.Scale(observations[i]);
+      x_.col(i) = FleetMember<BcMlpAgent>(agents[i], mlp_.parameters(), parameters_of).scaling_.Scale(observations[i]);
     }
     const Eigen::MatrixXd& logits = mlp_.Evaluate(x_, n);
     for (Eigen::Index i = 0; i < n; ++i) SoftmaxInto(logits.col(i), static_cast<BcMlpAgent*>(agents[i])->probabilities_);
   }
 
  private:
-  SharedParameters parameters_;
   MlpColumns mlp_;
   Eigen::MatrixXd x_;
 };

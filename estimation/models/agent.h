@@ -134,6 +134,7 @@ class MlpColumns {
   // Outputs for the first n columns of `input`, in the first n columns of the returned matrix; valid until
   // the next call.
   const Eigen::MatrixXd& Evaluate(const Eigen::MatrixXd& input, Eigen::Index n);
+  const SharedParameters& parameters() const { return parameters_; }
 
  private:
   MlpLayout layout_;
