@@ -107,15 +107,22 @@ TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   EXPECT_EQ(testing::WaitProgram(run("with_live")), 0);
   EXPECT_EQ(live.Finish(), 0);
   const double live_s = WallOf(dir_ / "with_live/summary.json");
+  // A run `name` whose monitor is stopped (SIGSTOP) `after` into it for `pause`, then continued; the
+  // run's exit status, with the monitor given 1 s to drain before it finishes.
+  const auto run_with_paused_monitor = [&](const std::string& name, MonitoredRun& monitor, std::chrono::seconds after,
+                                           std::chrono::seconds pause) {
+    const pid_t sim = run(name);
+    std::this_thread::sleep_for(after);
+    ::kill(monitor.monitor(), SIGSTOP);
+    std::this_thread::sleep_for(pause);
+    ::kill(monitor.monitor(), SIGCONT);
+    const int status = testing::WaitProgram(sim);
+    std::this_thread::sleep_for(1s);
+    return status;
+  };
   // Stopped for 15 s, starting 1 s into the run; it resumes while the run still publishes.
   MonitoredRun stopped(dir_, "stopped", domain);
-  const pid_t sim = run("with_stopped");
-  std::this_thread::sleep_for(1s);
-  ::kill(stopped.monitor(), SIGSTOP);
-  std::this_thread::sleep_for(15s);
-  ::kill(stopped.monitor(), SIGCONT);
-  EXPECT_EQ(testing::WaitProgram(sim), 0) << ReadWholeFile(dir_ / "with_stopped.log");
-  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(run_with_paused_monitor("with_stopped", stopped, 1s, 15s), 0) << ReadWholeFile(dir_ / "with_stopped.log");
   EXPECT_EQ(stopped.Finish(), 0) << ReadWholeFile(dir_ / "stopped-monitor.log");
   const double stopped_s = WallOf(dir_ / "with_stopped/summary.json");
   // Killed 2 s into the run.
@@ -135,13 +142,7 @@ TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   EXPECT_GT(ReadJsonFile(dir_ / "stopped-rec/summary.json")["received"].get<long>(), 0);
   // A monitor paused for 3 s in the middle of a run misses samples: visible as gaps in the sequence numbers.
   MonitoredRun paused(dir_, "paused", domain);
-  const pid_t sim3 = run("with_paused");
-  std::this_thread::sleep_for(3s);
-  ::kill(paused.monitor(), SIGSTOP);
-  std::this_thread::sleep_for(3s);
-  ::kill(paused.monitor(), SIGCONT);
-  EXPECT_EQ(testing::WaitProgram(sim3), 0);
-  std::this_thread::sleep_for(1s);
+  EXPECT_EQ(run_with_paused_monitor("with_paused", paused, 3s, 3s), 0) << ReadWholeFile(dir_ / "with_paused.log");
   EXPECT_EQ(paused.Finish(), 0);
   const nlohmann::json rec = ReadJsonFile(dir_ / "paused-rec/summary.json");
   EXPECT_GT(rec["received"].get<long>(), 0);
