@@ -1,15 +1,16 @@
 #include "preprocess/preprocess.h"
-#include "core/random.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <set>
 
 #include "core/error.h"
 #include "core/progress.h"
 #include "features/car_following_features.h"
 #include "preprocess/merge_classifier.h"
+#include "preprocess/vehicle_split.h"
 
 namespace aida::preprocess {
 namespace {
@@ -371,6 +372,28 @@ nlohmann::json SummariseEpisodes(const Dataset& dataset) {
   return {{"by_group", groups}, {"feature_ranges", ranges}};
 }
 
+// The achieved split of the split group: vehicles, episodes and steps per side and the train shares (the
+// target is by episode; whole vehicles and the test-length rule move it).
+nlohmann::json SummariseSplit(const Dataset& dataset, const std::string& split_group, double train_fraction) {
+  std::set<std::pair<std::string, int>> vehicles[2];
+  long episodes[2] = {0, 0}, steps[2] = {0, 0};
+  for (const Episode& e : dataset.episodes) {
+    if (e.group != split_group) continue;
+    const int side = e.split == Split::kTrain ? 0 : 1;
+    vehicles[side].insert({e.recording, e.track_id});
+    ++episodes[side];
+    steps[side] += e.num_steps();
+  }
+  const auto share = [](long train, long test) { return train + test > 0 ? static_cast<double>(train) / static_cast<double>(train + test) : 0.0; };
+  return {{"rule", "by vehicle (recording, track id)"},
+          {"group", split_group},
+          {"target_train_fraction", train_fraction},
+          {"train", {{"vehicles", vehicles[0].size()}, {"episodes", episodes[0]}, {"steps", steps[0]}}},
+          {"test", {{"vehicles", vehicles[1].size()}, {"episodes", episodes[1]}, {"steps", steps[1]}}},
+          {"train_share_episodes", share(episodes[0], episodes[1])},
+          {"train_share_steps", share(steps[0], steps[1])}};
+}
+
 }  // namespace
 
 const char* DropReasonName(DropReason reason) {
@@ -427,17 +450,9 @@ PreprocessResult Preprocess(const LaneNetwork& network, const ScenarioConfig& co
     }
     std::vector<Row>().swap(c.rows);  // release as we go: rows are the largest buffer
   }
-  std::vector<int> order(split_pool.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937_64 rng(options.seed);
-  SeededShuffle(order, rng);
-  const int num_train = static_cast<int>(std::ceil(options.train_fraction * split_pool.size()));
-  std::vector<char> is_train(split_pool.size(), 0);
-  for (int i = 0; i < num_train; ++i) is_train[order[i]] = 1;
+  SplitByVehicle(split_pool, options.train_fraction, options.seed);
   std::vector<Episode> kept;
-  for (std::size_t i = 0; i < split_pool.size(); ++i) {
-    Episode& e = split_pool[i];
-    e.split = is_train[i] ? Split::kTrain : Split::kTest;
+  for (Episode& e : split_pool) {
     if (e.split == Split::kTest && e.num_steps() < options.min_split_test_steps) {
       counters.Drop(DropReason::kTestEpisodeTooShort, e.num_steps());
       continue;
@@ -480,6 +495,7 @@ PreprocessResult Preprocess(const LaneNetwork& network, const ScenarioConfig& co
   for (std::size_t l = 0; l < network.lanes().size(); ++l) per_lane[network.lanes()[l].id] = counters.frames_per_lane[l];
   summary["frames_by_lane"] = per_lane;
   summary["merge_classifier"] = merge_summary;
+  summary["split"] = SummariseSplit(dataset, config.split_group, options.train_fraction);
   return {std::move(dataset), std::move(summary)};
 }
 

@@ -67,6 +67,13 @@ void PrintSummary(const nlohmann::json& s, const fs::path& out) {
                  g["steps"].get<long>(), g["mean_length_s"].get<double>());
     }
   }
+  if (s.contains("split")) {
+    const auto& sp = s["split"];
+    fmt::print("  split of '{}' by vehicle: train {} vehicles / {} episodes, test {} vehicles / {} episodes; train share {:.3f} of episodes, {:.3f} of steps (target {:.2f})\n",
+               sp["group"].get<std::string>(), sp["train"]["vehicles"].get<long>(), sp["train"]["episodes"].get<long>(),
+               sp["test"]["vehicles"].get<long>(), sp["test"]["episodes"].get<long>(), sp["train_share_episodes"].get<double>(),
+               sp["train_share_steps"].get<double>(), sp["target_train_fraction"].get<double>());
+  }
   if (s["episodes"].get<long>() == 0) fmt::print("  (no episodes: see the dropped-frame reasons below)\n");
   fmt::print("  frames kept {}; dropped:", s["frames_kept"].get<long>());
   for (const auto& [reason, n] : s["frames_dropped"].items()) {
@@ -176,7 +183,7 @@ CommandRunner RegisterPreprocess(CLI::App& app) {
   cmd->add_option("--summary", args->summary, "summary JSON (default: <out>.summary.json)");
   cmd->add_option("--csv", args->csv, "also export all episodes as one CSV");
   cmd->add_option("--seed", args->seed, "seed of the train/test split")->capture_default_str();
-  cmd->add_option("--train-fraction", args->train_fraction, "train share of split-group episodes")->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--train-fraction", args->train_fraction, "train share of split-group episodes (whole vehicles per side)")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--min-train-s", args->min_train_s, "minimum episode length, s")->capture_default_str();
   cmd->add_option("--min-dense-test-s", args->min_split_test_s, "minimum split-group test episode length, s")->capture_default_str();
   cmd->add_option("--min-sparse-test-s", args->min_other_test_s, "minimum held-out group episode length, s")->capture_default_str();

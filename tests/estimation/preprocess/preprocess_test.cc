@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "features/car_following_features.h"
 #include "interaction/lanelet_map.h"
@@ -185,6 +187,27 @@ TEST(Preprocess, SplitIsReproducibleForASeedAndChangesWithIt) {
   EXPECT_EQ(a.size(), 7u);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+TEST(Preprocess, EpisodesOfOneTrackAreOnOneSideOfTheSplitWhateverTheSeed) {
+  // Every other car of an 8-car platoon leaves after 6 s, so its follower loses its lead and follows the next one ahead: two episodes per
+  // track (lead change). Over seeds, a track's episodes never straddle the split; the summary counts vehicles.
+  std::vector<ScriptedVehicle> cars;
+  for (int i = 0; i < 8; ++i) cars.push_back(Vehicle(i + 1, Linear(25.0 * i, 10), LaneCentreY(0), i % 2 == 1 ? 60 : 250));
+  for (std::uint64_t seed = 0; seed < 12; ++seed) {
+    PreprocessOptions opts = Scene::Options();
+    opts.seed = seed;
+    opts.min_split_test_steps = 50;
+    const Scene scene(cars, 1, 1200, opts);
+    std::map<int, std::set<Split>> sides;
+    for (const Episode& e : scene.result.dataset.episodes) sides[e.track_id].insert(e.split);
+    EXPECT_EQ(scene.EpisodesOf(1).size(), 2u);
+    for (const auto& [track, s] : sides) EXPECT_EQ(s.size(), 1u) << "seed " << seed << " track " << track;
+    const auto& split = scene.result.summary["split"];
+    EXPECT_EQ(split["train"]["vehicles"].get<long>() + split["test"]["vehicles"].get<long>(), static_cast<long>(sides.size()));
+    EXPECT_EQ(split["train"]["episodes"].get<long>() + split["test"]["episodes"].get<long>(),
+              static_cast<long>(scene.result.dataset.episodes.size()));
+  }
 }
 
 TEST(Preprocess, ShortTestEpisodesAreDroppedButShortTrainEpisodesKept) {
