@@ -8,6 +8,10 @@ namespace aida::evaluation {
 // Arithmetic mean; NaN for an empty input.
 double Mean(const std::vector<double>& values);
 
+// Median: the middle value of the sorted sample, the mean of the two middle values for even n (numpy's
+// median). NaN for an empty input.
+double Median(std::vector<double> values);
+
 // Sample standard deviation sqrt(sum (x - mean)^2 / (n - 1)); NaN for fewer than two values.
 double StandardDeviation(const std::vector<double>& values);
 

@@ -28,13 +28,22 @@ struct GmmFit {
 };
 
 struct GmmOptions {
+  // EM runs on the data rounded to this grid, as weighted distinct values (0: exact values, weight 1 each).
+  // A tenth of the smallest component sd below (0.01 m/s^2): the rounding adds at most quantum^2 / 12 to a
+  // component's variance (Sheppard), < 0.1 % of the variance floor, and bounds EM's cost by the data's range
+  // instead of its size (the default data: 141k steps, 873 distinct values).
+  double quantum = 1e-3;
   int max_iterations = 300;
   double tolerance = 1e-7;       // relative change of the log-likelihood
   double min_variance = 1e-4;    // (0.01 m/s^2)^2: the label resolution; stops components collapsing on exact repeats
-  int restarts = 3;              // k-means++ initialisations; the best likelihood wins
+  // k-means++ initialisations; the best likelihood wins. Mixtures of 10-25 components on accelerations have
+  // many local optima: with 3 restarts the BIC curve of the default data jumped by up to 300 between
+  // neighbouring K (K = 8 chosen or not by the seed's luck); 20 make it smooth to about 50.
+  int restarts = 20;
 };
 
-// EM for K components with seeded k-means++ initialisation. Requires data.size() >= K.
+// EM for K components with seeded k-means++ initialisation. Requires data.size() >= K. The likelihood and BIC
+// are those of the (rounded) data, n = data.size().
 GmmFit FitGaussianMixture(const std::vector<double>& data, int num_components, std::uint64_t seed,
                           const GmmOptions& options = {});
 
@@ -45,7 +54,8 @@ struct BicSelection {
   GmmFit best;
 };
 
-// Fits K = k_min..k_max and returns the BIC curve and the minimum-BIC fit.
+// Fits K = k_min..k_max (in parallel over the machine's cores; each K has its own seed, so the result does
+// not depend on the number of threads) and returns the BIC curve and the minimum-BIC fit.
 BicSelection SelectByBic(const std::vector<double>& data, int k_min, int k_max, std::uint64_t seed,
                          const GmmOptions& options = {});
 

@@ -28,7 +28,6 @@ ReplayEpisode ReplayEpisodeOf(const preprocess::Episode& episode) {
 const char* EndReasonName(EndReason r) {
   switch (r) {
     case EndReason::kCompleted: return "completed";
-    case EndReason::kCollision: return "collision";
     case EndReason::kNonFiniteState: return "non_finite_state";
   }
   return "unknown";
@@ -84,18 +83,24 @@ OnlineResult Simulate(models::DriverAgent& agent, const ReplayEpisode& e, std::m
   r.deviation_m.reserve(T);
   r.ego.reserve(T);
   FrenetState x = T > 0 ? e.ego[0] : FrenetState{};
+  bool overlapping = false;
   for (int t = 0; t < T; ++t) {
     const FrenetState& lead = e.lead[t];
     r.ego.push_back(x);
     r.deviation_m.push_back(std::hypot(x.s_m - e.ego[t].s_m, x.d_m - e.ego[t].d_m));
     r.min_gap_m = std::min(r.min_gap_m, features::BumperGap(lead.s_m, x.s_m, e.lead_length_m, e.ego_length_m));
     r.steps = t + 1;
-    if (BoxesOverlap(x, e.ego_length_m, e.ego_width_m, lead, e.lead_length_m, e.lead_width_m)) {
-      r.collision = true;
-      r.first_collision_s = t * o.step_s;
-      r.end = EndReason::kCollision;
-      break;
+    const bool overlap = BoxesOverlap(x, e.ego_length_m, e.ego_width_m, lead, e.lead_length_m, e.lead_width_m);
+    if (overlap) {
+      if (!r.collision) {
+        r.collision = true;
+        r.first_collision_s = t * o.step_s;
+        r.contact_rel_speed_mps = features::RelativeSpeed(lead.s_dot_mps, x.s_dot_mps);
+      }
+      if (!overlapping) ++r.num_contacts;
+      r.overlap_s += o.step_s;
     }
+    overlapping = overlap;
     if (t + 1 == T) break;
     const features::CarFollowingObservation observation = ObserveAt(x, lead, e);
     agent.Observe(observation);

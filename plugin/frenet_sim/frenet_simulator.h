@@ -7,8 +7,10 @@
 // The agent observes the features preprocessing computes (features/car_following_features.h), from the
 // simulated ego and the recorded lead. Per episode: deviation from the recorded ego per step and its mean
 // (ADE), minimum bumper gap, collision (overlap of the oriented bounding boxes, heading atan2(d_dot, s_dot)
-// relative to the lane, in the Frenet plane) and the time of the first one. A collision or a non-finite
-// state ends the episode with its reason; the simulator never produces NaN.
+// relative to the lane, in the Frenet plane): the time of the first one, its severity (relative speed at
+// first contact), the number of contact onsets and the total overlap time. A collision does not end the
+// episode (the paper's simulator runs through the overlap, its Fig. 11), so ADE is the mean over every step
+// of the recording; only a non-finite state ends it early. The simulator never produces NaN.
 #pragma once
 
 #include <functional>
@@ -42,7 +44,7 @@ struct SimulatorOptions {
   double lateral_velocity_gain = 0.2;   // k_ddot, 1/s
 };
 
-enum class EndReason { kCompleted, kCollision, kNonFiniteState };
+enum class EndReason { kCompleted, kNonFiniteState };
 const char* EndReasonName(EndReason r);
 
 struct OnlineResult {
@@ -52,8 +54,11 @@ struct OnlineResult {
   double ade_m = 0;                    // mean Euclidean (s, d) deviation from the recorded ego
   std::vector<double> deviation_m;     // per step
   double min_gap_m = 0;                // minimum bumper gap over the simulated steps
-  bool collision = false;
+  bool collision = false;              // any overlap of the two boxes
   double first_collision_s = -1;       // time of the first overlap since the start, -1 when none
+  double contact_rel_speed_mps = 0;    // dv = s_dot_lead - s_dot_ego at the first overlap (negative: closing), 0 when none
+  int num_contacts = 0;                // overlap onsets (a step overlapping after one that did not)
+  double overlap_s = 0;                // total time the boxes overlap
   std::vector<FrenetState> ego;        // simulated ego states
 };
 

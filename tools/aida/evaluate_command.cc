@@ -4,8 +4,10 @@
 //            offline_episodes.csv (every episode's MAE), offline_traces.csv (per-step prediction mean and sd
 //            of a seeded choice of episodes per group).
 //   online:  the Frenet simulator on a seeded choice of test episodes per group (paper: 100):
-//            <out>/online.json (ADE IQM and mean, collision rate, per model and group), online_episodes.csv
-//            (ADE, minimum gap, collision, end reason), online_ade_over_time.csv (mean deviation per step),
+//            <out>/online.json (ADE IQM and mean, collision rate per episode and contacts per hour driven,
+//            severity, per model and group), online_episodes.csv (ADE, minimum gap, collision, first contact
+//            time and relative speed, contacts, overlap time, end reason; a collision does not end an
+//            episode), online_ade_over_time.csv (mean deviation per step),
 //            online_beliefs_<model>.csv (AIDA models: b_t and pi(a|b_t) per step of the collision episodes,
 //            up to 3 per group, and of the worst-ADE episode of each group).
 #include <fmt/core.h>
@@ -151,11 +153,11 @@ int RunOnline(const EvaluateArgs& a) {
   nlohmann::json results = nlohmann::json::object();
   std::ostringstream episodes_csv, over_time_csv;
   std::map<std::string, std::string> beliefs_csv_by_model;
-  episodes_csv << "model,group,episode,steps,ade_m,min_gap_m,collision,first_collision_s,end\n";
+  episodes_csv << "model,group,episode,steps,ade_m,min_gap_m,collision,first_collision_s,contact_rel_speed_mps,contacts,overlap_s,end\n";
   constexpr int kTracedCollisions = 3;
   over_time_csv << "model,group,t_s,mean_deviation_m,episodes\n";
   fmt::print("aida evaluate online: {} model(s), up to {} episodes per group, seed {}\n", a.models.size(), a.episodes, a.seed);
-  fmt::print("  {:<28} {:<8} {:>9} {:>12} {:>12} {:>14}\n", "model", "group", "episodes", "ADE IQM m", "ADE mean m", "collisions %");
+  fmt::print("  {:<28} {:<8} {:>9} {:>12} {:>12} {:>14} {:>12}\n", "model", "group", "episodes", "ADE IQM m", "ADE mean m", "collisions %", "contacts");
   // --dds: every simulated step on the DDS topics; the vehicle id is "<model>/<episode>", the simulation time
   // the time since the episode's start.
   std::unique_ptr<dds::StepPublisher> publisher;
@@ -196,8 +198,9 @@ int RunOnline(const EvaluateArgs& a) {
       std::mt19937_64 rng(a.seed + 1);
       std::vector<double> ades, deviation_sum;
       std::vector<int> deviation_count;
-      int collisions = 0, worst_episode = -1;
-      double worst_ade_m = -1;
+      int collisions = 0, contacts = 0, worst_episode = -1;
+      double worst_ade_m = -1, driven_s = 0, overlap_s = 0;
+      std::vector<double> contact_closing_mps, first_contact_s;
       for (const auto& replay : replays) {
         trace.Clear();
         if (publisher) {
@@ -220,8 +223,16 @@ int RunOnline(const EvaluateArgs& a) {
           std::swap(worst_trace, trace);
         }
         collisions += r.collision;
-        episodes_csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{:.6g},{}\n", name, group, r.dataset_episode, r.steps, r.ade_m,
-                                    r.min_gap_m, r.collision ? 1 : 0, r.first_collision_s, frenet_sim::EndReasonName(r.end));
+        contacts += r.num_contacts;
+        driven_s += 0.1 * std::max(0, r.steps - 1);
+        overlap_s += r.overlap_s;
+        if (r.collision) {
+          contact_closing_mps.push_back(-r.contact_rel_speed_mps);
+          first_contact_s.push_back(r.first_collision_s);
+        }
+        episodes_csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{:.6g},{}\n", name, group, r.dataset_episode, r.steps,
+                                    r.ade_m, r.min_gap_m, r.collision ? 1 : 0, r.first_collision_s, r.contact_rel_speed_mps,
+                                    r.num_contacts, r.overlap_s, frenet_sim::EndReasonName(r.end));
         if (deviation_sum.size() < r.deviation_m.size()) {
           deviation_sum.resize(r.deviation_m.size(), 0.0);
           deviation_count.resize(r.deviation_m.size(), 0);
@@ -241,10 +252,19 @@ int RunOnline(const EvaluateArgs& a) {
       const double iqm = evaluation::InterquartileMean(ades);
       const double mean = evaluation::Mean(ades);
       const double rate = 100.0 * collisions / static_cast<double>(replays.size());
+      const double per_hour = driven_s > 0 ? contacts / (driven_s / 3600.0) : 0.0;
+      // Severity: the closing speed -dv at first contact, median over the colliding episodes (null when none).
+      const auto median_or_null = [](std::vector<double> v) {
+        return v.empty() ? nlohmann::json() : nlohmann::json(evaluation::Median(std::move(v)));
+      };
       results[name][group] = {{"model_file", a.models[m]}, {"model_type", factories[m].model().model_type},
                               {"episodes", replays.size()}, {"ade_iqm_m", iqm}, {"ade_mean_m", mean},
-                              {"collisions", collisions}, {"collision_rate_percent", rate}};
-      fmt::print("  {:<28} {:<8} {:>9} {:>12.3f} {:>12.3f} {:>14.1f}\n", name, group, replays.size(), iqm, mean, rate);
+                              {"collisions", collisions}, {"collision_rate_percent", rate},
+                              {"contacts", contacts}, {"driven_h", driven_s / 3600.0}, {"contacts_per_hour", per_hour},
+                              {"overlap_share_percent", driven_s > 0 ? 100.0 * overlap_s / driven_s : 0.0},
+                              {"median_contact_closing_speed_mps", median_or_null(contact_closing_mps)},
+                              {"median_first_contact_s", median_or_null(first_contact_s)}};
+      fmt::print("  {:<28} {:<8} {:>9} {:>12.3f} {:>12.3f} {:>14.1f} {:>10.1f}/h\n", name, group, replays.size(), iqm, mean, rate, per_hour);
     }
     if (traced) beliefs_csv_by_model[name] = beliefs_csv.str();
   }

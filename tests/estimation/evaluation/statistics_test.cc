@@ -18,6 +18,14 @@ TEST(InterquartileMean, EqualsScipyTrimMeanQuarterOnHandCases) {
   EXPECT_TRUE(std::isnan(InterquartileMean({})));
 }
 
+TEST(Median, IsTheMiddleValueOrTheMeanOfTheTwoMiddleValues) {
+  EXPECT_DOUBLE_EQ(Median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(Median({4, 1, 3, 2}), 2.5);
+  EXPECT_DOUBLE_EQ(Median({5, 5, 1, 9}), 5.0);
+  EXPECT_DOUBLE_EQ(Median({-7}), -7.0);
+  EXPECT_TRUE(std::isnan(Median({})));
+}
+
 // Two-sided p of Student's t by direct numerical integration of the density, independent of Boost:
 // p = 2 int_|t|^inf f(x) dx with x = |t| + u / (1 - u), Simpson's rule on u in [0, 1).
 double StudentTwoSidedP(double t, double df) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace aida::models {
@@ -39,6 +40,59 @@ TEST(GaussianMixture, BicSelectsTheTrueNumberOfComponents) {
   EXPECT_EQ(s.candidates[s.best_index], 3);
   ASSERT_EQ(s.bic.size(), 6u);
   EXPECT_GT(s.bic[0], s.bic[2]);  // one Gaussian is clearly worse
+}
+
+// Samples of ThreeComponents on a 0.005 grid, as the recorded accelerations are (speeds with 3 decimals,
+// differenced over 0.2 s): many exact repeats, which EM sees as weighted distinct values.
+std::vector<double> OnGrid(std::vector<double> x) {
+  for (double& v : x) v = 0.005 * std::round(v / 0.005);
+  return x;
+}
+
+TEST(GaussianMixture, TheWeightedFitIsAStationaryPointOfEmOnTheRawPoints) {
+  // Oracle: one brute-force EM step over every raw point (no weights, no compression) from the fitted mixture
+  // reproduces it, and the fitted log-likelihood is the raw points' sum of log p(x).
+  const std::vector<double> data = OnGrid(ThreeComponents(20000, 5));
+  GmmOptions o;
+  o.tolerance = 1e-12;
+  o.max_iterations = 2000;
+  const GmmFit fit = FitGaussianMixture(data, 3, 9, o);
+  ASSERT_TRUE(fit.converged);
+  const GaussianMixture1d& m = fit.mixture;
+  double log_likelihood = 0;
+  Eigen::Vector3d nk = Eigen::Vector3d::Zero(), sum_x = nk, sum_xx = nk;
+  for (double x : data) {
+    const double log_p = m.LogDensity(x);
+    log_likelihood += log_p;
+    for (int c = 0; c < 3; ++c) {
+      const double r = std::exp(std::log(m.weights[c]) - 0.5 * std::log(2 * M_PI * m.variances[c]) -
+                                0.5 * (x - m.means[c]) * (x - m.means[c]) / m.variances[c] - log_p);
+      nk[c] += r;
+      sum_x[c] += r * x;
+      sum_xx[c] += r * x * x;
+    }
+  }
+  EXPECT_NEAR(fit.log_likelihood, log_likelihood, 1e-9 * std::abs(log_likelihood));
+  for (int c = 0; c < 3; ++c) {
+    const double mean = sum_x[c] / nk[c];
+    EXPECT_NEAR(m.weights[c], nk[c] / data.size(), 1e-6);
+    EXPECT_NEAR(m.means[c], mean, 1e-5);
+    EXPECT_NEAR(m.variances[c], sum_xx[c] / nk[c] - mean * mean, 1e-5);
+  }
+}
+
+TEST(GaussianMixture, RoundingToTheQuantumChangesTheFitByFarLessThanItsStandardErrors) {
+  // Continuous data: the default quantum (1e-3) against exact values; standard errors here are ~1e-3.
+  const std::vector<double> data = ThreeComponents(20000, 6);
+  GmmOptions exact;
+  exact.quantum = 0;
+  const GmmFit a = FitGaussianMixture(data, 3, 2), b = FitGaussianMixture(data, 3, 2, exact);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(a.mixture.means[c], b.mixture.means[c], 1e-4);
+    EXPECT_NEAR(a.mixture.weights[c], b.mixture.weights[c], 1e-4);
+    EXPECT_NEAR(std::sqrt(a.mixture.variances[c]), std::sqrt(b.mixture.variances[c]), 1e-4);
+  }
+  EXPECT_NEAR(a.log_likelihood, b.log_likelihood, 1e-4 * std::abs(b.log_likelihood));
 }
 
 TEST(GaussianMixture, SameSeedSameFit) {

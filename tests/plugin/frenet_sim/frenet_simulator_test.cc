@@ -102,18 +102,42 @@ TEST(Simulate, AnIdmEgoBehindAConstantSpeedLeadSettlesAtTheIdmEquilibriumGap) {
   EXPECT_FALSE(r.collision);
 }
 
-TEST(Simulate, AScriptedCollisionIsCountedOnceAtItsTime) {
-  // Ego at 10 m/s, lead stopped 20 m (bumper gap 16 m) ahead: the boxes first overlap when the ego has
-  // covered 16 m, i.e. after 1.6 s, then the episode ends.
+TEST(Simulate, AScriptedCollisionRunsToTheEndWithItsTimeSeverityAndOverlap) {
+  // Ego at 10 m/s, lead stopped 20 m (bumper gap 16 m) ahead, the ego never brakes: the boxes first overlap
+  // when the ego has covered 16 m, i.e. after 1.6 s (touching, not an overlap) + 1 step, at dv = -10 m/s. The
+  // episode runs on: the ego passes through the lead (4 m boxes: overlap while -8 m < gap < 0, i.e. while the
+  // ego has covered between 16 and 24 m) and on to the end, so ADE is over all 100 steps.
   ReplayEpisode e = ConstantSpeedLead(100, 20.0, 0.0, {0.0, 0.0, 10.0, 0.0});
   ScriptedAgent agent(std::vector<double>(100, 0.0));
   std::mt19937_64 rng(1);
   const OnlineResult r = Simulate(agent, e, rng);
   EXPECT_TRUE(r.collision);
-  EXPECT_EQ(r.end, EndReason::kCollision);
-  EXPECT_NEAR(r.first_collision_s, 1.7, 1e-9);  // at 1.6 s the boxes touch (not an overlap); at 1.7 s they overlap
-  EXPECT_EQ(r.steps, 18);
-  EXPECT_LT(r.min_gap_m, 0.0);
+  EXPECT_EQ(r.end, EndReason::kCompleted);
+  EXPECT_EQ(r.steps, 100);
+  EXPECT_EQ(r.deviation_m.size(), 100u);
+  EXPECT_NEAR(r.first_collision_s, 1.7, 1e-9);
+  EXPECT_DOUBLE_EQ(r.contact_rel_speed_mps, -10.0);
+  EXPECT_EQ(r.num_contacts, 1);
+  // Overlapping at covered 17, 18, ..., 23 m (t = 1.7 .. 2.3 s; at 24 m the boxes only touch): 7 steps.
+  EXPECT_NEAR(r.overlap_s, 0.7, 1e-9);
+  EXPECT_NEAR(r.min_gap_m, 16.0 - 99.0, 1e-9);  // 9.9 s at 10 m/s
+}
+
+TEST(Simulate, ADivergingEgoIsAveragedOverTheWholeEpisodeNotOnlyUntilContact) {
+  // The recording's ego brakes to a stop behind the stopped lead; the simulated ego does not. ADE averages the
+  // deviation over all steps, including those after the first contact.
+  ReplayEpisode e = ConstantSpeedLead(60, 30.0, 0.0, {0.0, 0.0, 5.0, 0.0});
+  for (int t = 1; t < 60; ++t) e.ego[t] = StepEgo(e.ego[t - 1], -2.0, SimulatorOptions{});
+  ScriptedAgent agent(std::vector<double>(60, 1.0));
+  std::mt19937_64 rng(1);
+  const OnlineResult r = Simulate(agent, e, rng);
+  ASSERT_TRUE(r.collision);
+  EXPECT_EQ(r.steps, 60);
+  double sum = 0;
+  for (int t = 0; t < 60; ++t) sum += std::abs(r.ego[t].s_m - e.ego[t].s_m);
+  EXPECT_NEAR(r.ade_m, sum / 60, 1e-9);
+  EXPECT_GT(r.first_collision_s, 0.0);
+  EXPECT_LT(r.contact_rel_speed_mps, 0.0);
 }
 
 TEST(Simulate, ANearMissInTheNextLaneIsNotACollision) {
