@@ -13,9 +13,15 @@
 
 namespace aida::training {
 
+// The default weight lambda of the observation likelihood (paper Eq. (formulation): "for some lambda > 0").
+// Rule: the authors' reference code (ran-weii/interactive_inference) weights the one-step observation term by
+// 0.2, so we take 0.2 without looking at any of our data; `aida paper --lambda-sweep` reports the trade-off.
+// (That code also adds a 5-step observation-prediction term, weight 0.2, which we do not implement.)
+inline constexpr double kDefaultLambda = 0.2;
+
 struct AidaTrainOptions {
   models::AidaLayout layout;
-  double lambda = 1.0;                // weight of the observation term
+  double lambda = kDefaultLambda;     // weight of the observation term
   double flow_learning_rate = 1e-3;   // the paper's smaller rate for the flow network
   TrainOptions train;                 // defaults set by DefaultAidaTrainOptions
 };

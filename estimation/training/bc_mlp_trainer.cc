@@ -1,10 +1,12 @@
 #include "training/bc_mlp_trainer.h"
 #include "core/random.h"
 
+#include <algorithm>
 #include <chrono>
 #include <numeric>
 #include <random>
 
+#include "core/error.h"
 #include "core/progress.h"
 #include "models/softmax_loss.h"
 
@@ -49,7 +51,13 @@ double BcMlpLoss(const models::MlpLayout& layout, const Eigen::VectorXd& theta, 
 TrainResult TrainModel(const std::string& label, Eigen::VectorXd initial, const EpisodeLoss& loss,
                        const std::function<int(int)>& steps_of, int num_episodes, const TrainOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  auto [train, validation] = SplitValidation(num_episodes, options.validation_fraction, options.seed);
+  const std::vector<int>& validation = options.validation;
+  std::vector<int> train;
+  for (int e = 0, v = 0; e < num_episodes; ++e) {
+    while (v < static_cast<int>(validation.size()) && validation[v] < e) ++v;
+    if (v == static_cast<int>(validation.size()) || validation[v] != e) train.push_back(e);
+  }
+  AIDA_ASSERT(std::is_sorted(validation.begin(), validation.end()), "validation episodes sorted");
   TrainResult result;
   result.num_train_episodes = static_cast<int>(train.size());
   result.num_validation_episodes = static_cast<int>(validation.size());
@@ -71,9 +79,9 @@ TrainResult TrainModel(const std::string& label, Eigen::VectorXd initial, const 
       adam.Step(result.parameters, gradient);
     }
     result.train_loss.push_back(epoch_loss / std::max(1L, epoch_steps));
-    result.validation_loss.push_back(validation.empty() ? 0.0 : loss(result.parameters, validation, nullptr));
-    progress.Update(epoch + 1, "train NLL " + std::to_string(result.train_loss.back()).substr(0, 6) + ", validation NLL " +
-                                   std::to_string(result.validation_loss.back()).substr(0, 6));
+    if (!validation.empty()) result.validation_loss.push_back(loss(result.parameters, validation, nullptr));
+    progress.Update(epoch + 1, "train NLL " + std::to_string(result.train_loss.back()).substr(0, 6) +
+                                   (validation.empty() ? "" : ", validation NLL " + std::to_string(result.validation_loss.back()).substr(0, 6)));
   }
   progress.Finish();
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

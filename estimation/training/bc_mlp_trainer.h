@@ -19,7 +19,7 @@ namespace aida::training {
 struct TrainOptions {
   int epochs = 500;
   int batch_episodes = 100;
-  double validation_fraction = 0.2;
+  std::vector<int> validation;  // episodes held out of training for a validation curve (none: the paper's protocol)
   AdamOptions adam;
   std::uint64_t seed = 0;
   bool progress = true;
@@ -27,7 +27,7 @@ struct TrainOptions {
 
 struct TrainResult {
   Eigen::VectorXd parameters;
-  std::vector<double> train_loss, validation_loss;  // per epoch: mean NLL per step
+  std::vector<double> train_loss, validation_loss;  // per epoch: mean NLL per step (validation: empty without a hold-out)
   double wall_s = 0;
   int num_train_episodes = 0, num_validation_episodes = 0;
 };
@@ -55,7 +55,7 @@ std::vector<Eigen::MatrixXd> BcInputs(const std::vector<TrainingEpisode>& data, 
 // Loss (mean NLL per step) of a set of episodes; writes the gradient when `gradient` is non-null.
 using EpisodeLoss = std::function<double(const Eigen::VectorXd& theta, const std::vector<int>& episodes, Eigen::VectorXd* gradient)>;
 
-// The shared training loop: seeded validation split, seeded shuffles, mini-batches of episodes, AdamW with
+// The shared training loop: every episode not in options.validation is trained on; seeded shuffles, mini-batches of episodes, AdamW with
 // clipping, per-epoch train and validation loss, progress with loss and ETA. `steps_of(e)` weights the
 // epoch mean by episode length.
 TrainResult TrainModel(const std::string& label, Eigen::VectorXd initial, const EpisodeLoss& loss,

@@ -1,4 +1,6 @@
 #include "training/training_data.h"
+
+#include "preprocess/vehicle_split.h"
 #include "core/random.h"
 
 #include <algorithm>
@@ -83,16 +85,16 @@ std::vector<TrainingEpisode> MakeTrainingEpisodes(const std::vector<const prepro
   return out;
 }
 
-std::pair<std::vector<int>, std::vector<int>> SplitValidation(int n, double validation_fraction, std::uint64_t seed) {
-  std::vector<int> idx(n);
-  std::iota(idx.begin(), idx.end(), 0);
-  std::mt19937_64 rng(seed);
-  SeededShuffle(idx, rng);
-  const int num_val = static_cast<int>(std::round(validation_fraction * n));
-  std::vector<int> val(idx.begin(), idx.begin() + num_val), train(idx.begin() + num_val, idx.end());
-  std::sort(val.begin(), val.end());
-  std::sort(train.begin(), train.end());
-  return {train, val};
+std::vector<int> ValidationEpisodes(const std::vector<const preprocess::Episode*>& episodes, double validation_fraction,
+                                    std::uint64_t seed) {
+  std::vector<preprocess::VehicleKey> vehicles;
+  for (const auto* e : episodes) vehicles.emplace_back(e->recording, e->track_id);
+  const std::vector<char> held_out = preprocess::FirstSideByVehicle(vehicles, validation_fraction, seed);
+  std::vector<int> validation;
+  for (int i = 0; i < static_cast<int>(episodes.size()); ++i) {
+    if (held_out[i]) validation.push_back(i);
+  }
+  return validation;
 }
 
 }  // namespace aida::training

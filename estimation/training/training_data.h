@@ -1,5 +1,5 @@
 // Training data for the driver models: episodes of the dataset's split group and train split, their
-// features and discrete action labels, the normalisation statistics and a seeded validation split.
+// features and discrete action labels, the normalisation statistics and an optional validation hold-out.
 #pragma once
 
 #include <Eigen/Core>
@@ -43,7 +43,10 @@ Discretisation FitDiscretisation(const std::vector<const preprocess::Episode*>& 
 std::vector<TrainingEpisode> MakeTrainingEpisodes(const std::vector<const preprocess::Episode*>& episodes,
                                                   const Discretisation& discretisation);
 
-// Seeded split of indices 0..n-1 into (train, validation) with `validation_fraction` in validation.
-std::pair<std::vector<int>, std::vector<int>> SplitValidation(int n, double validation_fraction, std::uint64_t seed);
+// Indices into `episodes` (sorted) of a seeded validation hold-out of about `validation_fraction` of them, by
+// vehicle as the train/test split (preprocess/vehicle_split.h). It depends only on the episodes, the fraction
+// and the seed, so every model trained with the same three holds out the same episodes. Empty for fraction 0.
+std::vector<int> ValidationEpisodes(const std::vector<const preprocess::Episode*>& episodes, double validation_fraction,
+                                    std::uint64_t seed);
 
 }  // namespace aida::training

@@ -60,7 +60,6 @@ TrainOptions SomeEpochs() {
   TrainOptions o;
   o.epochs = kEpochsPerRun;
   o.batch_episodes = 100;
-  o.validation_fraction = 0.0;
   o.progress = false;
   return o;
 }
@@ -84,7 +83,10 @@ void BM_BcRnnEpoch(benchmark::State& state) {
 BENCHMARK(BM_BcRnnEpoch)->Unit(benchmark::kMillisecond);
 
 // AIDA at the paper's size: S = 20, A = 15, H = 30, full covariance; range(0) = flow hidden units (0: off).
-// Targets: 500 epochs <= 60 s without the flow, <= 180 s with it.
+// Timed is the training loop itself (TrainResult::wall_s: the epochs and their optimiser steps), not the
+// once-per-run initialisation (k-means on 20k observations) and final evaluation on all episodes, whose
+// first-touch page faults a 5-epoch run would otherwise count 100 times too often.
+// Targets (issue 14, one core): 500 epochs <= 30 s with the paper's flow.
 void BM_AidaEpoch(benchmark::State& state) {
   const auto data = PaperSizeData();
   AidaTrainOptions o = DefaultAidaTrainOptions();
@@ -93,10 +95,15 @@ void BM_AidaEpoch(benchmark::State& state) {
   o.train = SomeEpochs();
   o.train.adam.learning_rate = 0.01;
   const auto sequences = AidaSequences(data, Norm());
-  for (auto _ : state) benchmark::DoNotOptimize(TrainAida(sequences, o).train.parameters.data());
+  for (auto _ : state) {
+    const AidaTrainResult r = TrainAida(sequences, o);
+    benchmark::DoNotOptimize(r.train.parameters.data());
+    state.SetIterationTime(r.train.wall_s);
+  }
   // Floating-point work per step of the filter, policy and their adjoints (exp counted as one):
   // predictions and their adjoints 6 S^2, policy products 6 S A, quadratic log-likelihoods and adjoint 4 S F,
   // element-wise ~10 S + 5 A; the flow adds its MLP forward and backward, ~6 (3h + h^2 + 6h) per step.
+  // Rates are per manually timed second (the training loop).
   const double S = o.layout.num_states, A = o.layout.num_actions, F = 10, h = o.layout.flow_hidden;
   const double flops_per_epoch = kEpisodes * kSteps * (6 * S * S + 6 * S * A + 4 * S * F + 10 * S + 5 * A +
                                                        (h > 0 ? 6 * (3 * h + h * h + 6 * h) : 0.0));
@@ -104,7 +111,7 @@ void BM_AidaEpoch(benchmark::State& state) {
   state.counters["s_per_epoch"] = benchmark::Counter(kEpochsPerRun * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["s_per_500_epochs"] = benchmark::Counter(kEpochsPerRun * state.iterations() / 500.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_AidaEpoch)->Arg(0)->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AidaEpoch)->Arg(0)->Arg(30)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // The machine's practical double-precision peak on this build: a large Eigen GEMM (2 n^3 flops).
 void BM_PeakGemm(benchmark::State& state) {

@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
 #include "core/json_file.h"
+#include "model_io/model_file.h"
 #include "test_util/run_program.h"
 #include "test_util/synthetic_road.h"
 
@@ -138,7 +139,8 @@ TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
   const std::string d = dir.path().string();
   RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string paper = "paper -q --quick --seeds 3 --epochs 3 --episodes 4 --samples 5 --jobs 2 --data " + d + "/ds.aidads --out " + d + "/paper";
+  const std::string paper = "paper -q --quick --ablation --lambda-sweep --seeds 3 --epochs 3 --episodes 4 --samples 5 --jobs 2 --data " + d +
+                            "/ds.aidads --out " + d + "/paper";
   r = RunAida(paper);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("MAE IQM"));
@@ -147,7 +149,22 @@ TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
   const std::string report = ReadWholeFile(out / "report.md");
   EXPECT_THAT(report, HasSubstr("Welch's t-tests"));
   EXPECT_THAT(report, HasSubstr("Fitted IDM parameters"));
-  for (const char* png : {"mae_iqm_per_seed", "ade_iqm_per_seed", "collision_rate_per_seed", "offline_predictions", "ade_over_time",
+  EXPECT_THAT(report, HasSubstr("## Protocol vs the paper"));
+  EXPECT_THAT(report, HasSubstr("by vehicle (recording, track id)"));
+  EXPECT_THAT(report, HasSubstr("shared MADE flow 2 x 30"));
+  EXPECT_THAT(report, HasSubstr("## Ablations of the paper's fixed choices"));
+  EXPECT_THAT(report, HasSubstr("| AIDA S=10 | dense | 2 |"));
+  EXPECT_THAT(report, HasSubstr("## The observation weight λ"));
+  // The sweep's default value is the protocol's AIDA, not a second training of it.
+  EXPECT_FALSE(std::filesystem::exists(out / "runs" / "aida-lambda0.2"));
+  for (const char* variant : {"aida-gauss", "aida-s10", "aida-s30", "aida-h10", "aida-k15", "aida-diag", "aida-lambda0.05", "aida-lambda1"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / "runs" / variant / "seed1" / "done.json")) << variant;
+    EXPECT_FALSE(std::filesystem::exists(out / "runs" / variant / "seed2")) << variant << ": only --extra-seeds (quick: 2) seeds";
+  }
+  EXPECT_EQ(model_io::ReadModelFile(out / "runs/aida-k15/seed0/aida-k15-seed0.json").discretisation.mixture.num_components(), 15);
+  EXPECT_EQ(model_io::ReadModelFile(out / "runs/aida-gauss/seed0/aida-gauss-seed0.json").hyperparameters["flow_hidden"].get<int>(), 0);
+  EXPECT_EQ(model_io::ReadModelFile(out / "runs/aida/seed0/aida-seed0.json").hyperparameters["flow_hidden"].get<int>(), 30);
+  for (const char* png : {"lambda_trade_off", "mae_iqm_per_seed", "ade_iqm_per_seed", "collision_rate_per_seed", "offline_predictions", "ade_over_time",
                           "aida_observations_by_action", "aida_observations_by_state", "aida_observations_by_preference",
                           "aida_beliefs_worst_offline", "aida_beliefs_online"}) {
     const std::filesystem::path file = out / "figures" / (std::string(png) + ".png");
@@ -167,6 +184,7 @@ TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
     if (seeds.Text(i, seeds.Column("group")) == "dense") mae_by_model[model].push_back(mae);
   }
   ASSERT_EQ(mae_by_model["aida"].size(), 3u);
+  ASSERT_EQ(mae_by_model["aida-s10"].size(), 2u);
   const CsvTable welch = CsvTable::Read(out / "welch.csv");
   bool checked = false;
   for (std::size_t i = 0; i < welch.num_rows(); ++i) {

@@ -18,10 +18,13 @@
 #include "core/json_file.h"
 #include "job_pool.h"
 #include "model_io/discretisation.h"
+#include "model_io/model_file.h"
 #include "paper_figures.h"
 #include "paper_report.h"
 #include "paper_results.h"
+#include "paper_variants.h"
 #include "preprocess/dataset.h"
+#include "training/aida_trainer.h"
 
 namespace aida::cli {
 namespace {
@@ -31,9 +34,10 @@ using paper::Metric;
 
 struct PaperArgs {
   std::string data, out, discretisation;
-  int seeds = 15, jobs = 0, episodes = 100, samples = 30, epochs = -1;
-  std::vector<std::string> models = paper::kAllModels;
-  bool quick = false, quiet = false;
+  int seeds = 15, jobs = 0, episodes = 100, samples = 30, epochs = -1, extra_seeds = 3;
+  double validation_fraction = 0;
+  std::vector<std::string> models = paper::kProtocolModels;
+  bool quick = false, quiet = false, ablation = false, lambda_sweep = false;
   std::string command_line;
 };
 
@@ -44,6 +48,51 @@ void ApplyQuick(PaperArgs& a, const CLI::App& cmd) {
   if (cmd.count("--episodes") == 0) a.episodes = 20;
   if (cmd.count("--samples") == 0) a.samples = 10;
   if (cmd.count("--epochs") == 0) a.epochs = 15;
+  if (cmd.count("--extra-seeds") == 0) a.extra_seeds = 2;
+}
+
+// What runs: every model of --models over all seeds, the --ablation and --lambda-sweep variants over the
+// first --extra-seeds seeds (with the protocol's AIDA as their reference row), in report order.
+struct RunPlan {
+  std::vector<paper::ModelVariant> variants;
+  std::map<std::string, int> seeds;  // by variant name
+  std::vector<std::string> protocol, ablation;
+  std::vector<std::pair<double, std::string>> lambda_models;  // lambda -> run name (the default is the protocol's AIDA)
+  bool needs_k15 = false;
+};
+
+RunPlan PlanRuns(const PaperArgs& a) {
+  RunPlan plan;
+  const int extra = std::min(a.extra_seeds, a.seeds);
+  const auto add = [&](const std::string& name, int seeds) {
+    if (plan.seeds.count(name)) {
+      plan.seeds[name] = std::max(plan.seeds[name], seeds);
+      return;
+    }
+    plan.variants.push_back(paper::VariantByName(name));
+    plan.needs_k15 |= plan.variants.back().k15;
+    plan.seeds[name] = seeds;
+  };
+  for (const std::string& m : a.models) {
+    add(m, a.seeds);
+    plan.protocol.push_back(m);
+  }
+  if (a.ablation || a.lambda_sweep) add(paper::kAida, extra);
+  if (a.ablation) {
+    for (const std::string& m : paper::AblationVariants()) {
+      add(m, extra);
+      plan.ablation.push_back(m);
+    }
+  }
+  if (a.lambda_sweep) {
+    for (const std::string& m : paper::LambdaSweepVariants()) {
+      const double lambda = std::stod(paper::VariantByName(m).train_args.at(1));
+      const std::string run = lambda == training::kDefaultLambda ? paper::kAida : m;
+      add(run, extra);
+      plan.lambda_models.emplace_back(lambda, run);
+    }
+  }
+  return plan;
 }
 
 // A job together with what makes it reusable: its commands without the program path, and the dataset.
@@ -124,6 +173,85 @@ void Execute(const std::vector<PlannedJob>& planned, int parallel, const std::st
   }
 }
 
+// The report's "Protocol vs the paper" table, from the run's actual configuration: the dataset's metadata, the
+// discretisation and the model files of seed 0 (every seed of a model shares its configuration).
+std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::PaperResults& r, const preprocess::Dataset& dataset,
+                                             const model_io::Discretisation& disc) {
+  std::vector<paper::ProtocolRow> rows;
+  const int K = static_cast<int>(disc.mixture.num_components());
+  const auto has = [&](const std::string& m) { return std::find(r.models().begin(), r.models().end(), m) != r.models().end(); };
+  rows.push_back({"data", "embedded SUMO recording in the INTERACTION layout (or the user's --data)", "INTERACTION DR_CHN_Merging_ZS",
+                  "the INTERACTION data may not be redistributed; the embedded scenario resembles the segment"});
+  const std::string bic = disc.bic_curve.is_null() ? "given (--discretisation)" : fmt::format("K = {} by BIC over K = 5..25", K);
+  rows.push_back({"actions A = K", bic, "K = 15 by BIC", K == 15 ? "" : "BIC on our data; `--ablation` also runs K = 15"});
+  std::string ours_counts, paper_counts, at_k15;
+  bool counts_equal = true;
+  for (const std::string& m : r.models()) {
+    const paper::SeedRun& run = r.Run(m, r.SeedsOf(m).front());
+    const paper::ModelVariant v = paper::VariantByName(m);
+    const long k15 = model_io::ExpectedParameterCount(v.model_type, run.hyperparameters, 15, run.model_file.string());
+    ours_counts += fmt::format("{}{} {}", ours_counts.empty() ? "" : ", ", paper::DisplayName(m), run.num_parameters);
+    at_k15 += fmt::format("{}{} {}", at_k15.empty() ? "" : ", ", paper::DisplayName(m), k15);
+    paper_counts += fmt::format("{}{} {}", paper_counts.empty() ? "" : ", ", paper::DisplayName(m), v.paper_parameters);
+    counts_equal &= run.num_parameters == v.paper_parameters;
+  }
+  rows.push_back({"parameters", ours_counts + fmt::format(" (at K = 15: {})", at_k15), paper_counts,
+                  counts_equal ? "" : "the output layers scale with K; at K = 15 the remaining gaps are not itemised in the paper's appendix"});
+  if (has(paper::kAida)) {
+    const paper::SeedRun& run = r.Run(paper::kAida, r.SeedsOf(paper::kAida).front());
+    const nlohmann::json& hp = run.hyperparameters;
+    const nlohmann::json& tr = run.training;
+    const int flow = hp.value("flow_hidden", 0);
+    rows.push_back({"AIDA structure",
+                    fmt::format("S = {}, A = {}, H = {}, {} covariance, {}", hp.value("num_states", 0), K, hp.value("horizon", 0),
+                                hp.value("covariance", std::string()), flow > 0 ? fmt::format("shared MADE flow 2 x {}", flow) : "no flow"),
+                    "S = 20, A = 15, H = 30, full covariance, IAF (MADE 2 x 30, ReLU)",
+                    "the flow is oriented so a density takes one network pass (DESIGN.md sec. 4); same family"});
+    rows.push_back({"AIDA learning rates", fmt::format("{} (flow {})", tr.value("learning_rate", 0.0), tr.value("flow_learning_rate", 0.0)),
+                    "0.01 (flow 0.001)", ""});
+    rows.push_back({"observation weight λ", fmt::format("{} (rule: the authors' code's one-step weight, fixed before seeing any data)",
+                                                        hp.value("lambda", 0.0)),
+                    "\"some λ > 0\"; the authors' code: 0.2, plus a 5-step prediction term 0.2, variance penalty 0.1, weight decay 3e-5",
+                    "the paper leaves λ open; we do not implement the code's extra terms (`--lambda-sweep` shows the trade-off)"});
+    rows.push_back({"EFE reward", "r(s,a) = −EFE (risk + ambiguity)", "appendix: r = EFE", "a sign slip in the appendix; an agent must move toward preferred states"});
+  }
+  std::string epochs;
+  for (const std::string& m : r.models()) {
+    if (m == "idm") continue;
+    const nlohmann::json& tr = r.Run(m, r.SeedsOf(m).front()).training;
+    epochs += fmt::format("{}{} {} at lr {}", epochs.empty() ? "" : ", ", paper::DisplayName(m), tr.value("epochs", 0), tr.value("learning_rate", 0.0));
+  }
+  rows.push_back({"epochs, learning rate", epochs, "500 (BC 0.001, AIDA 0.01)", a.epochs > 0 && a.epochs != 500 ? "--epochs / --quick" : ""});
+  if (has("idm")) {
+    rows.push_back({"IDM fit", "Gaussian maximum likelihood by Ceres Levenberg-Marquardt to convergence", "maximum likelihood, 300 epochs of Adam at 0.005",
+                    "the same optimum solved exactly; no epoch count to choose"});
+  }
+  const std::string batch = r.models().empty() ? "" : fmt::format("{} episodes", r.Run(r.models().back(), 0).training.value("batch_episodes", 100));
+  rows.push_back({"batch, clipping", batch + ", gradient-norm clip 10, no weight decay", "100 episodes", "the paper does not state clipping"});
+  const nlohmann::json& meta = dataset.metadata;
+  const nlohmann::json split = meta.contains("summary") ? meta["summary"].value("split", nlohmann::json()) : nlohmann::json();
+  const double fraction = meta.contains("options") ? meta["options"].value("train_fraction", 0.7) : 0.7;
+  rows.push_back({"train/test split",
+                  split.is_null() ? fmt::format("{:.0f}/{:.0f} (dataset made before the vehicle split: by episode)", 100 * fraction, 100 * (1 - fraction))
+                                  : fmt::format("{:.0f}/{:.0f} by vehicle (recording, track id), seed {}; achieved train share {:.3f} of episodes, {:.3f} of steps ({} / {} vehicles)",
+                                                100 * fraction, 100 * (1 - fraction), meta["options"].value("seed", 0),
+                                                split.value("train_share_episodes", 0.0), split.value("train_share_steps", 0.0),
+                                                split["train"].value("vehicles", 0), split["test"].value("vehicles", 0)),
+                  "70/30 of the dense lanes' trajectories", split.is_null() ? "rerun `aida preprocess` for the vehicle split" : ""});
+  rows.push_back({"hold-out", a.validation_fraction > 0 ? fmt::format("{:.0f} % of the training episodes, by vehicle, the same for every model", 100 * a.validation_fraction)
+                                                          : "none: every model trains on the whole training split",
+                  "none", a.validation_fraction > 0 ? "--validation-fraction" : ""});
+  rows.push_back({"episode lengths", "train >= 5 s, dense test >= 10 s, sparse test >= 5 s", "the same", ""});
+  rows.push_back({"seeds", std::to_string(r.seeds().size()), "15", r.seeds().size() == 15 ? "" : "--seeds"});
+  rows.push_back({"offline evaluation", fmt::format("{} sampled actions per step, MAE per episode, IQM", a.samples), "30 samples, IQM",
+                  a.samples == 30 ? "" : "--samples / --quick"});
+  rows.push_back({"online evaluation", fmt::format("{} random test episodes per group and seed; collisions do not end an episode", a.episodes),
+                  "100 episodes; the simulator runs through overlaps", a.episodes == 100 ? "" : "--episodes / --quick"});
+  rows.push_back({"reference-code extras", "none (no soft action targets, horizon mixture, prediction loss or variance penalty)",
+                  "not in the paper", ""});
+  return rows;
+}
+
 std::string UtcNow() {
   const std::time_t now = std::time(nullptr);
   char buffer[32];
@@ -133,29 +261,39 @@ std::string UtcNow() {
 
 int RunPaper(const PaperArgs& a) {
   const auto start = std::chrono::steady_clock::now();
-  for (const std::string& m : a.models) {
-    if (std::find(paper::kAllModels.begin(), paper::kAllModels.end(), m) == paper::kAllModels.end()) {
-      throw InputError({"--models", 0, m}, "unknown model (idm, bc-mlp, bc-rnn, aida)");
-    }
-  }
   if (a.seeds < 1) throw InputError({"--seeds", 0, ""}, "needs at least one seed");
+  if (a.extra_seeds < 1) throw InputError({"--extra-seeds", 0, ""}, "needs at least one seed");
+  const RunPlan plan = PlanRuns(a);
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const int parallel = a.jobs > 0 ? a.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const fs::path out = fs::absolute(a.out), runs = out / "runs";
   const std::string aida = fs::read_symlink("/proc/self/exe").string();
   const std::string data = fs::absolute(a.data).string();
-  fmt::print("aida paper: {} model(s) x {} seed(s), {} parallel job(s){}; data {} ({} episodes)\n", a.models.size(), a.seeds,
-             parallel, a.quick ? ", quick" : "", a.data, dataset.episodes.size());
+  int total_runs = 0;
+  for (const auto& [name, seeds] : plan.seeds) total_runs += seeds;
+  fmt::print("aida paper: {} model(s) x {} seed(s){}, {} runs, {} parallel job(s){}; data {} ({} episodes)\n", plan.protocol.size(), a.seeds,
+             plan.variants.size() > plan.protocol.size() ? fmt::format(" + {} variant(s) x {} seed(s)", plan.variants.size() - plan.protocol.size(),
+                                                                       std::min(a.extra_seeds, a.seeds))
+                                                         : "",
+             total_runs, parallel, a.quick ? ", quick" : "", a.data, dataset.episodes.size());
   std::fflush(stdout);  // before the children's progress on stderr
   Execution execution;
 
-  // 1. The action discretisation, shared by every model and seed.
+  // 1. The action discretisation, shared by every model and seed (K by BIC), and K = 15 for its ablation.
   std::string discretisation = a.discretisation.empty() ? "" : fs::absolute(a.discretisation).string();
-  if (discretisation.empty()) {
-    discretisation = (out / "discretisation" / "discretisation.json").string();
-    Execute({Plan("discretisation", {{aida, "discretise", "--data", data, "--out", discretisation, "--seed", "0"}}, out / "discretisation",
-                  dataset.content_hash)},
-            1, "discretisation", !a.quiet, execution);
+  const std::string discretisation_k15 = (out / "discretisation-k15" / "discretisation.json").string();
+  {
+    std::vector<PlannedJob> fits;
+    if (discretisation.empty()) {
+      discretisation = (out / "discretisation" / "discretisation.json").string();
+      fits.push_back(Plan("discretisation", {{aida, "discretise", "--data", data, "--out", discretisation, "--seed", "0"}},
+                          out / "discretisation", dataset.content_hash));
+    }
+    if (plan.needs_k15) {
+      fits.push_back(Plan("discretisation K=15", {{aida, "discretise", "--data", data, "--out", discretisation_k15, "--seed", "0", "--k", "15"}},
+                          out / "discretisation-k15", dataset.content_hash));
+    }
+    Execute(fits, parallel, "discretisation", !a.quiet, execution);
   }
   const model_io::Discretisation disc = model_io::DiscretisationFromJson(ReadJsonFile(discretisation), discretisation);
 
@@ -164,36 +302,51 @@ int RunPaper(const PaperArgs& a) {
   std::map<std::pair<std::string, int>, fs::path> model_files;
   // Longest jobs first, so the last ones to finish are short.
   const std::vector<std::string> by_cost = {"bc-rnn", "aida", "bc-mlp", "idm"};
+  std::vector<const paper::ModelVariant*> ordered;
+  for (const std::string& type : by_cost) {
+    for (const paper::ModelVariant& v : plan.variants) {
+      if (v.model_type == type) ordered.push_back(&v);
+    }
+  }
   for (int seed = 0; seed < a.seeds; ++seed) {
-    for (const std::string& model : by_cost) {
-      if (std::find(a.models.begin(), a.models.end(), model) == a.models.end()) continue;
-      const fs::path dir = runs / model / fmt::format("seed{}", seed);
-      const fs::path file = dir / fmt::format("{}-seed{}.json", model, seed);
-      model_files[{model, seed}] = file;
-      std::vector<std::string> train = {aida, "train", "-q", "--model", model, "--data", data, "--discretisation", discretisation,
-                                        "--seed", std::to_string(seed), "--out", file.string()};
-      if (a.epochs > 0 && model != "idm") train.insert(train.end(), {"--epochs", std::to_string(a.epochs)});
+    for (const paper::ModelVariant* v : ordered) {
+      if (seed >= plan.seeds.at(v->name)) continue;
+      const fs::path dir = runs / v->name / fmt::format("seed{}", seed);
+      const fs::path file = dir / fmt::format("{}-seed{}.json", v->name, seed);
+      model_files[{v->name, seed}] = file;
+      std::vector<std::string> train = {aida, "train", "-q", "--model", v->model_type, "--data", data, "--discretisation",
+                                        v->k15 ? discretisation_k15 : discretisation, "--seed", std::to_string(seed), "--out", file.string()};
+      train.insert(train.end(), v->train_args.begin(), v->train_args.end());
+      if (a.epochs > 0 && v->model_type != "idm") train.insert(train.end(), {"--epochs", std::to_string(a.epochs)});
+      // The same held-out episodes for every model: the hold-out's seed is fixed, not the run's.
+      if (a.validation_fraction > 0) train.insert(train.end(), {"--validation-fraction", fmt::format("{}", a.validation_fraction), "--validation-seed", "0"});
       const std::vector<std::string> offline = {aida, "evaluate", "offline", "-q", "--data", data, "--model", file.string(), "--out",
                                                 dir.string(), "--seed", std::to_string(seed), "--trace-seed", "0", "--samples",
                                                 std::to_string(a.samples)};
       const std::vector<std::string> online = {aida, "evaluate", "online", "--data", data, "--model", file.string(), "--out", dir.string(),
                                                "--seed", std::to_string(seed), "--episodes", std::to_string(a.episodes)};
-      jobs.push_back(Plan(fmt::format("{} seed {}", model, seed), {train, offline, online}, dir, dataset.content_hash));
+      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), {train, offline, online}, dir, dataset.content_hash));
     }
   }
   Execute(jobs, parallel, "paper: train + evaluate", !a.quiet, execution);
 
-  std::vector<paper::SeedRun> loaded;
+  std::vector<paper::SeedRun> loaded, protocol_runs;
+  std::vector<std::string> order;
+  for (const paper::ModelVariant& v : plan.variants) order.push_back(v.name);
   for (const auto& [key, file] : model_files) {
     loaded.push_back(paper::LoadSeedRun(file.parent_path(), file, key.first, key.second,
                                         execution.wall_s[fmt::format("{} seed {}", key.first, key.second)]));
+    if (std::find(plan.protocol.begin(), plan.protocol.end(), key.first) != plan.protocol.end()) protocol_runs.push_back(loaded.back());
   }
-  const paper::PaperResults results(std::move(loaded));
+  const paper::PaperResults all(std::move(loaded), order);
+  const paper::PaperResults results(std::move(protocol_runs), plan.protocol);
 
   // 3. AIDA's interpretability exports: the best seed by MAE IQM in the first (training) group, and the seed
   //    of the closed-loop episode shown (for its state ordering).
   paper::FigureInputs inputs;
-  if (std::find(a.models.begin(), a.models.end(), paper::kAida) != a.models.end()) {
+  inputs.all = &all;
+  inputs.lambda_models = plan.lambda_models;
+  if (std::find(plan.protocol.begin(), plan.protocol.end(), paper::kAida) != plan.protocol.end()) {
     inputs.aida_seed = results.BestSeed(paper::kAida, results.groups().front(), Metric::kMaeIqm);
     inputs.online_episode = paper::FindCollisionTrace(results, inputs.aida_seed);
     std::vector<PlannedJob> inspect;
@@ -226,24 +379,29 @@ int RunPaper(const PaperArgs& a) {
   context.samples_per_step = a.samples;
   context.online_episodes = a.episodes;
   context.epochs = a.epochs > 0 ? a.epochs : 500;
+  context.ablation_models = plan.ablation;
+  for (const auto& [lambda, run] : plan.lambda_models) context.lambda_models.push_back(run);
+  context.protocol = ProtocolRows(a, results, dataset, disc);
   context.total_jobs = execution.reused + execution.run;
   context.reused_jobs = execution.reused;
   context.compute_s = execution.compute_s;
   const std::vector<paper::Figure> figures = paper::MakeFigures(results, inputs, out / "figures", parallel);
   context.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  results.WriteFiles(out, {{"command", a.command_line}, {"code_version", context.code_version}, {"data", a.data},
+  all.WriteFiles(out, {{"command", a.command_line}, {"code_version", context.code_version}, {"data", a.data},
                            {"data_hash", dataset.content_hash}, {"quick", a.quick}, {"discretisation", discretisation},
                            {"wall_s", context.wall_s}, {"compute_s", context.compute_s}, {"reused_jobs", context.reused_jobs},
                            {"aida_inspected_seed", inputs.aida_seed}});
-  paper::WriteReport(out / "report.md", results, figures, context);
+  paper::WriteReport(out / "report.md", results, all, figures, context);
 
   // 5. The summary table.
-  fmt::print("\n  {:<8} {:<8} {:>22} {:>20} {:>16}\n", "model", "group", "MAE IQM m/s^2", "ADE IQM m", "collisions %");
-  for (const std::string& model : results.models()) {
-    for (const std::string& group : results.groups()) {
-      fmt::print("  {:<8} {:<8} {:>22} {:>20} {:>16}\n", paper::DisplayName(model), group,
-                 paper::MeanSd(results.PerSeed(model, group, Metric::kMaeIqm), 3), paper::MeanSd(results.PerSeed(model, group, Metric::kAdeIqm), 2),
-                 paper::MeanSd(results.PerSeed(model, group, Metric::kCollisionRate), 1));
+  fmt::print("\n  {:<16} {:<8} {:>6} {:>22} {:>20} {:>16} {:>16}\n", "model", "group", "seeds", "MAE IQM m/s^2", "ADE IQM m", "collisions %",
+             "contacts/h");
+  for (const std::string& model : all.models()) {
+    for (const std::string& group : all.groups()) {
+      fmt::print("  {:<16} {:<8} {:>6} {:>22} {:>20} {:>16} {:>16}\n", paper::DisplayName(model), group, all.SeedsOf(model).size(),
+                 paper::MeanSd(all.PerSeed(model, group, Metric::kMaeIqm), 3), paper::MeanSd(all.PerSeed(model, group, Metric::kAdeIqm), 2),
+                 paper::MeanSd(all.PerSeed(model, group, Metric::kCollisionRate), 1),
+                 paper::MeanSd(all.PerSeed(model, group, Metric::kContactsPerHour), 1));
     }
   }
   for (const paper::Comparison& c : results.Comparisons()) {
@@ -265,7 +423,16 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--data", a->data, "car-following dataset (aida preprocess)")->required();
   cmd->add_option("--out,-o", a->out, "report directory (reruns resume in it)")->required();
   cmd->add_option("--seeds", a->seeds, "seeds 0..N-1 per model (paper: 15; --quick: 3)")->capture_default_str();
-  cmd->add_option("--models", a->models, "models to run")->delimiter(',')->capture_default_str();
+  cmd->add_option("--models", a->models, "models to run (the paper's four; also aida-gauss, aida-s10, aida-s30, aida-h10, aida-k15, aida-diag, aida-lambda<x>)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_flag("--ablation", a->ablation, "also the ablations of the paper's fixed choices: no flow, S = 10/30, H = 10, K = 15, diagonal");
+  cmd->add_flag("--lambda-sweep", a->lambda_sweep, "also AIDA with lambda in {0.05, 0.1, 0.2, 0.5, 1} and the trade-off figure");
+  cmd->add_option("--extra-seeds", a->extra_seeds, "seeds of the ablation and sweep variants (--quick: 2)")->capture_default_str();
+  cmd->add_option("--validation-fraction", a->validation_fraction,
+                  "hold out this share of the training episodes (by vehicle, the same for every model) for validation curves; paper: 0")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9));
   cmd->add_option("--jobs,-j", a->jobs, "parallel jobs (default: the number of cores)");
   cmd->add_option("--episodes", a->episodes, "online test episodes per lane group and seed (--quick: 20)")->capture_default_str();
   cmd->add_option("--samples", a->samples, "offline sampled actions per step (--quick: 10)")->capture_default_str();
@@ -276,7 +443,7 @@ CommandRunner RegisterPaper(CLI::App& app) {
   return [a, cmd] {
     ApplyQuick(*a, *cmd);
     a->command_line = "aida paper --data " + a->data + " --out " + a->out + " --seeds " + std::to_string(a->seeds) +
-                      (a->quick ? " --quick" : "");
+                      (a->quick ? " --quick" : "") + (a->ablation ? " --ablation" : "") + (a->lambda_sweep ? " --lambda-sweep" : "");
     return RunPaper(*a);
   };
 }

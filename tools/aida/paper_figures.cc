@@ -27,8 +27,8 @@ const std::vector<std::string> kGroupColours = {"#1f77b4", "#ff7f0e", "#2ca02c",
 constexpr const char* kTerminal = "set terminal pngcairo enhanced size {},{} font 'DejaVu Sans,10'\n";
 
 std::string ModelColour(const std::string& model) {
-  const auto it = std::find(kAllModels.begin(), kAllModels.end(), model);
-  return kModelColours[static_cast<std::size_t>(it - kAllModels.begin()) % kModelColours.size()];
+  const auto it = std::find(kProtocolModels.begin(), kProtocolModels.end(), model);
+  return kModelColours[static_cast<std::size_t>(it - kProtocolModels.begin()) % kModelColours.size()];
 }
 
 std::string RunName(const std::string& model, int seed) { return fmt::format("{}-seed{}", model, seed); }
@@ -278,6 +278,38 @@ Figure BeliefHeatMaps(const tools::BeliefSeries& e, const nlohmann::json& summar
   return f.Finish(title, caption);
 }
 
+// The lambda sweep: offline MAE IQM, online ADE IQM and collision rate against lambda (log scale), mean +- sd
+// over seeds, one line per lane group.
+Figure LambdaTradeOff(const PaperResults& r, const std::vector<std::pair<double, std::string>>& lambdas, const fs::path& dir) {
+  FigureWriter f(dir, "lambda_trade_off", 1500, 440);
+  auto& s = f.script();
+  s << "set multiplot layout 1,3\nset logscale x\nset xlabel 'observation weight λ'\nset grid\nset key top left font ',8'\n";
+  for (Metric metric : {Metric::kMaeIqm, Metric::kAdeIqm, Metric::kCollisionRate}) {
+    std::ostringstream data;
+    for (const std::string& group : r.groups()) {
+      data << "# group " << group << ": lambda mean sd seeds\n";
+      for (const auto& [lambda, model] : lambdas) {
+        const std::vector<double> v = r.PerSeed(model, group, metric);
+        const double sd = evaluation::StandardDeviation(v);
+        data << fmt::format("{:.6g} {:.6g} {:.6g} {}\n", lambda, evaluation::Mean(v), std::isnan(sd) ? 0.0 : sd, v.size());
+      }
+      data << "\n\n";
+    }
+    const std::string file = f.Data(MetricKey(metric), data.str());
+    s << fmt::format("set ylabel '{}'\n", MetricLabel(metric)) << (metric == Metric::kCollisionRate ? "set yrange [0:*]\n" : "set autoscale y\n");
+    s << "plot ";
+    for (std::size_t g = 0; g < r.groups().size(); ++g) {
+      s << fmt::format("{}{} index {} using 1:2:3 with yerrorlines pt 7 lc rgb '{}' title '{}'", g ? ", " : "", file, g,
+                       kGroupColours[g % kGroupColours.size()], r.groups()[g]);
+    }
+    s << "\n";
+  }
+  s << "unset multiplot\n";
+  return f.Finish("The observation weight λ: offline against online",
+                  "AIDA trained with each λ (mean ± sd over its seeds): what λ gives the policy term (offline MAE) it takes from the "
+                  "observation model that the closed loop (ADE, collisions) relies on.");
+}
+
 }  // namespace
 
 TracedEpisode FindCollisionTrace(const PaperResults& r, int preferred_seed) {
@@ -349,10 +381,11 @@ std::vector<Figure> MakeFigures(const PaperResults& r, const FigureInputs& in, c
           "aida_beliefs_online", false,
           fmt::format("AIDA closed loop, {} ({} episode {}, seed {})", collided ? "a lead-vehicle collision" : "worst ADE (no collision in any seed)",
                       c.group, c.episode, c.seed),
-          collided ? "Frenet simulator; the episode ends at the first overlap of the bounding boxes."
+          collided ? "Frenet simulator; the episode runs on through the overlap of the bounding boxes, as in the paper."
                    : "No AIDA seed collided; the episode with the largest ADE of the chosen seed is shown."));
     }
   }
+  if (in.all != nullptr && in.lambda_models.size() >= 2) figures.push_back(LambdaTradeOff(*in.all, in.lambda_models, dir));
   // Render all scripts in parallel; PNGs replace earlier ones only when gnuplot succeeded.
   std::vector<Job> jobs;
   for (const Figure& fig : figures) {

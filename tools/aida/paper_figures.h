@@ -33,6 +33,9 @@ struct FigureInputs {
   int aida_seed = -1;                      // that seed
   TracedEpisode online_episode;            // for the closed-loop belief heat maps
   std::filesystem::path online_inspect_dir;  // `aida inspect` of online_episode.seed (state ordering)
+  // The observation-weight sweep (aida paper --lambda-sweep): lambda and its run name in `all`, ascending.
+  const PaperResults* all = nullptr;
+  std::vector<std::pair<double, std::string>> lambda_models;
 };
 
 // Writes every figure's data and script to `figures_dir`/src, renders the PNGs (gnuplot, in parallel) and

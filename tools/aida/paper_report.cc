@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -10,7 +12,12 @@
 namespace aida::cli::paper {
 namespace fs = std::filesystem;
 
-std::string MeanSd(const std::vector<double>& values, int decimals) {
+std::string MeanSd(const std::vector<double>& all_values, int decimals) {
+  std::vector<double> values;
+  for (double v : all_values) {
+    if (!std::isnan(v)) values.push_back(v);
+  }
+  if (values.empty()) return "–";
   const double sd = evaluation::StandardDeviation(values);
   if (std::isnan(sd)) return fmt::format("{:.{}f}", evaluation::Mean(values), decimals);
   return fmt::format("{:.{}f} ± {:.{}f}", evaluation::Mean(values), decimals, sd, decimals);
@@ -37,15 +44,18 @@ const std::vector<std::string> kIdmSymbols = {"v0 (m/s)", "τ (s)", "d0 (m)", "a
 
 std::string FormatP(double p) { return p < 0.001 ? "<0.001" : fmt::format("{:.3f}", p); }
 
-void MetricTable(std::ostream& md, const PaperResults& r, const std::vector<std::pair<Metric, int>>& columns) {
-  md << "| model | group |";
+// Rows: `models` (default: all of r) x groups, with the number of seeds.
+void MetricTable(std::ostream& md, const PaperResults& r, const std::vector<std::pair<Metric, int>>& columns,
+                 std::vector<std::string> models = {}) {
+  if (models.empty()) models = r.models();
+  md << "| model | group | seeds |";
   for (const auto& [m, decimals] : columns) md << ' ' << MetricLabel(m) << " |";
-  md << "\n|---|---|";
+  md << "\n|---|---|---:|";
   for (std::size_t i = 0; i < columns.size(); ++i) md << "---:|";
   md << '\n';
-  for (const std::string& model : r.models()) {
+  for (const std::string& model : models) {
     for (const std::string& group : r.groups()) {
-      md << "| " << DisplayName(model) << " | " << group << " |";
+      md << "| " << DisplayName(model) << " | " << group << " | " << r.SeedsOf(model).size() << " |";
       for (const auto& [m, decimals] : columns) md << ' ' << MeanSd(r.PerSeed(model, group, m), decimals) << " |";
       md << '\n';
     }
@@ -59,9 +69,30 @@ void EmbedFigure(std::ostream& md, const std::vector<Figure>& figures, const std
   }
 }
 
+// Welch's t of each of `models` against AIDA on the offline and online IQMs, from `all`.
+void VariantWelch(std::ostream& md, const PaperResults& all, const std::vector<std::string>& models) {
+  const std::vector<Comparison> comparisons = all.Comparisons();
+  md << "| metric | group | variant | t (variant − AIDA) | df | p |\n|---|---|---|---:|---:|---:|\n";
+  for (const Comparison& cmp : comparisons) {
+    if (cmp.metric == Metric::kCollisionRate || std::find(models.begin(), models.end(), cmp.baseline) == models.end()) continue;
+    md << fmt::format("| {} | {} | {} | {:.2f} | {:.1f} | {}{} |\n", MetricLabel(cmp.metric), cmp.group, DisplayName(cmp.baseline), cmp.welch.t,
+                      cmp.welch.degrees_of_freedom, FormatP(cmp.welch.p_two_sided), cmp.welch.p_two_sided < 0.05 ? "*" : "");
+  }
+  md << '\n';
+}
+
+void ProtocolTable(std::ostream& md, const std::vector<ProtocolRow>& rows) {
+  md << "## Protocol vs the paper\n\nGenerated from this run's configuration and model files. A row with a reason is a place where "
+        "we differ from the paper (or where the paper is silent and we chose).\n\n"
+        "| item | this run | paper | why it differs |\n|---|---|---|---|\n";
+  for (const ProtocolRow& p : rows) md << fmt::format("| {} | {} | {} | {} |\n", p.item, p.ours, p.paper, p.why.empty() ? "same" : p.why);
+  md << '\n';
+}
+
 }  // namespace
 
-void WriteReport(const fs::path& path, const PaperResults& r, const std::vector<Figure>& figures, const ReportContext& c) {
+void WriteReport(const fs::path& path, const PaperResults& r, const PaperResults& all, const std::vector<Figure>& figures,
+                 const ReportContext& c) {
   std::ostringstream md;
   md << "# AIDA-SUMO: the paper's evaluation protocol\n\n";
   md << fmt::format("Generated {} by `{}`.\n\n", c.generated_utc, c.command_line);
@@ -84,6 +115,8 @@ void WriteReport(const fs::path& path, const PaperResults& r, const std::vector<
   md << "Per-seed values: `seeds.csv`; summaries and tests: `summary.json`, `welch.csv`, `idm_parameters.csv`; every run's "
         "model file, evaluation JSON/CSV and log under `runs/<model>/seed<k>/`.\n\n";
 
+  ProtocolTable(md, c.protocol);
+
   md << "## Offline evaluation: action prediction\n\n"
      << fmt::format("MAE between the recorded acceleration and {} sampled actions per step (IDM: its rule), per test episode; IQM "
                     "over episodes per seed; mean ± sd over seeds.\n\n", c.samples_per_step);
@@ -92,9 +125,12 @@ void WriteReport(const fs::path& path, const PaperResults& r, const std::vector<
   EmbedFigure(md, figures, "offline_predictions.png");
 
   md << "## Online evaluation: the Frenet closed loop\n\n"
-        "Each model drives the ego behind the recorded lead; ADE against the recorded ego per episode, IQM per seed; "
-        "collision rate = share of episodes with any bounding-box overlap.\n\n";
-  MetricTable(md, r, {{Metric::kAdeIqm, 2}, {Metric::kAdeMean, 2}, {Metric::kCollisionRate, 1}});
+        "Each model drives the ego behind the recorded lead; ADE against the recorded ego over every step of the episode "
+        "(a collision does not end it: the simulator runs through the overlap, as the paper's does), IQM per seed; "
+        "collision rate = share of episodes with any bounding-box overlap; contacts per hour = overlap onsets per hour "
+        "driven (the per-episode rate grows with episode length); severity = median closing speed at first contact.\n\n";
+  MetricTable(md, r, {{Metric::kAdeIqm, 2}, {Metric::kAdeMean, 2}, {Metric::kCollisionRate, 1}, {Metric::kContactsPerHour, 1},
+                      {Metric::kContactSeverity, 2}});
   EmbedFigure(md, figures, "ade_iqm_per_seed.png");
   EmbedFigure(md, figures, "ade_over_time.png");
   EmbedFigure(md, figures, "collision_rate_per_seed.png");
@@ -123,10 +159,27 @@ void WriteReport(const fs::path& path, const PaperResults& r, const std::vector<
           "| parameter | this run | paper |\n|---|---:|---:|\n";
     for (std::size_t k = 0; k < kIdmParameterNames.size(); ++k) {
       std::vector<double> v;
-      for (int seed : r.seeds()) v.push_back(r.Run("idm", seed).idm_parameters.at(k));
+      for (int seed : r.SeedsOf("idm")) v.push_back(r.Run("idm", seed).idm_parameters.at(k));
       md << fmt::format("| {} | {} | {} |\n", kIdmSymbols[k], MeanSd(v, 3), kPaperIdm[k]);
     }
     md << '\n';
+  }
+
+  const std::vector<std::pair<Metric, int>> variant_columns = {{Metric::kMaeIqm, 3}, {Metric::kAdeIqm, 2}, {Metric::kCollisionRate, 1},
+                                                               {Metric::kContactsPerHour, 1}};
+  if (!c.lambda_models.empty()) {
+    md << "## The observation weight λ\n\nAIDA's objective is Σ log π(a|b) + λ Σ log σ(o'|b, a); the paper leaves λ open. Our default "
+          "comes from the rule in the protocol table, never from these test-set numbers, which are evidence of the trade-off only.\n\n";
+    MetricTable(md, all, variant_columns, c.lambda_models);
+    EmbedFigure(md, figures, "lambda_trade_off.png");
+  }
+  if (!c.ablation_models.empty()) {
+    md << "## Ablations of the paper's fixed choices\n\nOne factor at a time from the protocol's AIDA (first row).\n\n";
+    std::vector<std::string> rows = {kAida};
+    rows.insert(rows.end(), c.ablation_models.begin(), c.ablation_models.end());
+    MetricTable(md, all, variant_columns, rows);
+    md << "Welch's t-tests of each variant against the protocol's AIDA (t < 0: the variant's value is lower).\n\n";
+    VariantWelch(md, all, c.ablation_models);
   }
 
   bool interpretability = false;

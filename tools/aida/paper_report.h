@@ -12,6 +12,11 @@
 
 namespace aida::cli::paper {
 
+// One row of the report's "Protocol vs the paper" table, generated from the run's actual configuration.
+struct ProtocolRow {
+  std::string item, ours, paper, why;  // why: empty when ours is the paper's
+};
+
 struct ReportContext {
   std::string command_line, code_version, generated_utc;
   std::string data_path, data_hash;
@@ -21,12 +26,16 @@ struct ReportContext {
   int samples_per_step = 30, online_episodes = 100, epochs = 500;
   double wall_s = 0, compute_s = 0;  // this invocation; sum over all jobs (including resumed ones)
   int reused_jobs = 0, total_jobs = 0;
+  std::vector<ProtocolRow> protocol;
+  std::vector<std::string> ablation_models, lambda_models;  // run names in `all` (report sections when non-empty)
 };
 
-// "0.123 +- 0.004"; the sd is omitted for one seed.
+// "0.123 +- 0.004" over the finite values; the sd is omitted for one value, "–" for none.
 std::string MeanSd(const std::vector<double>& values, int decimals);
 
-void WriteReport(const std::filesystem::path& path, const PaperResults& results, const std::vector<Figure>& figures,
-                 const ReportContext& context);
+// `results` holds the protocol's models (the main tables and figures); `all` also the ablation and sweep
+// variants, reported in their own sections beside the protocol's AIDA.
+void WriteReport(const std::filesystem::path& path, const PaperResults& results, const PaperResults& all,
+                 const std::vector<Figure>& figures, const ReportContext& context);
 
 }  // namespace aida::cli::paper

@@ -3,6 +3,9 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
 #include <set>
 #include <sstream>
 
@@ -14,14 +17,6 @@
 namespace aida::cli::paper {
 namespace fs = std::filesystem;
 
-std::string DisplayName(const std::string& model) {
-  if (model == "idm") return "IDM";
-  if (model == "bc-mlp") return "BC-MLP";
-  if (model == "bc-rnn") return "BC-RNN";
-  if (model == "aida") return "AIDA";
-  return model;
-}
-
 std::string MetricKey(Metric m) {
   switch (m) {
     case Metric::kMaeIqm: return "mae_iqm_mps2";
@@ -29,6 +24,8 @@ std::string MetricKey(Metric m) {
     case Metric::kAdeIqm: return "ade_iqm_m";
     case Metric::kAdeMean: return "ade_mean_m";
     case Metric::kCollisionRate: return "collision_rate_percent";
+    case Metric::kContactsPerHour: return "contacts_per_hour";
+    case Metric::kContactSeverity: return "median_contact_closing_speed_mps";
   }
   return "";
 }
@@ -40,6 +37,8 @@ std::string MetricLabel(Metric m) {
     case Metric::kAdeIqm: return "online ADE IQM (m)";
     case Metric::kAdeMean: return "online ADE mean (m)";
     case Metric::kCollisionRate: return "lead-vehicle collision rate (%)";
+    case Metric::kContactsPerHour: return "contacts per hour driven";
+    case Metric::kContactSeverity: return "closing speed at contact (m/s)";
   }
   return "";
 }
@@ -79,7 +78,12 @@ SeedRun LoadSeedRun(const fs::path& dir, const fs::path& model_file, const std::
   }
   for (const auto& [group, r] : ResultsOf(online, online_path, name).items()) {
     GroupMetrics& g = run.groups[group];
-    for (Metric m : {Metric::kAdeIqm, Metric::kAdeMean, Metric::kCollisionRate}) g.values[m] = NumberAt(r, MetricKey(m), online_path);
+    for (Metric m : {Metric::kAdeIqm, Metric::kAdeMean, Metric::kCollisionRate, Metric::kContactsPerHour}) {
+      g.values[m] = NumberAt(r, MetricKey(m), online_path);
+    }
+    const std::string severity = MetricKey(Metric::kContactSeverity);
+    g.values[Metric::kContactSeverity] = r.contains(severity) && r[severity].is_number() ? r[severity].get<double>()
+                                                                                          : std::numeric_limits<double>::quiet_NaN();
     g.online_episodes = static_cast<int>(NumberAt(r, "episodes", online_path));
   }
   for (const auto& [group, g] : run.groups) {
@@ -87,17 +91,19 @@ SeedRun LoadSeedRun(const fs::path& dir, const fs::path& model_file, const std::
       throw InputError({dir.string(), 0, group}, "lane group evaluated only offline or only online");
     }
   }
-  if (model == "idm") {
-    const model_io::ModelFile file = model_io::ReadModelFile(model_file);
-    run.idm_parameters.assign(file.parameters.data(), file.parameters.data() + file.parameters.size());
-  }
+  const model_io::ModelFile file = model_io::ReadModelFile(model_file);
+  run.num_parameters = static_cast<long>(file.parameters.size());
+  run.hyperparameters = file.hyperparameters;
+  run.training = file.training;
+  if (model == "idm") run.idm_parameters.assign(file.parameters.data(), file.parameters.data() + file.parameters.size());
   return run;
 }
 
-PaperResults::PaperResults(std::vector<SeedRun> runs) : runs_(std::move(runs)) {
+PaperResults::PaperResults(std::vector<SeedRun> runs, const std::vector<std::string>& model_order) : runs_(std::move(runs)) {
+  std::sort(runs_.begin(), runs_.end(), [](const SeedRun& a, const SeedRun& b) { return std::tie(a.model, a.seed) < std::tie(b.model, b.seed); });
   std::set<int> seeds;
   std::set<std::string> groups;
-  for (const std::string& m : kAllModels) {
+  for (const std::string& m : model_order) {
     if (std::any_of(runs_.begin(), runs_.end(), [&](const SeedRun& r) { return r.model == m; })) models_.push_back(m);
   }
   for (const SeedRun& r : runs_) {
@@ -121,24 +127,34 @@ const SeedRun& PaperResults::Run(const std::string& model, int seed) const {
   return runs_.front();
 }
 
+std::vector<int> PaperResults::SeedsOf(const std::string& model) const {
+  std::vector<int> seeds;
+  for (const SeedRun& r : runs_) {
+    if (r.model == model) seeds.push_back(r.seed);
+  }
+  return seeds;
+}
+
 std::vector<double> PaperResults::PerSeed(const std::string& model, const std::string& group, Metric metric) const {
   std::vector<double> values;
-  for (int seed : seeds_) values.push_back(Run(model, seed).groups.at(group).values.at(metric));
+  for (const SeedRun& r : runs_) {
+    if (r.model == model) values.push_back(r.groups.at(group).values.at(metric));
+  }
   return values;
 }
 
 int PaperResults::BestSeed(const std::string& model, const std::string& group, Metric metric) const {
   const std::vector<double> v = PerSeed(model, group, metric);
-  return seeds_[static_cast<std::size_t>(std::min_element(v.begin(), v.end()) - v.begin())];
+  return SeedsOf(model)[static_cast<std::size_t>(std::min_element(v.begin(), v.end()) - v.begin())];
 }
 
 std::vector<Comparison> PaperResults::Comparisons() const {
   std::vector<Comparison> out;
-  if (std::find(models_.begin(), models_.end(), kAida) == models_.end() || seeds_.size() < 2) return out;
+  if (std::find(models_.begin(), models_.end(), kAida) == models_.end() || SeedsOf(kAida).size() < 2) return out;
   for (Metric metric : {Metric::kMaeIqm, Metric::kAdeIqm, Metric::kCollisionRate}) {
     for (const std::string& group : groups_) {
       for (const std::string& baseline : models_) {
-        if (baseline == kAida) continue;
+        if (baseline == kAida || SeedsOf(baseline).size() < 2) continue;
         out.push_back({baseline, group, metric,
                        evaluation::WelchTTest(PerSeed(baseline, group, metric), PerSeed(kAida, group, metric))});
       }
@@ -155,7 +171,7 @@ void PaperResults::WriteFiles(const fs::path& dir, const nlohmann::json& run_inf
   for (const SeedRun& r : runs_) {
     for (const auto& [group, g] : r.groups) {
       seeds_csv << fmt::format("{},{},{}", r.model, r.seed, group);
-      for (Metric m : kAllMetrics) seeds_csv << fmt::format(",{:.6g}", g.values.at(m));
+      for (Metric m : kAllMetrics) seeds_csv << (std::isnan(g.values.at(m)) ? std::string(",") : fmt::format(",{:.6g}", g.values.at(m)));
       seeds_csv << fmt::format(",{},{},{:.1f}\n", g.offline_episodes, g.online_episodes, r.wall_s);
     }
   }
@@ -163,10 +179,14 @@ void PaperResults::WriteFiles(const fs::path& dir, const nlohmann::json& run_inf
   for (const std::string& model : models_) {
     for (const std::string& group : groups_) {
       for (Metric m : kAllMetrics) {
-        const std::vector<double> v = PerSeed(model, group, m);
-        const double sd = evaluation::StandardDeviation(v);
-        summary[model][group][MetricKey(m)] = {{"mean", evaluation::Mean(v)}, {"sd", std::isnan(sd) ? nlohmann::json() : nlohmann::json(sd)},
-                                               {"per_seed", v}};
+        std::vector<double> v = PerSeed(model, group, m);
+        nlohmann::json per_seed = nlohmann::json::array();
+        for (double x : v) per_seed.push_back(std::isnan(x) ? nlohmann::json() : nlohmann::json(x));
+        v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
+        const double mean = evaluation::Mean(v), sd = evaluation::StandardDeviation(v);
+        summary[model][group][MetricKey(m)] = {{"mean", std::isnan(mean) ? nlohmann::json() : nlohmann::json(mean)},
+                                               {"sd", std::isnan(sd) ? nlohmann::json() : nlohmann::json(sd)},
+                                               {"per_seed", per_seed}};
       }
     }
   }
@@ -183,14 +203,14 @@ void PaperResults::WriteFiles(const fs::path& dir, const nlohmann::json& run_inf
   for (const std::string& n : kIdmParameterNames) idm_csv << ',' << n;
   idm_csv << '\n';
   if (std::find(models_.begin(), models_.end(), "idm") != models_.end()) {
-    for (int seed : seeds_) {
+    for (int seed : SeedsOf("idm")) {
       idm_csv << seed;
       for (double p : Run("idm", seed).idm_parameters) idm_csv << fmt::format(",{:.6g}", p);
       idm_csv << '\n';
     }
     for (std::size_t k = 0; k < kIdmParameterNames.size(); ++k) {
       std::vector<double> v;
-      for (int seed : seeds_) v.push_back(Run("idm", seed).idm_parameters.at(k));
+      for (int seed : SeedsOf("idm")) v.push_back(Run("idm", seed).idm_parameters.at(k));
       const double sd = evaluation::StandardDeviation(v);
       idm[kIdmParameterNames[k]] = {{"mean", evaluation::Mean(v)}, {"sd", std::isnan(sd) ? nlohmann::json() : nlohmann::json(sd)}};
     }

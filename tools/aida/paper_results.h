@@ -10,17 +10,16 @@
 #include <vector>
 
 #include "evaluation/statistics.h"
+#include "paper_variants.h"
 
 namespace aida::cli::paper {
 
-// Model types in the paper's order; AIDA is compared against the others.
-inline const std::vector<std::string> kAllModels = {"idm", "bc-mlp", "bc-rnn", "aida"};
-inline const std::string kAida = "aida";
-std::string DisplayName(const std::string& model);  // "IDM", "BC-MLP", "BC-RNN", "AIDA"
-
-enum class Metric { kMaeIqm, kMaeMean, kAdeIqm, kAdeMean, kCollisionRate };
-inline const std::vector<Metric> kAllMetrics = {Metric::kMaeIqm, Metric::kMaeMean, Metric::kAdeIqm, Metric::kAdeMean,
-                                                Metric::kCollisionRate};
+// Online metrics beyond the paper's: contact onsets per hour driven (the per-episode rate grows with episode
+// length) and severity, the median closing speed at first contact (NaN for a seed without contacts).
+enum class Metric { kMaeIqm, kMaeMean, kAdeIqm, kAdeMean, kCollisionRate, kContactsPerHour, kContactSeverity };
+inline const std::vector<Metric> kAllMetrics = {Metric::kMaeIqm,        Metric::kMaeMean,         Metric::kAdeIqm,
+                                                Metric::kAdeMean,       Metric::kCollisionRate,   Metric::kContactsPerHour,
+                                                Metric::kContactSeverity};
 std::string MetricKey(Metric m);    // e.g. "mae_iqm_mps2"
 std::string MetricLabel(Metric m);  // e.g. "offline MAE IQM (m/s^2)"
 
@@ -38,6 +37,8 @@ struct SeedRun {
   std::filesystem::path dir, model_file;
   std::map<std::string, GroupMetrics> groups;  // by lane group
   std::vector<double> idm_parameters;          // IDM only
+  long num_parameters = 0;                     // of the model file
+  nlohmann::json hyperparameters, training;    // the model file's records
   double wall_s = 0;                           // training + evaluation time of the job
 };
 
@@ -53,19 +54,22 @@ struct Comparison {
 
 class PaperResults {
  public:
-  // `runs` holds every (model, seed) of the protocol.
-  explicit PaperResults(std::vector<SeedRun> runs);
+  // `runs` holds every (model, seed) run; `model_order` lists their models in report order. Models may have
+  // different seeds (the ablations run fewer).
+  PaperResults(std::vector<SeedRun> runs, const std::vector<std::string>& model_order);
 
   const std::vector<std::string>& models() const { return models_; }
   const std::vector<std::string>& groups() const { return groups_; }
-  const std::vector<int>& seeds() const { return seeds_; }
+  const std::vector<int>& seeds() const { return seeds_; }  // union over models
+  std::vector<int> SeedsOf(const std::string& model) const;
   const std::vector<SeedRun>& runs() const { return runs_; }
   const SeedRun& Run(const std::string& model, int seed) const;
-  // The metric of every seed of `model` in `group`, in seed order.
+  // The metric of every seed of `model` in `group`, in the order of SeedsOf(model).
   std::vector<double> PerSeed(const std::string& model, const std::string& group, Metric metric) const;
   // Seed with the lowest metric (the paper's "best performing seed").
   int BestSeed(const std::string& model, const std::string& group, Metric metric) const;
-  // AIDA against each baseline for MAE IQM, ADE IQM and collision rate; empty without AIDA or with one seed.
+  // AIDA against every other model for MAE IQM, ADE IQM and collision rate; empty without AIDA or with one
+  // seed; a model with one seed is skipped.
   std::vector<Comparison> Comparisons() const;
 
   // seeds.csv (one row per model, seed and group), welch.csv, idm_parameters.csv and summary.json in `dir`.

@@ -30,20 +30,21 @@ struct TrainArgs {
   std::string data, model, out, discretisation;
   std::uint64_t seed = 0;
   int epochs = -1, batch = 100, k = 0;
-  double lr = -1, validation_fraction = 0.2, clip_norm = 10.0, weight_decay = 0.0;
+  double lr = -1, validation_fraction = 0.0, clip_norm = 10.0, weight_decay = 0.0;
+  std::uint64_t validation_seed = 0;
   bool quiet = false;
   // AIDA
-  int states = 20, horizon = 30, flow_hidden = 0;
+  int states = 20, horizon = 30, flow_hidden = 30;
   std::string covariance = "full";
-  double lambda = 1.0, flow_lr = 1e-3;
+  double lambda = training::kDefaultLambda, flow_lr = 1e-3;
 };
 
 // The optimiser settings every trained model shares, from the command line.
-training::TrainOptions TrainOptionsOf(const TrainArgs& a, double default_lr) {
+training::TrainOptions TrainOptionsOf(const TrainArgs& a, double default_lr, const std::vector<int>& validation) {
   training::TrainOptions o;
   o.epochs = a.epochs > 0 ? a.epochs : 500;
   o.batch_episodes = a.batch;
-  o.validation_fraction = a.validation_fraction;
+  o.validation = validation;
   o.adam.learning_rate = a.lr > 0 ? a.lr : default_lr;
   o.adam.clip_norm = a.clip_norm;
   o.adam.weight_decay = a.weight_decay;
@@ -52,10 +53,10 @@ training::TrainOptions TrainOptionsOf(const TrainArgs& a, double default_lr) {
   return o;
 }
 
-nlohmann::json TrainingRecord(const training::TrainOptions& o, const training::TrainResult& r) {
+nlohmann::json TrainingRecord(const TrainArgs& a, const training::TrainOptions& o, const training::TrainResult& r) {
   return {{"epochs", o.epochs}, {"batch_episodes", o.batch_episodes}, {"learning_rate", o.adam.learning_rate},
           {"clip_norm", o.adam.clip_norm}, {"weight_decay", o.adam.weight_decay},
-          {"validation_fraction", o.validation_fraction}, {"train_episodes", r.num_train_episodes},
+          {"validation_fraction", a.validation_fraction}, {"validation_seed", a.validation_seed}, {"train_episodes", r.num_train_episodes},
           {"validation_episodes", r.num_validation_episodes}, {"train_loss", r.train_loss},
           {"validation_loss", r.validation_loss}, {"wall_s", r.wall_s}};
 }
@@ -119,15 +120,23 @@ int RunTrain(const TrainArgs& a) {
   const auto episodes = training::TrainEpisodes(dataset);
   if (episodes.empty()) throw InputError({a.data, 0, "episodes"}, "no training episodes in the split group");
   const std::vector<training::TrainingEpisode> data = training::MakeTrainingEpisodes(episodes, model.discretisation);
+  // The hold-out depends on the episodes, the fraction and --validation-seed only: the same for every model.
+  const std::vector<int> validation = training::ValidationEpisodes(episodes, a.validation_fraction, a.validation_seed);
+  std::vector<char> held_out(data.size(), 0);
+  for (int i : validation) held_out[i] = 1;
   long steps = 0;
   for (const auto& e : data) steps += e.num_steps();
-  fmt::print("aida train {}: {} training episodes, {} steps, seed {}\n", a.model, data.size(), steps, a.seed);
+  fmt::print("aida train {}: {} training episodes, {} steps, seed {}{}\n", a.model, data.size() - validation.size(), steps, a.seed,
+             validation.empty() ? "" : fmt::format(" ({} episodes held out for validation)", validation.size()));
   PrintDiscretisation(model.discretisation);
 
   if (a.model == "idm") {
-    std::vector<training::IdmSample> samples;
-    for (const auto& e : data) {
-      for (int t = 0; t < e.num_steps(); ++t) samples.push_back({e.features(t, 3), e.features(t, 0), e.features(t, 1), e.accel_mps2[t]});
+    std::vector<training::IdmSample> samples, validation_samples;
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      const auto& e = data[i];
+      for (int t = 0; t < e.num_steps(); ++t) {
+        (held_out[i] ? validation_samples : samples).push_back({e.features(t, 3), e.features(t, 0), e.features(t, 1), e.accel_mps2[t]});
+      }
     }
     const auto start = std::chrono::steady_clock::now();
     const models::IdmParameters initial = IdmInitialGuess(a.seed);
@@ -146,6 +155,10 @@ int RunTrain(const TrainArgs& a) {
                       {"mean_log_likelihood", fit.mean_log_likelihood},
                       {"standard_errors", {se.desired_speed_mps, se.time_headway_s, se.min_gap_m, se.max_accel_mps2, se.comfort_decel_mps2}},
                       {"covariance_ok", fit.covariance_ok},
+                      {"train_steps", samples.size()},
+                      {"validation_fraction", a.validation_fraction},
+                      {"validation_seed", a.validation_seed},
+                      {"validation_steps", validation_samples.size()},
                       {"wall_s", wall_s}};
     fmt::print("  {:<8} {:>10} {:>10} {:>8}\n", "param", "fit", "std err", "paper");
     const char* names[] = {"v0", "tau", "d0", "a_max", "b"};
@@ -157,7 +170,7 @@ int RunTrain(const TrainArgs& a) {
     fmt::print("  converged {}, {} iterations, {:.3f} s\n", fit.converged, fit.iterations, wall_s);
   } else if (a.model == "bc-mlp" || a.model == "bc-rnn") {
     const int num_actions = static_cast<int>(model.discretisation.mixture.num_components());
-    const training::TrainOptions o = TrainOptionsOf(a, 1e-3);
+    const training::TrainOptions o = TrainOptionsOf(a, 1e-3, validation);
     training::TrainResult r;
     Eigen::Index num_parameters = 0;
     int paper_count = 0;
@@ -182,12 +195,12 @@ int RunTrain(const TrainArgs& a) {
       paper_count = 6465;
     }
     model.parameters = r.parameters;
-    model.training = TrainingRecord(o, r);
-    fmt::print("  parameters {} (paper {}), final train NLL {:.4f}, validation NLL {:.4f}, {:.1f} s\n", num_parameters,
-               paper_count, r.train_loss.back(), r.validation_loss.back(), r.wall_s);
+    model.training = TrainingRecord(a, o, r);
+    fmt::print("  parameters {} (paper {}), final train NLL {:.4f}{}, {:.1f} s\n", num_parameters, paper_count, r.train_loss.back(),
+               r.validation_loss.empty() ? "" : fmt::format(", validation NLL {:.4f}", r.validation_loss.back()), r.wall_s);
   } else if (a.model == "aida") {
     training::AidaTrainOptions o = training::DefaultAidaTrainOptions();
-    o.train = TrainOptionsOf(a, 0.01);
+    o.train = TrainOptionsOf(a, 0.01, validation);
     o.lambda = a.lambda;
     o.flow_learning_rate = a.flow_lr;
     model.hyperparameters = {{"num_states", a.states}, {"horizon", a.horizon}, {"covariance", a.covariance},
@@ -197,15 +210,15 @@ int RunTrain(const TrainArgs& a) {
     const auto sequences = training::AidaSequences(data, model.discretisation.normalisation);
     const training::AidaTrainResult r = training::TrainAida(sequences, o);
     model.parameters = r.train.parameters;
-    model.training = TrainingRecord(o.train, r.train);
+    model.training = TrainingRecord(a, o.train, r.train);
     model.training["flow_learning_rate"] = o.flow_learning_rate;
     model.training["policy_nll_per_step"] = r.final_policy_nll_per_step;
     model.training["observation_nll_per_step"] = r.final_observation_nll_per_step;
     fmt::print("  parameters {} (paper 7670), S = {}, A = {}, H = {}, covariance {}, flow {}\n", o.layout.num_parameters(),
                o.layout.num_states, o.layout.num_actions, o.layout.horizon, a.covariance,
                a.flow_hidden > 0 ? "MADE " + std::to_string(a.flow_hidden) : std::string("off"));
-    fmt::print("  last epoch: train loss {:.4f}, validation loss {:.4f} per step; {:.1f} s\n", r.train.train_loss.back(),
-               r.train.validation_loss.back(), r.train.wall_s);
+    fmt::print("  last epoch: train loss {:.4f}{} per step; {:.1f} s\n", r.train.train_loss.back(),
+               r.train.validation_loss.empty() ? "" : fmt::format(", validation loss {:.4f}", r.train.validation_loss.back()), r.train.wall_s);
     fmt::print("  final model on all training episodes: action NLL {:.4f} + lambda x observation NLL {:.4f} per step\n",
                r.final_policy_nll_per_step, r.final_observation_nll_per_step);
   } else {
@@ -245,12 +258,19 @@ CommandRunner RegisterTrain(CLI::App& app) {
   cmd->add_option("--states", a->states, "AIDA: number of hidden states S")->capture_default_str();
   cmd->add_option("--horizon", a->horizon, "AIDA: planning horizon H in 0.1 s steps")->capture_default_str();
   cmd->add_option("--covariance", a->covariance, "AIDA: full | diagonal | tied")->capture_default_str();
-  cmd->add_option("--flow-hidden", a->flow_hidden, "AIDA: MADE flow hidden units (0: no flow; paper 30)")->capture_default_str();
+  cmd->add_option("--flow-hidden", a->flow_hidden, "AIDA: MADE flow hidden units (paper 30; 0: Gaussian observations only, the aida-gauss ablation)")->capture_default_str();
   cmd->add_option("--flow-lr", a->flow_lr, "AIDA: learning rate of the flow")->capture_default_str();
-  cmd->add_option("--lambda", a->lambda, "AIDA: weight of the observation likelihood")->capture_default_str();
+  cmd->add_option("--lambda", a->lambda, "AIDA: weight of the observation likelihood (default: the authors' code's 0.2)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--clip-norm", a->clip_norm, "gradient-norm clip")->capture_default_str();
   cmd->add_option("--weight-decay", a->weight_decay, "AdamW decoupled weight decay")->capture_default_str();
-  cmd->add_option("--validation-fraction", a->validation_fraction, "share of training episodes held out")->capture_default_str();
+  cmd->add_option("--validation-fraction", a->validation_fraction,
+                  "share of training episodes held out, by vehicle, for a validation curve (paper: 0, every model trains on the whole split)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9));
+  cmd->add_option("--validation-seed", a->validation_seed, "seed of the hold-out (not --seed: every model and seed holds out the same episodes)")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   return [a] { return RunTrain(*a); };
 }

@@ -89,7 +89,6 @@ TEST(TrainAida, RecoversASimulatedModelUpToStatePermutation) {
   o.layout = truth.layout;
   o.train.epochs = 150;
   o.train.adam.learning_rate = 0.05;
-  o.train.validation_fraction = 0.0;
   o.train.progress = false;
   o.train.seed = 3;
   const AidaTrainResult r = TrainAida(train, o);

@@ -48,7 +48,10 @@ TEST(TrainBcMlp, LearnsALearnableProblemAndIsBitReproducible) {
   o.adam.learning_rate = 0.01;
   o.progress = false;
   o.seed = 4;
+  o.validation = {3, 17, 29, 41, 55};
   const TrainResult a = TrainBcMlp(layout, data, UnitNormalisation(), o);
+  EXPECT_EQ(a.num_validation_episodes, 5);
+  EXPECT_EQ(a.num_train_episodes, 55);
   const TrainResult b = TrainBcMlp(layout, data, UnitNormalisation(), o);
   EXPECT_EQ(a.parameters, b.parameters);  // bit-identical for the same seed
   EXPECT_EQ(a.validation_loss, b.validation_loss);
