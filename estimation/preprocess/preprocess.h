@@ -7,7 +7,8 @@
 // Episodes break on a lane change, a lead change, a track gap, a change of lane group, or a frame without
 // car following. Merge/lane-change frames are removed by the logistic-regression classifier; the remaining
 // pieces get acceleration labels by central difference and the minimum-length rules; the split group's
-// episodes are split train/test with a seeded shuffle.
+// episodes are split train/test by vehicle (preprocess/vehicle_split.h: all episodes of one track on one
+// side) with a seeded shuffle of the vehicles.
 //
 // Every frame of the input appears exactly once: in an episode, or counted under one drop reason.
 #pragma once
