@@ -202,3 +202,31 @@ TEST(AidaModelFile, WrongShapeAndUnknownCovarianceAreRejected) {
 
 }  // namespace
 }  // namespace aida::model_io
+
+namespace aida::model_io {
+namespace {
+
+// Parameter counts of the four layouts, written out from the architectures (the report's protocol table
+// puts these beside the paper's 6 / 4,125 / 6,465 / 7,670).
+TEST(ParameterCount, EqualsEachArchitecturesClosedForm) {
+  const int K = 15, D = 3;
+  EXPECT_EQ(ExpectedParameterCount("idm", {}, K, "test"), 6);
+  // BC-MLP 3 -> 40 -> 40 -> 40 -> K: weights and biases per layer.
+  EXPECT_EQ(ExpectedParameterCount("bc-mlp", {{"hidden", {40, 40, 40}}}, K, "test"), (3 * 40 + 40) + 2 * (40 * 40 + 40) + (40 * K + K));
+  // BC-RNN: GRU 3 -> 30 (three gates, input and hidden weights, two biases each, learned h0) + MLP 30 -> 30 x 3 -> K.
+  EXPECT_EQ(ExpectedParameterCount("bc-rnn", {{"gru_hidden", 30}, {"head_hidden", {30, 30, 30}}}, K, "test"),
+            3 * (3 * 30 + 30 * 30 + 2 * 30) + 30 + 3 * (30 * 30 + 30) + (30 * K + K));
+  // AIDA S = 20: transitions A S^2, preferences and prior 2 S, means S D, full Cholesky S D (D + 1) / 2, and
+  // the MADE flow 3 -> 30 -> 30 -> 6.
+  const int S = 20;
+  const long flow = (D * 30 + 30) + (30 * 30 + 30) + (30 * 2 * D + 2 * D);
+  const nlohmann::json aida = {{"num_states", S}, {"horizon", 30}, {"covariance", "full"}, {"flow_hidden", 30}};
+  EXPECT_EQ(ExpectedParameterCount("aida", aida, K, "test"), K * S * S + 2 * S + S * D + S * D * (D + 1) / 2 + flow);
+  nlohmann::json gauss = aida;
+  gauss["flow_hidden"] = 0;
+  gauss["covariance"] = "diagonal";
+  EXPECT_EQ(ExpectedParameterCount("aida", gauss, K, "test"), K * S * S + 2 * S + S * D + S * D);
+}
+
+}  // namespace
+}  // namespace aida::model_io
