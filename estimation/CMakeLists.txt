@@ -34,10 +34,11 @@ target_link_options(aida_ceres_fits PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-unde
 set_target_properties(aida_ceres_fits PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ceres_fits.map)
 
 add_library(aida_preprocess preprocess/lane_network.cc preprocess/scenario_config.cc preprocess/dataset.cc
-                            preprocess/preprocess.cc preprocess/vehicle_split.cc)
+                            preprocess/preprocess.cc preprocess/vehicle_split.cc
+                            preprocess/trajectory_smoothing.cc)
 add_library(aida::preprocess ALIAS aida_preprocess)
 target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features aida::ceres_fits nlohmann_json::nlohmann_json
-                                      PRIVATE aida::compile_options)
+                                      PRIVATE fmt::fmt aida::compile_options)
 
 # Model maths (Eigen only): shared with the closed loop.
 add_library(aida_models models/action_gmm.cc models/mlp.cc models/gru.cc models/bc_rnn.cc models/agent.cc

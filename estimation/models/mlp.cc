@@ -29,7 +29,8 @@ void MlpBackward(const MlpLayout& layout, const S* theta, const std::vector<Matr
     const Eigen::Map<const MatrixX<S>> w(theta + layout.weight_offset(l), n_in, n_out);
     MatrixX<S> back = delta * w.transpose();
     if (l > 0) {
-      delta = back.cwiseProduct((x.array() > S(0)).template cast<S>().matrix());
+      back.array() *= (x.array() > S(0)).template cast<S>();
+      delta.swap(back);
     } else {
       *input_gradient = std::move(back);
     }

@@ -45,8 +45,10 @@ void MlpForward(const MlpLayout& layout, const T* theta, const MatrixX<T>& input
     const Eigen::Map<const MatrixX<T>> w(theta + layout.weight_offset(l), n_in, n_out);
     const Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>> b(theta + layout.bias_offset(l), n_out);
     MatrixX<T>& next = acts[l + 1];
-    next.noalias() = acts[l] * w;
-    next.rowwise() += b;
+    // The bias first and the product accumulated into it: one pass fewer than assigning the product (which
+    // zeroes its destination) and adding the bias after.
+    next = b.replicate(acts[l].rows(), 1);
+    next.noalias() += acts[l] * w;
     if (l + 1 < layout.num_layers()) next = next.cwiseMax(T(0));
   }
   output = acts.back();

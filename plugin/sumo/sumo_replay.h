@@ -28,7 +28,10 @@ struct SumoReplayResult {
   double lead_max_error_m = 0;    // replayed lead against its recording (the replay's own accuracy)
   double min_gap_m = 0;           // minimum bumper gap
   bool collision = false;         // SUMO reported a collision of the ego with its lead
-  double first_collision_s = -1;  // the episode ends there, as in the Frenet simulator
+  // The episode ends at the first collision: unlike the Frenet simulator (which runs through the overlap, as
+  // the paper's does), SUMO keeps the order of the vehicles on a lane, so an ego cannot drive through its
+  // lead; the ADE here is therefore over the steps before contact.
+  double first_collision_s = -1;
 };
 
 // Replays `episodes` with the ego driven by the model file `model`. Throws InputError for a bad model or

@@ -60,6 +60,23 @@ TEST(AidaCli, BadCsvFailsWithFileLineFieldAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "d.aidads.summary.json"));
 }
 
+TEST(AidaCli, PreprocessSmoothsWhenAskedAndRefusesAnUnknownSmoother) {
+  testing::TempDir dir;
+  testing::WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("preprocess -q --smooth sema:0.5 --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d +
+                        "/ds.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("smoothing sema:0.5"));
+  const nlohmann::json summary = ReadJsonFile(dir / "ds.aidads.summary.json");
+  EXPECT_EQ(summary["smoothing"]["method"], "sema:0.5");
+  EXPECT_TRUE(summary["smoothing"]["before"].contains("share_abs_accel_above_3_mps2"));
+  r = RunAida("preprocess -q --smooth gauss:1 --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/bad.aidads");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("--smooth"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.aidads"));
+}
+
 TEST(AidaCli, MissingMapFailsWithItsPath) {
   testing::TempDir dir;
   const RunResult r = RunAida("preprocess -q --map /nonexistent/map.osm --tracks /nonexistent --out " + (dir / "d").string());

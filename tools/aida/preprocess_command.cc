@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/hash.h"
 #include "preprocess/preprocess.h"
+#include "preprocess/trajectory_smoothing.h"
 
 namespace aida::cli {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct PreprocessArgs {
-  std::string interaction_root, scenario, map, config, out, summary, csv;
+  std::string interaction_root, scenario, map, config, out, summary, csv, smooth = "none";
   std::vector<std::string> tracks;
   double min_train_s = 5.0, min_split_test_s = 10.0, min_other_test_s = 5.0, max_lead_gap_m = 60.0;
   double train_fraction = 0.7;
@@ -80,6 +81,16 @@ void PrintSummary(const nlohmann::json& s, const fs::path& out) {
     if (n.get<long>() > 0) fmt::print(" {} {},", reason, n.get<long>());
   }
   fmt::print("\n");
+  if (s.contains("smoothing")) {
+    const auto& sm = s["smoothing"];
+    fmt::print("  smoothing {}: |a| > 3 m/s^2 in {:.2f} % of track steps before, {:.2f} % after; |jerk| p50/p90/p99 {:.2f}/{:.2f}/{:.2f} -> "
+               "{:.2f}/{:.2f}/{:.2f} m/s^3\n",
+               sm["method"].get<std::string>(), 100 * sm["before"]["share_abs_accel_above_3_mps2"].get<double>(),
+               100 * sm["after"]["share_abs_accel_above_3_mps2"].get<double>(), sm["before"]["abs_jerk_mps3"]["p50"].get<double>(),
+               sm["before"]["abs_jerk_mps3"]["p90"].get<double>(), sm["before"]["abs_jerk_mps3"]["p99"].get<double>(),
+               sm["after"]["abs_jerk_mps3"]["p50"].get<double>(), sm["after"]["abs_jerk_mps3"]["p90"].get<double>(),
+               sm["after"]["abs_jerk_mps3"]["p99"].get<double>());
+  }
   const auto& ranges = s["feature_ranges"];
   for (const auto& [name, r] : ranges.items()) {
     if (!r.is_null()) {
@@ -100,6 +111,7 @@ int RunPreprocess(const PreprocessArgs& args) {
   if (map_path.empty()) throw InputError({"", 0, "--map"}, "give --map (or --interaction-root and --scenario)");
   if (track_inputs.empty()) throw InputError({"", 0, "--tracks"}, "give --tracks (or --interaction-root and --scenario)");
 
+  const preprocess::SmoothingSpec smoothing = preprocess::ParseSmoothingSpec(args.smooth, "--smooth");
   preprocess::LaneNetwork network(interaction::ReadLaneletMap(map_path));
   std::set<long> lanelet_ids;
   for (const auto& l : network.map().lanelets) lanelet_ids.insert(l.id);
@@ -130,6 +142,13 @@ int RunPreprocess(const PreprocessArgs& args) {
     sources.push_back({{"path", file.string()}, {"fnv1a64", hash.hex()}, {"rows", recordings.back().tracks.table.num_rows()}});
   }
 
+  // Smoothing before any derivative: positions, then velocities from them (preprocess/trajectory_smoothing.h).
+  std::vector<const interaction::TrackFile*> files;
+  for (const auto& r : recordings) files.push_back(&r.tracks);
+  nlohmann::json smoothing_summary = {{"method", smoothing.Text()}, {"before", preprocess::KinematicsSummary(files)}};
+  for (auto& r : recordings) preprocess::SmoothTracks(r.tracks, smoothing);
+  smoothing_summary["after"] = preprocess::KinematicsSummary(files);
+
   preprocess::PreprocessOptions options;
   options.max_lead_gap_m = args.max_lead_gap_m;
   options.min_train_steps = static_cast<int>(std::lround(args.min_train_s * 10));
@@ -140,6 +159,7 @@ int RunPreprocess(const PreprocessArgs& args) {
   options.merge_filter = !args.no_merge_filter;
   options.progress = !args.quiet;
   preprocess::PreprocessResult result = preprocess::Preprocess(network, config, recordings, options);
+  result.summary["smoothing"] = smoothing_summary;
 
   nlohmann::json groups = nlohmann::json::object();
   for (const auto& [g, ids] : config.groups) groups[g] = ids;
@@ -152,7 +172,7 @@ int RunPreprocess(const PreprocessArgs& args) {
       {"options",
        {{"seed", options.seed}, {"max_lead_gap_m", options.max_lead_gap_m}, {"min_train_steps", options.min_train_steps},
         {"min_split_test_steps", options.min_split_test_steps}, {"min_other_test_steps", options.min_other_test_steps},
-        {"train_fraction", options.train_fraction}, {"merge_filter", options.merge_filter},
+        {"train_fraction", options.train_fraction}, {"merge_filter", options.merge_filter}, {"smoothing", smoothing.Text()},
         {"merge_offset_m", options.merge_offset_m}, {"merge_head_tail_fraction", options.merge_head_tail_fraction}}},
       {"summary", result.summary}};
 
@@ -189,6 +209,9 @@ CommandRunner RegisterPreprocess(CLI::App& app) {
   cmd->add_option("--min-sparse-test-s", args->min_other_test_s, "minimum held-out group episode length, s")->capture_default_str();
   cmd->add_option("--max-lead-gap", args->max_lead_gap_m, "lead search range, m")->capture_default_str();
   cmd->add_flag("--no-merge-filter", args->no_merge_filter, "keep merge/lane-change frames");
+  cmd->add_option("--smooth", args->smooth,
+                  "trajectory smoothing before differentiating: none | sema:T (Thiemann et al. 2008, T = 0.5 s) | savgol:W,P")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   return [args] { return RunPreprocess(*args); };
 }
