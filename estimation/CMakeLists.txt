@@ -17,9 +17,9 @@ add_library(aida::features ALIAS aida_features)
 target_include_directories(aida_features INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(aida_interaction interaction/track_csv.cc interaction/utm_projector.cc interaction/lanelet_map.cc
-                             interaction/interaction_writer.cc)
+                             interaction/interaction_writer.cc interaction/ngsim_reader.cc interaction/ngsim_convert.cc)
 add_library(aida::interaction ALIAS aida_interaction)
-target_link_libraries(aida_interaction PUBLIC aida::core aida::geometry PRIVATE pugixml::pugixml PROJ::proj
+target_link_libraries(aida_interaction PUBLIC aida::core aida::geometry PRIVATE pugixml::pugixml PROJ::proj fmt::fmt
                                        aida::compile_options)
 
 # Everything that calls Ceres (the merge filter and the IDM fit): a shared library for baseline x86-64 that

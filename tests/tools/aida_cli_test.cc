@@ -77,6 +77,34 @@ TEST(AidaCli, PreprocessSmoothsWhenAskedAndRefusesAnUnknownSmoother) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.aidads"));
 }
 
+// NGSIM (original form) -> INTERACTION layout -> the unchanged preprocessing: a platoon of five cars in lane 2
+// of a two-lane road for 20 s; every follower becomes a car-following episode.
+TEST(AidaCli, ConvertedNgsimRunsThroughPreprocessing) {
+  testing::TempDir dir;
+  std::ofstream ngsim(dir / "trajectories-0400-0415.txt");
+  for (int v = 1; v <= 5; ++v) {
+    for (int f = 1; f <= 200; ++f) {
+      const double local_y_ft = 500.0 - 60.0 * v + 3.0 * f;
+      ngsim << v << " " << f << " 200 0 18.0 " << local_y_ft << " 0 0 15.0 6.0 2 30 0 2 " << (v > 1 ? v - 1 : 0) << " 0 0 0\n";
+    }
+  }
+  for (int f = 1; f <= 200; ++f) ngsim << 9 << " " << f << " 200 0 6.0 " << 100.0 + 2.0 * f << " 0 0 15.0 6.0 2 20 0 1 0 0 0 0\n";
+  ngsim.close();
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("convert ngsim --input " + d + "/trajectories-0400-0415.txt --out " + d + "/root");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("6 vehicle ids -> 6 tracks"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "root/maps/NGSIM_NGSIM.osm"));
+  r = RunAida("preprocess -q --interaction-root " + d + "/root --scenario NGSIM_NGSIM --config " + d +
+              "/root/maps/NGSIM_NGSIM.preprocess.json --out " + d + "/ngsim.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = ReadJsonFile(dir / "ngsim.aidads.summary.json");
+  EXPECT_EQ(summary["episodes"].get<long>(), 4) << summary.dump(1);
+  r = RunAida("convert ngsim --input " + d + "/missing.txt --out " + d + "/root2");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "root2"));
+}
+
 TEST(AidaCli, MissingMapFailsWithItsPath) {
   testing::TempDir dir;
   const RunResult r = RunAida("preprocess -q --map /nonexistent/map.osm --tracks /nonexistent --out " + (dir / "d").string());

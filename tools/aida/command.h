@@ -10,6 +10,7 @@ namespace aida::cli {
 using CommandRunner = std::function<int()>;
 
 CommandRunner RegisterGenerate(CLI::App& app);
+CommandRunner RegisterConvert(CLI::App& app);
 CommandRunner RegisterPreprocess(CLI::App& app);
 CommandRunner RegisterDiscretise(CLI::App& app);
 CommandRunner RegisterTrain(CLI::App& app);

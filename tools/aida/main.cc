@@ -1,4 +1,4 @@
-// `aida`: the estimation-side command-line program (generate, preprocess, train, evaluate, paper).
+// `aida`: the estimation-side command-line program (generate, convert, preprocess, train, evaluate, paper).
 #include "command.h"
 #include "common/cli_main.h"
 #include "core/allocator_tuning.h"
@@ -10,6 +10,6 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", AIDA_CODE_VERSION);
   using namespace aida::cli;
   return aida::cli_main::RunSubcommands(
-      app, "aida", {RegisterGenerate, RegisterPreprocess, RegisterDiscretise, RegisterTrain, RegisterInspect, RegisterEvaluate, RegisterPaper}, argc,
+      app, "aida", {RegisterGenerate, RegisterConvert, RegisterPreprocess, RegisterDiscretise, RegisterTrain, RegisterInspect, RegisterEvaluate, RegisterPaper}, argc,
       argv);
 }
