@@ -184,6 +184,12 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
                   "the INTERACTION data may not be redistributed; the embedded scenario resembles the segment"});
   const std::string bic = disc.bic_curve.is_null() ? "given (--discretisation)" : fmt::format("K = {} by BIC over K = 5..25", K);
   rows.push_back({"actions A = K", bic, "K = 15 by BIC", K == 15 ? "" : "BIC on our data; `--ablation` also runs K = 15"});
+  // What the discrete actions can express: a model can brake no harder than its lowest component mean.
+  const nlohmann::json accel = dataset.metadata.contains("summary") ? dataset.metadata["summary"]["feature_ranges"].value("accel_mps2", nlohmann::json())
+                                                                    : nlohmann::json();
+  rows.push_back({"action means", fmt::format("{:.2f} … {:.2f} m/s²{}", disc.mixture.means.minCoeff(), disc.mixture.means.maxCoeff(),
+                                              accel.is_null() ? "" : fmt::format(" (recorded accelerations {:.2f} … {:.2f})", accel.value("min", 0.0), accel.value("max", 0.0))),
+                  "not reported", "a discrete-action model brakes at most as hard as its lowest component mean"});
   std::string ours_counts, paper_counts, at_k15;
   bool counts_equal = true;
   for (const std::string& m : r.models()) {
