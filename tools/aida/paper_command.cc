@@ -232,8 +232,15 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
     rows.push_back({"IDM fit", "Gaussian maximum likelihood by Ceres Levenberg-Marquardt to convergence", "maximum likelihood, 300 epochs of Adam at 0.005",
                     "the same optimum solved exactly; no epoch count to choose"});
   }
-  const std::string batch = r.models().empty() ? "" : fmt::format("{} episodes", r.Run(r.models().back(), 0).training.value("batch_episodes", 100));
-  rows.push_back({"batch, clipping", batch + ", gradient-norm clip 10, no weight decay", "100 episodes", "the paper does not state clipping"});
+  for (const std::string& m : r.models()) {
+    if (m == "idm") continue;  // the first gradient-trained model's record (they share these options)
+    const nlohmann::json& tr = r.Run(m, r.SeedsOf(m).front()).training;
+    rows.push_back({"batch, clipping, weight decay",
+                    fmt::format("{} episodes, gradient-norm clip {}, weight decay {}", tr.value("batch_episodes", 0), tr.value("clip_norm", 0.0),
+                                tr.value("weight_decay", 0.0)),
+                    "100 episodes; clipping and decay not stated", "the paper does not state clipping"});
+    break;
+  }
   const nlohmann::json& meta = dataset.metadata;
   const nlohmann::json split = meta.contains("summary") ? meta["summary"].value("split", nlohmann::json()) : nlohmann::json();
   const double fraction = meta.contains("options") ? meta["options"].value("train_fraction", 0.7) : 0.7;
