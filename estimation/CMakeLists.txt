@@ -35,7 +35,7 @@ set_target_properties(aida_ceres_fits PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SO
 
 add_library(aida_preprocess preprocess/lane_network.cc preprocess/scenario_config.cc preprocess/dataset.cc
                             preprocess/preprocess.cc preprocess/vehicle_split.cc
-                            preprocess/trajectory_smoothing.cc)
+                            preprocess/trajectory_smoothing.cc preprocess/recorded_leads.cc)
 add_library(aida::preprocess ALIAS aida_preprocess)
 target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features aida::ceres_fits nlohmann_json::nlohmann_json
                                       PRIVATE fmt::fmt aida::compile_options)

@@ -14,7 +14,8 @@ aida_add_test(interaction_test SOURCES estimation/interaction/track_csv_test.cc 
 aida_add_test(preprocess_test SOURCES estimation/preprocess/preprocess_test.cc estimation/preprocess/dataset_test.cc
               estimation/preprocess/merge_classifier_test.cc estimation/preprocess/scenario_config_test.cc
               estimation/preprocess/vehicle_split_test.cc estimation/preprocess/trajectory_smoothing_test.cc
-              LIBS aida::preprocess)
+              estimation/preprocess/recorded_leads_test.cc
+              LIBS aida::preprocess aida::test_util)
 aida_add_test(cli_test SOURCES tools/aida_cli_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
 target_compile_definitions(cli_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>")
 add_dependencies(cli_test aida)

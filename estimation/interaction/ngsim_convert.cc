@@ -51,6 +51,7 @@ NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string n
   int track_id = 0;
   std::size_t begin = 0;
   std::set<int> vehicles;
+  std::map<std::pair<int, int>, int> track_of;  // (Vehicle_ID, Frame_ID) -> converted track id
   while (begin < kept.size()) {
     std::size_t end = begin + 1;
     while (end < kept.size() && kept[end]->vehicle_id == kept[begin]->vehicle_id && kept[end]->frame_id == kept[end - 1]->frame_id + 1) ++end;
@@ -81,8 +82,13 @@ NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string n
       t.length_m = kFeet_m * r.length_ft;
       t.width_m = kFeet_m * r.width_ft;
       rec.rows.push_back(t);
+      track_of[{r.vehicle_id, r.frame_id}] = track_id;
     }
     begin = end;
+  }
+  for (const NgsimRow* r : kept) {
+    const auto it = r->preceding > 0 ? track_of.find({r->preceding, r->frame_id}) : track_of.end();
+    rec.preceding_track_id.push_back(it == track_of.end() ? 0 : it->second);
   }
   rec.summary = {{"rows", rows.size()},        {"vehicle_ids", vehicles.size()}, {"tracks", track_id},
                  {"split_at_frame_gaps", gaps}, {"identical_repeats_dropped", identical},

@@ -30,6 +30,9 @@ inline constexpr double kFeet_m = 0.3048;
 struct NgsimRecording {
   std::string name;             // vehicle_tracks_NNN
   std::vector<TrackRow> rows;   // sorted by (track_id, frame_id)
+  // NGSIM's own Preceding of each row as a converted track id (the track of that Vehicle_ID at that frame; 0
+  // for none or a vehicle not in the file): the cross-check of our lead detection (preprocess/recorded_leads.h).
+  std::vector<int> preceding_track_id;
   nlohmann::json summary;
 };
 

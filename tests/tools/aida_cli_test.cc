@@ -92,14 +92,19 @@ TEST(AidaCli, ConvertedNgsimRunsThroughPreprocessing) {
   ngsim.close();
   const std::string d = dir.path().string();
   RunResult r = RunAida("convert ngsim --input " + d + "/trajectories-0400-0415.txt --out " + d + "/root");
+  EXPECT_TRUE(std::filesystem::exists(dir / "root/recorded_trackfiles/NGSIM_NGSIM/leads_vehicle_tracks_000.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("6 vehicle ids -> 6 tracks"));
   EXPECT_TRUE(std::filesystem::exists(dir / "root/maps/NGSIM_NGSIM.osm"));
-  r = RunAida("preprocess -q --interaction-root " + d + "/root --scenario NGSIM_NGSIM --config " + d +
+  r = RunAida("preprocess --interaction-root " + d + "/root --scenario NGSIM_NGSIM --config " + d +
               "/root/maps/NGSIM_NGSIM.preprocess.json --out " + d + "/ngsim.aidads");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json summary = ReadJsonFile(dir / "ngsim.aidads.summary.json");
   EXPECT_EQ(summary["episodes"].get<long>(), 4) << summary.dump(1);
+  // NGSIM's Preceding (vehicle v follows v - 1) agrees with our lead detection on every kept frame.
+  EXPECT_EQ(summary["recorded_lead_agreement"]["agreement"].get<double>(), 1.0) << summary.dump(1);
+  EXPECT_GT(summary["recorded_lead_agreement"]["frames_compared"].get<long>(), 400);
+  EXPECT_THAT(r.output, HasSubstr("lead detection against the recording's own leads: 100.0 %"));
   r = RunAida("convert ngsim --input " + d + "/missing.txt --out " + d + "/root2");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "root2"));

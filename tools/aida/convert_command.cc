@@ -1,16 +1,19 @@
 // `aida convert ngsim`: the field's trajectory data in the INTERACTION layout, so every later stage reads it
 // unchanged (interaction/ngsim_convert.h):
 //   <out>/maps/<scenario>.osm, <out>/maps/<scenario>.preprocess.json (every lanelet in group "dense"),
-//   <out>/recorded_trackfiles/<scenario>/vehicle_tracks_NNN.csv, <out>/<scenario>.convert.json (summary).
+//   <out>/recorded_trackfiles/<scenario>/vehicle_tracks_NNN.csv (+ leads_vehicle_tracks_NNN.csv: NGSIM's Preceding, which
+//   aida preprocess compares with its own lead detection), <out>/<scenario>.convert.json (summary).
 // Every input is read and checked before anything is written.
 #include <fmt/core.h>
 
 #include <filesystem>
 
 #include "command.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "interaction/ngsim_convert.h"
+#include "preprocess/recorded_leads.h"
 
 namespace aida::cli {
 namespace {
@@ -34,7 +37,13 @@ int RunConvertNgsim(const ConvertArgs& a) {
                   {{"scenario", s.name}, {"groups", {{"dense", s.lanelet_ids}}}, {"split_group", "dense"}});
     nlohmann::json recordings = nlohmann::json::array();
     for (const interaction::NgsimRecording& r : s.recordings) {
-      interaction::WriteTrackCsv(out / "recorded_trackfiles" / s.name / (r.name + ".csv"), r.rows);
+      const fs::path tracks = out / "recorded_trackfiles" / s.name / (r.name + ".csv");
+      interaction::WriteTrackCsv(tracks, r.rows);
+      // NGSIM's own Preceding, for aida preprocess's cross-check of the lead detection.
+      WriteFileAtomically(preprocess::RecordedLeadsPath(tracks), [&](std::ostream& os) {
+        os << "track_id,frame_id,lead_track_id\n";
+        for (std::size_t i = 0; i < r.rows.size(); ++i) os << r.rows[i].track_id << ',' << r.rows[i].frame_id << ',' << r.preceding_track_id[i] << '\n';
+      });
       nlohmann::json summary = r.summary;
       summary["recording"] = r.name;
       recordings.push_back(summary);

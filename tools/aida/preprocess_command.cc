@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "core/hash.h"
 #include "preprocess/preprocess.h"
+#include "preprocess/recorded_leads.h"
 #include "preprocess/trajectory_smoothing.h"
 
 namespace aida::cli {
@@ -91,6 +93,12 @@ void PrintSummary(const nlohmann::json& s, const fs::path& out) {
                sm["after"]["abs_jerk_mps3"]["p50"].get<double>(), sm["after"]["abs_jerk_mps3"]["p90"].get<double>(),
                sm["after"]["abs_jerk_mps3"]["p99"].get<double>());
   }
+  if (s.contains("recorded_lead_agreement")) {
+    const auto& a = s["recorded_lead_agreement"];
+    fmt::print("  lead detection against the recording's own leads: {:.1f} % of {} kept frames agree ({} another vehicle, {} none recorded)\n",
+               100 * a["agreement"].get<double>(), a["frames_compared"].get<long>(), a["other_lead"].get<long>(),
+               a["no_recorded_lead"].get<long>());
+  }
   const auto& ranges = s["feature_ranges"];
   for (const auto& [name, r] : ranges.items()) {
     if (!r.is_null()) {
@@ -132,8 +140,13 @@ int RunPreprocess(const PreprocessArgs& args) {
   }
 
   std::vector<preprocess::Recording> recordings;
+  std::map<std::string, preprocess::RecordedLeads> recorded_leads;  // by recording, when a .leads.csv is beside it
   nlohmann::json sources = nlohmann::json::array();
   for (const fs::path& file : ExpandTrackPaths(track_inputs)) {
+    const fs::path leads = preprocess::RecordedLeadsPath(file);
+    if (fs::exists(leads)) {
+      recorded_leads[file.parent_path().filename().string() + "/" + file.stem().string()] = preprocess::ReadRecordedLeads(leads);
+    }
     const std::string text = ReadWholeFile(file);
     Fnv1a64 hash;
     hash.Update(text);
@@ -160,6 +173,9 @@ int RunPreprocess(const PreprocessArgs& args) {
   options.progress = !args.quiet;
   preprocess::PreprocessResult result = preprocess::Preprocess(network, config, recordings, options);
   result.summary["smoothing"] = smoothing_summary;
+  if (const nlohmann::json agreement = preprocess::LeadAgreement(result.dataset, recorded_leads); !agreement.is_null()) {
+    result.summary["recorded_lead_agreement"] = agreement;
+  }
 
   nlohmann::json groups = nlohmann::json::object();
   for (const auto& [g, ids] : config.groups) groups[g] = ids;

@@ -61,6 +61,10 @@ TEST(Ngsim, OriginalFormConvertsEveryFieldToTheInteractionLayout) {
   EXPECT_EQ(first.psi_rad, 0.0);
   EXPECT_NEAR(first.length_m, ft * 15.0, 1e-12);
   EXPECT_NEAR(first.width_m, ft * 6.0, 1e-12);
+  // NGSIM's Preceding of vehicle 1 (Vehicle_ID 2) is converted track 3 at the same frame.
+  ASSERT_EQ(r.preceding_track_id.size(), r.rows.size());
+  EXPECT_EQ(r.preceding_track_id[0], 3);
+  EXPECT_EQ(r.preceding_track_id[60], 0);
   const TrackRow& second_run = r.rows[60];
   EXPECT_EQ(second_run.track_id, 2);
   EXPECT_EQ(second_run.frame_id, 100);
