@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "core/error.h"
+#include "core/finite_difference.h"
 
 namespace aida::interaction {
 namespace {
@@ -22,6 +23,11 @@ std::string ScenarioName(const std::string& location) {
   std::string name = "NGSIM_";
   for (char c : location) name += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? static_cast<char>(std::toupper(c)) : '_';
   return name;
+}
+
+// The vehicle centre in the map frame: x = Local_Y less half the length (Local_* is the front centre), y = -Local_X.
+std::pair<double, double> CentreOf(const NgsimRow& r) {
+  return {kFeet_m * (r.local_y_ft - 0.5 * r.length_ft), -kFeet_m * r.local_x_ft};
 }
 
 double Median(std::vector<double> v) {
@@ -59,16 +65,12 @@ NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string n
     vehicles.insert(kept[begin]->vehicle_id);
     ++track_id;
     const int n = static_cast<int>(end - begin);
-    std::vector<double> x(n), y(n);
+    std::vector<double> x(n), y(n), vx, vy;
+    for (int i = 0; i < n; ++i) std::tie(x[i], y[i]) = CentreOf(*kept[begin + i]);
+    CentralDifference(x, kStep_s, vx);
+    CentralDifference(y, kStep_s, vy);
     for (int i = 0; i < n; ++i) {
       const NgsimRow& r = *kept[begin + i];
-      x[i] = kFeet_m * (r.local_y_ft - 0.5 * r.length_ft);
-      y[i] = -kFeet_m * r.local_x_ft;
-    }
-    for (int i = 0; i < n; ++i) {
-      const NgsimRow& r = *kept[begin + i];
-      const int a = std::max(0, i - 1), b = std::min(n - 1, i + 1);
-      const double dt = kStep_s * std::max(1, b - a);
       TrackRow t;
       t.track_id = track_id;
       t.frame_id = r.frame_id;
@@ -76,8 +78,8 @@ NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string n
       t.agent_type = AgentType(r.v_class);
       t.x_m = x[i];
       t.y_m = y[i];
-      t.vx_mps = n > 1 ? (x[b] - x[a]) / dt : 0.0;
-      t.vy_mps = n > 1 ? (y[b] - y[a]) / dt : 0.0;
+      t.vx_mps = vx[i];
+      t.vy_mps = vy[i];
       t.psi_rad = std::hypot(t.vx_mps, t.vy_mps) < kStoppedSpeed_mps ? 0.0 : std::clamp(std::atan2(t.vy_mps, t.vx_mps), -kMaxHeading_rad, kMaxHeading_rad);
       t.length_m = kFeet_m * r.length_ft;
       t.width_m = kFeet_m * r.width_ft;
@@ -150,7 +152,7 @@ std::vector<NgsimScenario> ConvertNgsim(const std::vector<NgsimFile>& files) {
       if (rows_of[l].empty()) continue;
       NgsimScenario& s = by_location[f.locations[l]];
       s.name = ScenarioName(f.locations[l]);
-      for (const NgsimRow* r : rows_of[l]) xy_by_lane[f.locations[l]][r->lane_id].emplace_back(kFeet_m * (r->local_y_ft - 0.5 * r->length_ft), -kFeet_m * r->local_x_ft);
+      for (const NgsimRow* r : rows_of[l]) xy_by_lane[f.locations[l]][r->lane_id].push_back(CentreOf(*r));
       NgsimRecording rec = ConvertRecording(rows_of[l], fmt::format("vehicle_tracks_{:03d}", s.recordings.size()));
       rec.summary["source"] = f.source;
       s.recordings.push_back(std::move(rec));

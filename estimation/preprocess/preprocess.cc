@@ -375,7 +375,7 @@ nlohmann::json SummariseEpisodes(const Dataset& dataset) {
 // The achieved split of the split group: vehicles, episodes and steps per side and the train shares (the
 // target is by episode; whole vehicles and the test-length rule move it).
 nlohmann::json SummariseSplit(const Dataset& dataset, const std::string& split_group, double train_fraction) {
-  std::set<std::pair<std::string, int>> vehicles[2];
+  std::set<VehicleKey> vehicles[2];
   long episodes[2] = {0, 0}, steps[2] = {0, 0};
   for (const Episode& e : dataset.episodes) {
     if (e.group != split_group) continue;

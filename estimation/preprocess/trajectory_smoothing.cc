@@ -5,20 +5,21 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
+#include <optional>
 
 #include "core/error.h"
+#include "core/finite_difference.h"
+#include "core/number_text.h"
 
 namespace aida::preprocess {
 namespace {
 
 constexpr double kStep_s = 0.1;
 
-// Strict number parsing: the whole text, finite.
 bool ParseNumber(const std::string& text, double& value) {
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(value);
+  const std::optional<double> v = ParseFiniteNumber(text);
+  if (v) value = *v;
+  return v.has_value();
 }
 
 // Savitzky-Golay weights of the centre sample for a half-width m and degree p (p <= 2m): the first row of the
@@ -30,16 +31,6 @@ Eigen::VectorXd SavitzkyGolayWeights(int m, int p) {
   }
   const Eigen::MatrixXd pinv = (a.transpose() * a).ldlt().solve(a.transpose());
   return pinv.row(0).transpose();
-}
-
-void CentralDifference(const std::vector<double>& x, std::vector<double>& dx) {
-  const int n = static_cast<int>(x.size());
-  dx.assign(n, 0.0);
-  if (n < 2) return;
-  for (int t = 0; t < n; ++t) {
-    const int a = std::max(0, t - 1), b = std::min(n - 1, t + 1);
-    dx[t] = (x[b] - x[a]) / (kStep_s * (b - a));
-  }
 }
 
 // Value at the fraction q of the sorted values (nearest rank).
@@ -138,8 +129,8 @@ void SmoothTracks(interaction::TrackFile& file, const SmoothingSpec& spec) {
       x = SmoothSavitzkyGolay(x, spec.savgol_window, spec.savgol_order);
       y = SmoothSavitzkyGolay(y, spec.savgol_window, spec.savgol_order);
     }
-    CentralDifference(x, vx);
-    CentralDifference(y, vy);
+    CentralDifference(x, kStep_s, vx);
+    CentralDifference(y, kStep_s, vy);
     std::copy(x.begin(), x.end(), t.x_m.begin() + seg.begin_row);
     std::copy(y.begin(), y.end(), t.y_m.begin() + seg.begin_row);
     if (seg.num_frames() >= 2) {
@@ -157,7 +148,7 @@ nlohmann::json KinematicsSummary(const std::vector<const interaction::TrackFile*
     for (const interaction::TrackSegment& seg : f->segments) {
       speed.clear();
       for (int r = seg.begin_row; r < seg.end_row; ++r) speed.push_back(std::hypot(t.vx_mps[r], t.vy_mps[r]));
-      CentralDifference(speed, accel);
+      CentralDifference(speed, kStep_s, accel);
       for (std::size_t i = 0; i < accel.size(); ++i) {
         ++steps;
         hard += std::abs(accel[i]) > 3.0;

@@ -2,10 +2,10 @@
 
 #include <fmt/core.h>
 
-#include <cmath>
-#include <cstdlib>
+#include <optional>
 
 #include "core/error.h"
+#include "core/number_text.h"
 #include "training/aida_trainer.h"
 
 namespace aida::cli::paper {
@@ -46,9 +46,8 @@ ModelVariant VariantByName(const std::string& name) {
   }
   if (name.rfind(kLambdaPrefix, 0) == 0) {
     const std::string value = name.substr(std::string(kLambdaPrefix).size());
-    char* end = nullptr;
-    const double lambda = std::strtod(value.c_str(), &end);
-    if (!value.empty() && end == value.c_str() + value.size() && std::isfinite(lambda) && lambda > 0) {
+    const std::optional<double> lambda = ParseFiniteNumber(value);
+    if (lambda && *lambda > 0) {
       return {name, fmt::format("AIDA λ={}", value), "aida", {"--lambda", value}, false, 0,
               fmt::format("observation weight lambda = {} (default {})", value, training::kDefaultLambda)};
     }

@@ -140,18 +140,16 @@ int RunPreprocess(const PreprocessArgs& args) {
   }
 
   std::vector<preprocess::Recording> recordings;
-  std::map<std::string, preprocess::RecordedLeads> recorded_leads;  // by recording, when a .leads.csv is beside it
+  std::map<std::string, preprocess::RecordedLeads> recorded_leads;  // by recording, when a leads_*.csv is beside it
   nlohmann::json sources = nlohmann::json::array();
   for (const fs::path& file : ExpandTrackPaths(track_inputs)) {
+    const std::string recording = file.parent_path().filename().string() + "/" + file.stem().string();
     const fs::path leads = preprocess::RecordedLeadsPath(file);
-    if (fs::exists(leads)) {
-      recorded_leads[file.parent_path().filename().string() + "/" + file.stem().string()] = preprocess::ReadRecordedLeads(leads);
-    }
+    if (fs::exists(leads)) recorded_leads[recording] = preprocess::ReadRecordedLeads(leads);
     const std::string text = ReadWholeFile(file);
     Fnv1a64 hash;
     hash.Update(text);
-    recordings.push_back({file.parent_path().filename().string() + "/" + file.stem().string(),
-                          interaction::ParseTrackCsv(text, file.string())});
+    recordings.push_back({recording, interaction::ParseTrackCsv(text, file.string())});
     sources.push_back({{"path", file.string()}, {"fnv1a64", hash.hex()}, {"rows", recordings.back().tracks.table.num_rows()}});
   }
 
@@ -159,8 +157,12 @@ int RunPreprocess(const PreprocessArgs& args) {
   std::vector<const interaction::TrackFile*> files;
   for (const auto& r : recordings) files.push_back(&r.tracks);
   nlohmann::json smoothing_summary = {{"method", smoothing.Text()}, {"before", preprocess::KinematicsSummary(files)}};
-  for (auto& r : recordings) preprocess::SmoothTracks(r.tracks, smoothing);
-  smoothing_summary["after"] = preprocess::KinematicsSummary(files);
+  if (smoothing.kind == preprocess::SmoothingSpec::Kind::kNone) {
+    smoothing_summary["after"] = smoothing_summary["before"];
+  } else {
+    for (auto& r : recordings) preprocess::SmoothTracks(r.tracks, smoothing);
+    smoothing_summary["after"] = preprocess::KinematicsSummary(files);
+  }
 
   preprocess::PreprocessOptions options;
   options.max_lead_gap_m = args.max_lead_gap_m;
