@@ -3,6 +3,7 @@
 #include <dds/dds.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +13,19 @@
 
 namespace aida::dds {
 namespace {
+
+// Adds the wall time of its scope to a simulation-thread total.
+class ScopeTimer {
+ public:
+  explicit ScopeTimer(double& total_s) : total_s_(total_s), start_(std::chrono::steady_clock::now()) {}
+  ~ScopeTimer() { total_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  ScopeTimer(const ScopeTimer&) = delete;
+  ScopeTimer& operator=(const ScopeTimer&) = delete;
+
+ private:
+  double& total_s_;
+  std::chrono::steady_clock::time_point start_;
+};
 
 // DDS return codes to our error type, naming what failed.
 int Check(int rc, const char* what) {
@@ -80,6 +94,7 @@ bool StepPublisher::WaitForSubscriber(double timeout_s) {
 }
 
 void StepPublisher::Flush() {
+  const ScopeTimer timer(simulation_thread_s_);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!writer_error_.empty()) throw InputError({"dds", 0, kStepTopic}, "writing step samples failed: " + writer_error_);
@@ -253,6 +268,7 @@ std::uint32_t StepPublisher::AddModel(const std::string& file, const model_io::M
 
 void StepPublisher::PublishStep(const std::string& vehicle, std::uint32_t model_id, double time_s, const features::CarFollowingObservation& o,
                                 const models::DriverAgent& agent, double accel_mps2, double commanded_accel_mps2, double realised_accel_mps2) {
+  const ScopeTimer timer(simulation_thread_s_);
   StepRecord& r = filling_.records.emplace_back();
   CopyBounded(r.vehicle, sizeof r.vehicle, vehicle);
   r.sim_time_ms = Milliseconds(time_s);
@@ -280,6 +296,7 @@ void StepPublisher::PublishStep(const std::string& vehicle, std::uint32_t model_
 
 void StepPublisher::PublishEvent(EventKind kind, const std::string& vehicle, double time_s, const std::string& other,
                                  const std::string& detail) {
+  const ScopeTimer timer(simulation_thread_s_);
   aida_dds_Event e{};
   CopyBounded(e.vehicle, sizeof e.vehicle, vehicle);
   e.sim_time_ms = Milliseconds(time_s);

@@ -96,6 +96,9 @@ class StepPublisher {
   long dropped_samples() const { return dropped_.load(); }
   // Payload bytes of the written step samples (fixed fields plus the sequences), for the bench.
   long payload_bytes() const { return payload_bytes_.load(); }
+  // Wall seconds the simulation thread spent inside PublishStep, PublishEvent and Flush: what publishing
+  // costs the simulation itself, whatever the machine's speed (a blocking write would show here).
+  double simulation_thread_s() const { return simulation_thread_s_; }
 
  private:
   // One agent step as handed to the writer thread; belief and action probabilities live in the batch's
@@ -135,6 +138,7 @@ class StepPublisher {
   std::unordered_map<std::string, std::uint64_t> sequence_;
   std::vector<std::vector<double>> action_means_;
   StepBatch filling_;
+  double simulation_thread_s_ = 0;
   // Hand-over: the steps flushed but not yet taken by the writer thread.
   std::mutex mutex_;
   std::condition_variable wake_, written_;

@@ -137,8 +137,20 @@ TEST_F(DdsStreaming, StoppedOrKilledMonitorDoesNotSlowTheSimulation) {
   ASSERT_EQ(testing::RunProgram(kSumo, RunArgs(domain, kEnd_s, (dir_ / "alone").string())).exit_code, 0);
   std::printf("simulation wall time: live monitor %.2f s, stopped %.2f s, killed %.2f s, none %.2f s\n", live_s, stopped_s, killed_s,
               WallOf(dir_ / "alone/summary.json"));
-  EXPECT_LT(stopped_s, 1.25 * live_s + 0.5);
-  EXPECT_LT(killed_s, 1.25 * live_s + 0.5);
+  // Wall times drift up to 2x on a shared machine within one test, so the check is what publishing cost the
+  // simulation thread, as a share of its own wall time (a write that blocked on the stopped or dead reader
+  // would show here), and that the writer thread kept up (no step dropped: a blocked writer drops).
+  const auto dds_of = [&](const std::string& name) { return ReadJsonFile(dir_ / name / "summary.json")["dds"]; };
+  const double live_share = dds_of("with_live")["simulation_thread_share"].get<double>();
+  for (const char* name : {"with_stopped", "with_killed"}) {
+    const nlohmann::json dds = dds_of(name);
+    std::printf("%s: publishing %.3f %% of the simulation thread (live monitor %.3f %%), %ld of %ld samples dropped\n", name,
+                100 * dds["simulation_thread_share"].get<double>(), 100 * live_share, dds["dropped_samples"].get<long>(),
+                dds["step_samples"].get<long>());
+    EXPECT_LT(dds["simulation_thread_share"].get<double>(), 2 * live_share + 0.01) << name;
+    EXPECT_LT(dds["dropped_samples"].get<double>(), 0.001 * dds["step_samples"].get<double>()) << name;
+    EXPECT_GT(dds["step_samples"].get<long>(), 10000) << name;
+  }
   EXPECT_GT(ReadJsonFile(dir_ / "stopped-rec/summary.json")["received"].get<long>(), 0);
   // A monitor paused for 3 s in the middle of a run misses samples: visible as gaps in the sequence numbers.
   MonitoredRun paused(dir_, "paused", domain);

@@ -141,7 +141,7 @@ int RunScenario(const RunArgs& a) {
 
   nlohmann::json by_model = nlohmann::json::object();
   for (const auto& [model, count] : s.vehicles_by_model) by_model[model] = count;
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"sumo_arguments", args},
       {"simulated_s", simulated_s},
       {"wall_s", wall_s},
@@ -159,6 +159,14 @@ int RunScenario(const RunArgs& a) {
       {"time_headway_s", {{"controlled", Distribution(headway_controlled)}, {"sumo", Distribution(headway_sumo)}}},
       {"speed_mode", options.speed_mode},
       {"seed", a.seed}};
+  if (publisher) {
+    publisher->WaitUntilWritten();  // final counts
+    summary["dds"] = {{"domain", a.dds_domain},
+                      {"step_samples", publisher->samples()},
+                      {"dropped_samples", publisher->dropped_samples()},
+                      {"simulation_thread_s", publisher->simulation_thread_s()},
+                      {"simulation_thread_share", wall_s > 0 ? publisher->simulation_thread_s() / wall_s : 0.0}};
+  }
   fcd.Commit();
   headways.Commit();
   if (!a.out.empty()) WriteJsonFile(fs::path(a.out) / "summary.json", summary, 1);
@@ -176,11 +184,11 @@ int RunScenario(const RunArgs& a) {
              mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), Quantile(headway_controlled, 0.5),
              Quantile(headway_sumo, 0.5));
   if (publisher) {
-    publisher->WaitUntilWritten();
-    fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample), {} dropped by the writer thread\n",
+    fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample), {} dropped by the writer thread; "
+               "publishing took {:.2f} % of the simulation thread\n",
                publisher->samples(), a.dds_domain,
                publisher->samples() > 0 ? static_cast<double>(publisher->payload_bytes()) / static_cast<double>(publisher->samples()) : 0.0,
-               publisher->dropped_samples());
+               publisher->dropped_samples(), 100.0 * summary["dds"]["simulation_thread_share"].get<double>());
   }
   if (!a.out.empty()) fmt::print("  -> {}/{{summary.json, headways.csv{}}}\n", a.out, a.fcd ? ", controlled_fcd.csv" : "");
   return kExitOk;
