@@ -33,7 +33,10 @@ AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::v
   return batch;
 }
 
-AidaObjective::AidaObjective(AidaLayout layout, double lambda) : layout_(layout), lambda_(lambda) {}
+AidaObjective::AidaObjective(AidaLayout layout, AidaObjectiveWeights weights) : layout_(layout), weights_(weights) {
+  AIDA_ASSERT(weights.prediction_steps >= 0 && std::isfinite(weights.lambda) && std::isfinite(weights.prediction_weight),
+              "objective weights");
+}
 
 void AidaObjective::Reserve(Eigen::Index columns) {
   columns_ = columns;
@@ -48,6 +51,11 @@ void AidaObjective::Reserve(Eigen::Index columns) {
   log_policy_.resize(A, columns);
   belief_bar_.resize(S, columns);
   work_.resize(std::max(F, 2 * D), columns);
+  if (weights_.has_prediction()) {
+    prediction_chain_.resize(S, weights_.prediction_steps + 1);
+    prediction_l_bar_.resize(S, columns);
+    prediction_next_bar_.resize(S);
+  }
 }
 
 void AidaObjective::FlowForward(const AidaBatch& batch) {
@@ -103,7 +111,54 @@ void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
   }
   value.policy_log_likelihood = policy_ll;
   value.observation_log_likelihood = observation_ll;
+  value.prediction_log_likelihood = weights_.has_prediction() ? PredictionForward(batch) : 0.0;
   value.num_steps = N;
+}
+
+void AidaObjective::PredictionChain(const AidaBatch& batch, int t, Eigen::Index i) {
+  const int k = weights_.prediction_steps;
+  prediction_chain_.col(0) = belief_.col(batch.offsets[t] + i);
+  for (int m = 0; m < k; ++m) {
+    prediction_chain_.col(m + 1).noalias() = plan_.transition[batch.actions[batch.offsets[t + m] + i]].transpose() * prediction_chain_.col(m);
+  }
+}
+
+double AidaObjective::PredictionForward(const AidaBatch& batch) {
+  const int k = weights_.prediction_steps;
+  double prediction_ll = 0;
+  // Episode slot i reaches t + k when i < num_live(t + k) (slots are sorted longest first).
+  for (int t = 0; t + k < batch.num_times(); ++t) {
+    for (Eigen::Index i = 0; i < batch.num_live(t + k); ++i) {
+      PredictionChain(batch, t, i);
+      const auto l = loglik_.col(batch.offsets[t + k] + i);
+      const double m = l.maxCoeff();
+      prediction_ll += m + std::log((l.array() - m).exp().matrix().dot(prediction_chain_.col(k)));
+    }
+  }
+  return prediction_ll;
+}
+
+void AidaObjective::PredictionBackward(const AidaBatch& batch) {
+  const int k = weights_.prediction_steps;
+  const double mu = weights_.prediction_weight;
+  prediction_l_bar_.leftCols(columns_).setZero();
+  for (int t = 0; t + k < batch.num_times(); ++t) {
+    for (Eigen::Index i = 0; i < batch.num_live(t + k); ++i) {
+      PredictionChain(batch, t, i);
+      const Eigen::Index jk = batch.offsets[t + k] + i;
+      const auto l = loglik_.col(jk);
+      p_bar_ = (l.array() - l.maxCoeff()).exp().matrix();
+      p_bar_ *= mu / p_bar_.dot(prediction_chain_.col(k));
+      prediction_l_bar_.col(jk) += p_bar_.cwiseProduct(prediction_chain_.col(k));
+      for (int m = k - 1; m >= 0; --m) {
+        const int a = batch.actions[batch.offsets[t + m] + i];
+        adjoint_.transition[a].noalias() += prediction_chain_.col(m) * p_bar_.transpose();
+        prediction_next_bar_.noalias() = plan_.transition[a] * p_bar_;
+        p_bar_.swap(prediction_next_bar_);
+      }
+      belief_bar_.col(batch.offsets[t] + i) += p_bar_;
+    }
+  }
 }
 
 void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& theta, double* gradient) {
@@ -116,12 +171,14 @@ void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& thet
   for (Eigen::Index j = 0; j < N; ++j) q_bar(batch.actions[j], j) += 1.0;
   adjoint_.q1.noalias() = belief_.leftCols(N) * q_bar.transpose();
   belief_bar_.leftCols(N).noalias() = plan_.q1() * q_bar;
+  p_bar_.resize(S);
+  // The prediction term reads the log-likelihoods, so before the filter's pass turns them into dJ/dl.
+  if (weights_.has_prediction()) PredictionBackward(batch);
 
   // Filter, backwards in time (see the header for the step adjoint). loglik_ becomes dJ/dl_t.
-  p_bar_.resize(S);
   for (int t = batch.num_times() - 1; t >= 0; --t) {
     const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
-    const double k_t = t > 0 ? lambda_ : 0.0;
+    const double k_t = t > 0 ? weights_.lambda : 0.0;
     for (Eigen::Index i = 0; i < live; ++i) {
       const Eigen::Index j = begin + i;
       const auto b = belief_.col(j);
@@ -139,6 +196,7 @@ void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& thet
       }
     }
   }
+  if (weights_.has_prediction()) loglik_.leftCols(N) += prediction_l_bar_.leftCols(N);
   const auto l_bar = loglik_.leftCols(N);
   adjoint_.quadratic.noalias() = l_bar * phi_.leftCols(N).transpose();
   if (layout_.has_flow()) FlowBackward(gradient);

@@ -1,6 +1,12 @@
 // The bi-level MAP objective of AIDA on a batch of demonstrations, with its exact gradient by hand-derived
 // adjoints (DESIGN.md sec. 4):
-//   J = sum_episodes [ sum_t log pi(a_t|b_t) + lambda sum_{t>=1} log sigma(o_t|b_{t-1},a_{t-1}) ].
+//   J = sum_episodes [ sum_t log pi(a_t|b_t) + lambda sum_{t>=1} log sigma(o_t|b_{t-1},a_{t-1})
+//                      + mu sum_{t+k<T} log sigma_k(o_{t+k}|b_t,a_t..a_{t+k-1}) ],
+// the last the authors' code's k-step observation prediction (off unless mu > 0): the belief b_t carried k
+// steps ahead through the recorded actions without observing, p_0 = b_t, p_{m+1} = T[a_{t+m}]^T p_m, and
+// sigma_k(o|.) = sum_s O(o|s) p_k(s). Its adjoint, with e = exp(l_{t+k} - max) and z = <e, p_k>:
+//   dJ/dl_{t+k} += mu e*p_k / z,  pbar_k = mu e / z,  pbar_m = T[a_{t+m}] pbar_{m+1},
+//   dJ/dT[a_{t+m}] += p_m pbar_{m+1}^T,  dJ/db_t += pbar_0.
 //
 // The filter runs in scaled linear space, which is the log-space recursion of belief_filter.h with every
 // exponential shifted by the step's maximum log-likelihood:
@@ -38,13 +44,16 @@ AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::v
 struct AidaObjectiveValue {
   double policy_log_likelihood = 0;       // sum_t log pi(a_t|b_t)
   double observation_log_likelihood = 0;  // sum_{t>=1} log sigma(o_t|b_{t-1},a_{t-1})
+  double prediction_log_likelihood = 0;   // sum_{t+k<T} log sigma_k(o_{t+k}|b_t,a_t..a_{t+k-1}); 0 when off
   Eigen::Index num_steps = 0;
-  double objective(double lambda) const { return policy_log_likelihood + lambda * observation_log_likelihood; }
+  double objective(const AidaObjectiveWeights& w) const {
+    return policy_log_likelihood + w.lambda * observation_log_likelihood + w.prediction_weight * prediction_log_likelihood;
+  }
 };
 
 class AidaObjective {
  public:
-  AidaObjective(AidaLayout layout, double lambda);
+  AidaObjective(AidaLayout layout, AidaObjectiveWeights weights);
 
   // J on `batch`; adds dJ/dtheta to `gradient` (size num_parameters) when non-null.
   AidaObjectiveValue Evaluate(const Eigen::VectorXd& theta, const AidaBatch& batch, Eigen::VectorXd* gradient);
@@ -60,9 +69,15 @@ class AidaObjective {
   void Backward(const AidaBatch& batch, const Eigen::VectorXd& theta, double* gradient);
   void FlowForward(const AidaBatch& batch);
   void FlowBackward(double* gradient);
+  // The k-step prediction term: its value, and its adjoint into belief_bar_, adjoint_.transition and
+  // prediction_l_bar_ (added to dJ/dl after the filter's backward pass).
+  double PredictionForward(const AidaBatch& batch);
+  void PredictionBackward(const AidaBatch& batch);
+  // p_0..p_k of the prediction from column j = offsets[t] + i, into prediction_chain_.
+  void PredictionChain(const AidaBatch& batch, int t, Eigen::Index i);
 
   AidaLayout layout_;
-  double lambda_;
+  AidaObjectiveWeights weights_;
   AidaPlan plan_;
   PlanAdjoint adjoint_;
   Eigen::Index columns_ = 0;
@@ -76,6 +91,9 @@ class AidaObjective {
   Eigen::MatrixXd belief_bar_;  // S x N dJ/db_t
   Eigen::MatrixXd work_;        // F x N or 2D x N scratch
   Eigen::VectorXd p_bar_;       // S
+  Eigen::MatrixXd prediction_chain_;  // S x (k + 1) p_0..p_k of one prediction
+  Eigen::MatrixXd prediction_l_bar_;  // S x N the prediction term's dJ/dl_t
+  Eigen::VectorXd prediction_next_bar_;  // S scratch of the prediction's backward pass
   // Flow buffers: MLP activations (rows = samples) and the output gradient.
   std::vector<MatrixX<double>> flow_activations_;
   MatrixX<double> flow_out_, flow_out_bar_;

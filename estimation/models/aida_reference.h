@@ -3,8 +3,10 @@
 // objective with hand-derived adjoints (aida_objective.h) is checked. Not used in training or the closed loop.
 //
 // Objective (paper Eq. (formulation), with "log sum_t" read as "sum_t log", DESIGN.md sec. 4):
-//   J = sum_episodes [ sum_{t=0}^{T-1} log pi(a_t|b_t) + lambda sum_{t=1}^{T-1} log sigma(o_t|b_{t-1},a_{t-1}) ],
-// with b_0 the posterior of the learned prior p_0 after o_0.
+//   J = sum_episodes [ sum_{t=0}^{T-1} log pi(a_t|b_t) + lambda sum_{t=1}^{T-1} log sigma(o_t|b_{t-1},a_{t-1})
+//                      + mu sum_{t=0}^{T-1-k} log sigma_k(o_{t+k}|b_t,a_t..a_{t+k-1}) ],
+// with b_0 the posterior of the learned prior p_0 after o_0, and sigma_k the k-step observation prediction of
+// the authors' code (b_t carried k steps through the recorded actions without observing; off when mu = 0).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,6 +25,14 @@ struct AidaSequence {
   Eigen::MatrixXd observations;
   std::vector<int> actions;
   int num_steps() const { return static_cast<int>(actions.size()); }
+};
+
+// The weights of the objective's terms beside the policy's.
+struct AidaObjectiveWeights {
+  double lambda = 1;           // one-step observation likelihood
+  int prediction_steps = 0;    // k of the k-step prediction term
+  double prediction_weight = 0;  // mu; the term is off when 0
+  bool has_prediction() const { return prediction_steps > 0 && prediction_weight > 0; }
 };
 
 template <typename T>
@@ -78,9 +88,11 @@ MatrixX<T> PlanQ1(const AidaLayout& layout, const AidaComponents<T>& c) {
 }
 
 template <typename T>
-T AidaReferenceObjective(const AidaLayout& layout, const T* theta, const std::vector<AidaSequence>& episodes, double lambda) {
+T AidaReferenceObjective(const AidaLayout& layout, const T* theta, const std::vector<AidaSequence>& episodes,
+                         const AidaObjectiveWeights& w) {
   const AidaComponents<T> c = UnpackAida(layout, theta);
   const MatrixX<T> q1 = PlanQ1(layout, c);
+  const int k = w.has_prediction() ? w.prediction_steps : 0;
   T objective = T(0);
   for (const AidaSequence& e : episodes) {
     VectorX<T> log_belief = c.log_initial;
@@ -88,8 +100,13 @@ T AidaReferenceObjective(const AidaLayout& layout, const T* theta, const std::ve
       const VectorX<T> ll = ObservationLogLikelihoods(layout, c, e.observations.col(t));
       const VectorX<T> log_prediction = t == 0 ? c.log_initial : PredictLogBelief(c.transition[e.actions[t - 1]], log_belief);
       const T log_sigma = UpdateLogBelief(ll, log_prediction, log_belief);
-      if (t > 0) objective += T(lambda) * log_sigma;
+      if (t > 0) objective += T(w.lambda) * log_sigma;
       objective += LogPolicy<T>(q1, log_belief.array().exp().matrix())[e.actions[t]];
+      if (k > 0 && t + k < e.num_steps()) {
+        VectorX<T> log_ahead = log_belief, unused;
+        for (int m = 0; m < k; ++m) log_ahead = PredictLogBelief(c.transition[e.actions[t + m]], log_ahead);
+        objective += T(w.prediction_weight) * UpdateLogBelief(ObservationLogLikelihoods(layout, c, e.observations.col(t + k)), log_ahead, unused);
+      }
     }
   }
   return objective;

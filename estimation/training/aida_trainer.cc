@@ -132,14 +132,14 @@ AidaTrainResult TrainAida(const std::vector<models::AidaSequence>& sequences, co
     train.adam.learning_rate_scale = Eigen::VectorXd::Ones(layout.num_parameters());
     train.adam.learning_rate_scale.tail(layout.num_flow()).setConstant(options.flow_learning_rate / train.adam.learning_rate);
   }
-  models::AidaObjective objective(layout, options.lambda);
+  models::AidaObjective objective(layout, options.weights);
   const auto loss = [&](const Eigen::VectorXd& theta, const std::vector<int>& episodes, Eigen::VectorXd* gradient) {
     const models::AidaBatch batch = models::MakeAidaBatch(sequences, episodes);
     if (gradient) gradient->setZero(theta.size());
     const models::AidaObjectiveValue v = objective.Evaluate(theta, batch, gradient);
     const double scale = -1.0 / static_cast<double>(std::max<Eigen::Index>(1, v.num_steps));
     if (gradient) *gradient *= scale;
-    return scale * v.objective(options.lambda);
+    return scale * v.objective(options.weights);
   };
   AidaTrainResult result;
   result.train = TrainModel("train aida", InitialiseAida(layout, sequences, train.seed + 1), loss,
@@ -149,6 +149,11 @@ AidaTrainResult TrainAida(const std::vector<models::AidaSequence>& sequences, co
   const models::AidaObjectiveValue v = objective.Evaluate(result.train.parameters, models::MakeAidaBatch(sequences, all), nullptr);
   result.final_policy_nll_per_step = -v.policy_log_likelihood / std::max<Eigen::Index>(1, v.num_steps);
   result.final_observation_nll_per_step = -v.observation_log_likelihood / std::max<Eigen::Index>(1, v.num_steps);
+  if (options.weights.has_prediction()) {
+    Eigen::Index predicted = 0;
+    for (const models::AidaSequence& s : sequences) predicted += std::max(0, s.num_steps() - options.weights.prediction_steps);
+    result.final_prediction_nll_per_step = -v.prediction_log_likelihood / static_cast<double>(std::max<Eigen::Index>(1, predicted));
+  }
   return result;
 }
 

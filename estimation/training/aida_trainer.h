@@ -16,12 +16,14 @@ namespace aida::training {
 // The default weight lambda of the observation likelihood (paper Eq. (formulation): "for some lambda > 0").
 // Rule: the authors' reference code (ran-weii/interactive_inference) weights the one-step observation term by
 // 0.2, so we take 0.2 without looking at any of our data; `aida paper --lambda-sweep` reports the trade-off.
-// (That code also adds a 5-step observation-prediction term, weight 0.2, which we do not implement.)
+// That code also adds a 5-step observation-prediction term, weight 0.2: an option here
+// (`--prediction-steps 5 --prediction-weight 0.2`, the paper variant aida-pred5), off by default because the
+// paper's objective has no such term.
 inline constexpr double kDefaultLambda = 0.2;
 
 struct AidaTrainOptions {
   models::AidaLayout layout;
-  double lambda = kDefaultLambda;     // weight of the observation term
+  models::AidaObjectiveWeights weights{kDefaultLambda, 0, 0};  // of the observation and prediction terms
   double flow_learning_rate = 1e-3;   // the paper's smaller rate for the flow network
   TrainOptions train;                 // defaults set by DefaultAidaTrainOptions
 };
@@ -41,7 +43,8 @@ Eigen::VectorXd InitialiseAida(const models::AidaLayout& layout, const std::vect
 
 struct AidaTrainResult {
   TrainResult train;
-  double final_policy_nll_per_step = 0, final_observation_nll_per_step = 0;  // on the training episodes
+  // On the training episodes; the prediction NLL is per predicted step (0 when the term is off).
+  double final_policy_nll_per_step = 0, final_observation_nll_per_step = 0, final_prediction_nll_per_step = 0;
 };
 
 AidaTrainResult TrainAida(const std::vector<models::AidaSequence>& sequences, const AidaTrainOptions& options);

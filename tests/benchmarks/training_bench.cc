@@ -92,6 +92,8 @@ void BM_AidaEpoch(benchmark::State& state) {
   AidaTrainOptions o = DefaultAidaTrainOptions();
   o.layout.num_actions = kActions;
   o.layout.flow_hidden = static_cast<int>(state.range(0));
+  const int k = static_cast<int>(state.range(1));  // the k-step prediction term (0: off, the default)
+  if (k > 0) o.weights = {kDefaultLambda, k, 0.2};
   o.train = SomeEpochs();
   o.train.adam.learning_rate = 0.01;
   const auto sequences = AidaSequences(data, Norm());
@@ -102,16 +104,17 @@ void BM_AidaEpoch(benchmark::State& state) {
   }
   // Floating-point work per step of the filter, policy and their adjoints (exp counted as one):
   // predictions and their adjoints 6 S^2, policy products 6 S A, quadratic log-likelihoods and adjoint 4 S F,
-  // element-wise ~10 S + 5 A; the flow adds its MLP forward and backward, ~6 (3h + h^2 + 6h) per step.
+  // element-wise ~10 S + 5 A; the flow adds its MLP forward and backward, ~6 (3h + h^2 + 6h) per step; the
+  // k-step prediction 8 k S^2 (its chain forward, again in the backward pass, the transition adjoint and pbar).
   // Rates are per manually timed second (the training loop).
   const double S = o.layout.num_states, A = o.layout.num_actions, F = 10, h = o.layout.flow_hidden;
   const double flops_per_epoch = kEpisodes * kSteps * (6 * S * S + 6 * S * A + 4 * S * F + 10 * S + 5 * A +
-                                                       (h > 0 ? 6 * (3 * h + h * h + 6 * h) : 0.0));
+                                                       (h > 0 ? 6 * (3 * h + h * h + 6 * h) : 0.0) + 8 * k * S * S);
   state.counters["GFLOP_per_s"] = benchmark::Counter(flops_per_epoch * kEpochsPerRun * state.iterations() * 1e-9, benchmark::Counter::kIsRate);
   state.counters["s_per_epoch"] = benchmark::Counter(kEpochsPerRun * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["s_per_500_epochs"] = benchmark::Counter(kEpochsPerRun * state.iterations() / 500.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_AidaEpoch)->Arg(0)->Arg(30)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AidaEpoch)->Args({0, 0})->Args({30, 0})->Args({30, 5})->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // The machine's practical double-precision peak on this build: a large Eigen GEMM (2 n^3 flops).
 void BM_PeakGemm(benchmark::State& state) {

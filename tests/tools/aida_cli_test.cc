@@ -207,7 +207,7 @@ TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
   EXPECT_THAT(report, HasSubstr("## The observation weight λ"));
   // The sweep's default value is the protocol's AIDA, not a second training of it.
   EXPECT_FALSE(std::filesystem::exists(out / "runs" / "aida-lambda0.2"));
-  for (const char* variant : {"aida-gauss", "aida-s10", "aida-s30", "aida-h10", "aida-k15", "aida-diag", "aida-lambda0.05", "aida-lambda1"}) {
+  for (const char* variant : {"aida-gauss", "aida-s10", "aida-s30", "aida-h10", "aida-k15", "aida-diag", "aida-pred5", "aida-lambda0.05", "aida-lambda1"}) {
     EXPECT_TRUE(std::filesystem::exists(out / "runs" / variant / "seed1" / "done.json")) << variant;
     EXPECT_FALSE(std::filesystem::exists(out / "runs" / variant / "seed2")) << variant << ": only --extra-seeds (quick: 2) seeds";
   }

@@ -72,7 +72,7 @@ int RunInspect(const InspectArgs& a) {
   std::vector<int> all(sequences.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   const models::AidaBatch batch = models::MakeAidaBatch(sequences, all);
-  models::AidaObjective objective(layout, 1.0);
+  models::AidaObjective objective(layout, {1.0});
   objective.Evaluate(model.parameters, batch, nullptr);
   std::ostringstream beliefs;
   beliefs << "episode,group,t,gap_m,rel_speed_mps,tau_inv_per_s,speed_mps,action,accel_mps2,map_state";

@@ -215,10 +215,15 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
                     "the flow is oriented so a density takes one network pass (DESIGN.md sec. 4); same family"});
     rows.push_back({"AIDA learning rates", fmt::format("{} (flow {})", tr.value("learning_rate", 0.0), tr.value("flow_learning_rate", 0.0)),
                     "0.01 (flow 0.001)", ""});
+    const int prediction_steps = hp.value("prediction_steps", 0);
     rows.push_back({"observation weight λ", fmt::format("{} (rule: the authors' code's one-step weight, fixed before seeing any data)",
                                                         hp.value("lambda", 0.0)),
                     "\"some λ > 0\"; the authors' code: 0.2, plus a 5-step prediction term 0.2, variance penalty 0.1, weight decay 3e-5",
-                    "the paper leaves λ open; we do not implement the code's extra terms (`--lambda-sweep` shows the trade-off)"});
+                    "the paper leaves λ open (`--lambda-sweep` shows the trade-off)"});
+    rows.push_back({"k-step prediction term",
+                    prediction_steps > 0 ? fmt::format("{} steps, weight {}", prediction_steps, hp.value("prediction_weight", 0.0)) : "off",
+                    "not in the paper's objective; the authors' code: 5 steps, weight 0.2",
+                    prediction_steps > 0 ? "" : "the paper's objective; the code's term is the variant aida-pred5 (`--ablation`)"});
     rows.push_back({"EFE reward", "r(s,a) = −EFE (risk + ambiguity)", "appendix: r = EFE", "a sign slip in the appendix; an agent must move toward preferred states"});
   }
   std::string epochs;
@@ -436,7 +441,7 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--data", a->data, "car-following dataset (aida preprocess)")->required();
   cmd->add_option("--out,-o", a->out, "report directory (reruns resume in it)")->required();
   cmd->add_option("--seeds", a->seeds, "seeds 0..N-1 per model (paper: 15; --quick: 3)")->capture_default_str();
-  cmd->add_option("--models", a->models, "models to run (the paper's four; also aida-gauss, aida-s10, aida-s30, aida-h10, aida-k15, aida-diag, aida-lambda<x>)")
+  cmd->add_option("--models", a->models, "models to run (the paper's four; also aida-gauss, aida-s10, aida-s30, aida-h10, aida-k15, aida-diag, aida-pred5, aida-lambda<x>)")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_flag("--ablation", a->ablation, "also the ablations of the paper's fixed choices: no flow, S = 10/30, H = 10, K = 15, diagonal");

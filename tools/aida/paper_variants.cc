@@ -26,6 +26,8 @@ const std::vector<ModelVariant>& Registry() {
       {"aida-h10", "AIDA H=10", "aida", {"--horizon", "10"}, false, 0, "planning horizon 1 s"},
       {"aida-k15", "AIDA K=15", "aida", {}, true, 0, "K = 15 actions as in the paper instead of BIC's"},
       {"aida-diag", "AIDA diag", "aida", {"--covariance", "diagonal"}, false, 0, "diagonal covariances"},
+      {"aida-pred5", "AIDA pred5", "aida", {"--prediction-steps", "5", "--prediction-weight", "0.2"}, false, 0,
+       "the authors' code's 5-step observation prediction term, weight 0.2"},
   };
   return variants;
 }
@@ -34,7 +36,7 @@ constexpr const char* kLambdaPrefix = "aida-lambda";
 
 }  // namespace
 
-std::vector<std::string> AblationVariants() { return {"aida-gauss", "aida-s10", "aida-s30", "aida-h10", "aida-k15", "aida-diag"}; }
+std::vector<std::string> AblationVariants() { return {"aida-gauss", "aida-s10", "aida-s30", "aida-h10", "aida-k15", "aida-diag", "aida-pred5"}; }
 
 std::vector<std::string> LambdaSweepVariants() {
   return {"aida-lambda0.05", "aida-lambda0.1", "aida-lambda0.2", "aida-lambda0.5", "aida-lambda1"};

@@ -37,6 +37,8 @@ struct TrainArgs {
   int states = 20, horizon = 30, flow_hidden = 30;
   std::string covariance = "full";
   double lambda = training::kDefaultLambda, flow_lr = 1e-3;
+  int prediction_steps = 0;
+  double prediction_weight = 0;
 };
 
 // The optimiser settings every trained model shares, from the command line.
@@ -201,10 +203,14 @@ int RunTrain(const TrainArgs& a) {
   } else if (a.model == "aida") {
     training::AidaTrainOptions o = training::DefaultAidaTrainOptions();
     o.train = TrainOptionsOf(a, 0.01, validation);
-    o.lambda = a.lambda;
+    if ((a.prediction_steps > 0) != (a.prediction_weight > 0)) {
+      throw InputError({"", 0, "--prediction-steps"}, "the prediction term needs both --prediction-steps and --prediction-weight above 0");
+    }
+    o.weights = {a.lambda, a.prediction_steps, a.prediction_weight};
     o.flow_learning_rate = a.flow_lr;
     model.hyperparameters = {{"num_states", a.states}, {"horizon", a.horizon}, {"covariance", a.covariance},
                              {"flow_hidden", a.flow_hidden}, {"lambda", a.lambda},
+                             {"prediction_steps", a.prediction_steps}, {"prediction_weight", a.prediction_weight},
                              {"inputs", {"gap_m", "rel_speed_mps", "tau_inv_per_s"}}};
     o.layout = model_io::AidaLayoutOf(model.hyperparameters, static_cast<int>(model.discretisation.mixture.num_components()), "--states/--horizon/--covariance/--flow-hidden");
     const auto sequences = training::AidaSequences(data, model.discretisation.normalisation);
@@ -214,13 +220,17 @@ int RunTrain(const TrainArgs& a) {
     model.training["flow_learning_rate"] = o.flow_learning_rate;
     model.training["policy_nll_per_step"] = r.final_policy_nll_per_step;
     model.training["observation_nll_per_step"] = r.final_observation_nll_per_step;
+    if (o.weights.has_prediction()) model.training["prediction_nll_per_step"] = r.final_prediction_nll_per_step;
     fmt::print("  parameters {} (paper 7670), S = {}, A = {}, H = {}, covariance {}, flow {}\n", o.layout.num_parameters(),
                o.layout.num_states, o.layout.num_actions, o.layout.horizon, a.covariance,
                a.flow_hidden > 0 ? "MADE " + std::to_string(a.flow_hidden) : std::string("off"));
     fmt::print("  last epoch: train loss {:.4f}{} per step; {:.1f} s\n", r.train.train_loss.back(),
                r.train.validation_loss.empty() ? "" : fmt::format(", validation loss {:.4f}", r.train.validation_loss.back()), r.train.wall_s);
-    fmt::print("  final model on all training episodes: action NLL {:.4f} + lambda x observation NLL {:.4f} per step\n",
-               r.final_policy_nll_per_step, r.final_observation_nll_per_step);
+    fmt::print("  final model on all training episodes: action NLL {:.4f} + lambda x observation NLL {:.4f} per step{}\n",
+               r.final_policy_nll_per_step, r.final_observation_nll_per_step,
+               o.weights.has_prediction() ? fmt::format(" + mu x {}-step prediction NLL {:.4f} per predicted step", a.prediction_steps,
+                                                        r.final_prediction_nll_per_step)
+                                          : std::string());
   } else {
     throw InputError({"", 0, "--model"}, "unknown model '" + a.model + "' (available: idm, bc-mlp, bc-rnn, aida)");
   }
@@ -263,6 +273,13 @@ CommandRunner RegisterTrain(CLI::App& app) {
   cmd->add_option("--lambda", a->lambda, "AIDA: weight of the observation likelihood (default: the authors' code's 0.2)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--prediction-steps", a->prediction_steps,
+                  "AIDA: k of the authors' code's k-step observation prediction term (their 5; 0: off, as in the paper)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 50));
+  cmd->add_option("--prediction-weight", a->prediction_weight, "AIDA: weight mu of the k-step prediction term (the authors' code: 0.2)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--clip-norm", a->clip_norm, "gradient-norm clip")->capture_default_str();
   cmd->add_option("--weight-decay", a->weight_decay, "AdamW decoupled weight decay")->capture_default_str();
   cmd->add_option("--validation-fraction", a->validation_fraction,

@@ -229,6 +229,7 @@ TEST(BeliefFilter, AnUninformativeObservationLeavesThePredictionUnchanged) {
 struct LayoutCase {
   CovarianceType covariance;
   int flow_hidden;
+  int prediction_steps = 0;  // with the k-step prediction term (weight 0.3) when > 0
 };
 
 class AidaGradient : public ::testing::TestWithParam<LayoutCase> {
@@ -242,6 +243,9 @@ class AidaGradient : public ::testing::TestWithParam<LayoutCase> {
     layout.covariance = GetParam().covariance;
     layout.flow_hidden = GetParam().flow_hidden;
     return layout;
+  }
+  AidaObjectiveWeights Weights(double lambda) const {
+    return {lambda, GetParam().prediction_steps, GetParam().prediction_steps > 0 ? 0.3 : 0.0};
   }
 };
 
@@ -268,9 +272,10 @@ TEST_P(AidaGradient, BatchedObjectiveEqualsTheReferenceRecursion) {
   std::mt19937_64 rng(37);
   const Eigen::VectorXd theta = RandomTheta(layout, rng);
   const auto sequences = RandomSequences(layout, 6, rng);
-  AidaObjective objective(layout, 0.7);
+  AidaObjective objective(layout, Weights(0.7));
   const AidaObjectiveValue v = objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(6)), nullptr);
-  EXPECT_NEAR(v.objective(0.7), AidaReferenceObjective<double>(layout, theta.data(), sequences, 0.7), 1e-10);
+  EXPECT_NEAR(v.objective(Weights(0.7)), AidaReferenceObjective<double>(layout, theta.data(), sequences, Weights(0.7)), 1e-10);
+  EXPECT_EQ(v.prediction_log_likelihood != 0, GetParam().prediction_steps > 0);
 }
 
 // Central differences of the reference objective: h = 1e-5, truncation ~h^2 |J'''| ~ 1e-9 for these sizes.
@@ -281,15 +286,15 @@ TEST_P(AidaGradient, AdjointMatchesCentralDifferencesInEveryBlock) {
   std::mt19937_64 rng(41);
   const Eigen::VectorXd theta = RandomTheta(layout, rng);
   const auto sequences = RandomSequences(layout, 5, rng);
-  AidaObjective objective(layout, 1.0);
+  AidaObjective objective(layout, Weights(1.0));
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(theta.size());
   objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(5)), &gradient);
   Eigen::VectorXd perturbed = theta;
   for (Eigen::Index k = 0; k < theta.size(); ++k) {
     perturbed[k] = theta[k] + kFdStep;
-    const double up = AidaReferenceObjective<double>(layout, perturbed.data(), sequences, 1.0);
+    const double up = AidaReferenceObjective<double>(layout, perturbed.data(), sequences, Weights(1.0));
     perturbed[k] = theta[k] - kFdStep;
-    const double down = AidaReferenceObjective<double>(layout, perturbed.data(), sequences, 1.0);
+    const double down = AidaReferenceObjective<double>(layout, perturbed.data(), sequences, Weights(1.0));
     perturbed[k] = theta[k];
     EXPECT_NEAR(gradient[k], (up - down) / (2 * kFdStep), kFdTolerance * std::max(1.0, std::abs(gradient[k]))) << "parameter " << k;
   }
@@ -297,14 +302,14 @@ TEST_P(AidaGradient, AdjointMatchesCentralDifferencesInEveryBlock) {
 
 // One forward pass of the templated reference with Jet<double,1> seeded along u gives dJ/dtheta . u exactly.
 double DirectionalJet(const AidaLayout& layout, const Eigen::VectorXd& theta, const Eigen::VectorXd& u,
-                      const std::vector<AidaSequence>& sequences, double lambda) {
+                      const std::vector<AidaSequence>& sequences, const AidaObjectiveWeights& weights) {
   using Jet = ceres::Jet<double, 1>;
   std::vector<Jet> t(theta.size());
   for (Eigen::Index k = 0; k < theta.size(); ++k) {
     t[k] = Jet(theta[k]);
     t[k].v[0] = u[k];
   }
-  return AidaReferenceObjective<Jet>(layout, t.data(), sequences, lambda).v[0];
+  return AidaReferenceObjective<Jet>(layout, t.data(), sequences, weights).v[0];
 }
 
 TEST_P(AidaGradient, AdjointMatchesADirectionalJetPass) {
@@ -313,10 +318,10 @@ TEST_P(AidaGradient, AdjointMatchesADirectionalJetPass) {
   const auto sequences = RandomSequences(layout, 7, rng);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd theta = RandomTheta(layout, rng), u = RandomVector(theta.size(), rng);
-    AidaObjective objective(layout, 0.5);
+    AidaObjective objective(layout, Weights(0.5));
     Eigen::VectorXd gradient = Eigen::VectorXd::Zero(theta.size());
     objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(7)), &gradient);
-    const double jet = DirectionalJet(layout, theta, u, sequences, 0.5);
+    const double jet = DirectionalJet(layout, theta, u, sequences, Weights(0.5));
     EXPECT_NEAR(gradient.dot(u), jet, 1e-9 * std::max(1.0, std::abs(jet)));
   }
 }
@@ -327,10 +332,10 @@ TEST_P(AidaGradient, TheChecksCatchAWrongGradient) {
   std::mt19937_64 rng(47);
   const auto sequences = RandomSequences(layout, 4, rng);
   const Eigen::VectorXd theta = RandomTheta(layout, rng), u = RandomVector(theta.size(), rng);
-  const double jet = DirectionalJet(layout, theta, u, sequences, 1.0);
+  const double jet = DirectionalJet(layout, theta, u, sequences, Weights(1.0));
   AidaLayout wrong = layout;
   wrong.horizon = 1;
-  AidaObjective objective(wrong, 1.0);
+  AidaObjective objective(wrong, Weights(1.0));
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(theta.size());
   objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(4)), &gradient);
   EXPECT_GT(std::abs(gradient.dot(u) - jet), 1e-3);
@@ -338,9 +343,11 @@ TEST_P(AidaGradient, TheChecksCatchAWrongGradient) {
 
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaGradient,
                          ::testing::Values(LayoutCase{CovarianceType::kFull, 0}, LayoutCase{CovarianceType::kDiagonal, 0},
-                                           LayoutCase{CovarianceType::kTied, 0}, LayoutCase{CovarianceType::kFull, 6}),
+                                           LayoutCase{CovarianceType::kTied, 0}, LayoutCase{CovarianceType::kFull, 6},
+                                           LayoutCase{CovarianceType::kFull, 0, 3}, LayoutCase{CovarianceType::kDiagonal, 6, 2}),
                          [](const ::testing::TestParamInfo<LayoutCase>& case_info) {
-                           return std::string(CovarianceName(case_info.param.covariance)) + (case_info.param.flow_hidden ? "_flow" : "");
+                           return std::string(CovarianceName(case_info.param.covariance)) + (case_info.param.flow_hidden ? "_flow" : "") +
+                                  (case_info.param.prediction_steps ? "_prediction" + std::to_string(case_info.param.prediction_steps) : "");
                          });
 
 TEST(MadeMask, MakesTheFlowAutoregressive) {

@@ -77,7 +77,7 @@ std::vector<AidaSequence> Simulate(const TrueModel& m, int episodes, int steps, 
 double PolicyLogLikelihoodPerStep(const AidaLayout& layout, const Eigen::VectorXd& theta, const std::vector<AidaSequence>& data) {
   std::vector<int> all(data.size());
   std::iota(all.begin(), all.end(), 0);
-  models::AidaObjective objective(layout, 1.0);
+  models::AidaObjective objective(layout, {1.0});
   const auto v = objective.Evaluate(theta, models::MakeAidaBatch(data, all), nullptr);
   return v.policy_log_likelihood / static_cast<double>(v.num_steps);
 }
@@ -147,7 +147,7 @@ TEST(AidaAgent, BeliefsAndPoliciesEqualTheBatchedFilterOnARecordedEpisode) {
   auto plan = std::make_shared<models::AidaPlan>();
   models::ComputePlan(truth.layout, truth.theta.data(), *plan);
   models::AidaAgent agent(truth.layout, plan, models::InputScaling{}, Eigen::VectorXd::LinSpaced(3, -1, 1));
-  models::AidaObjective objective(truth.layout, 1.0);
+  models::AidaObjective objective(truth.layout, {1.0});
   objective.Evaluate(truth.theta, models::MakeAidaBatch(data, {1}), nullptr);
   agent.Reset();
   for (int t = 0; t < data[1].num_steps(); ++t) {
