@@ -8,7 +8,7 @@
 
 namespace aida::models {
 
-AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices) {
+AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices, int num_actions) {
   AidaBatch batch;
   batch.episodes = indices;
   std::stable_sort(batch.episodes.begin(), batch.episodes.end(),
@@ -20,12 +20,21 @@ AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::v
   batch.observations.resize(D, columns);
   batch.actions.resize(columns);
   batch.offsets.assign(1, 0);
+  batch.after_action.assign(num_actions, {});
+  batch.before_action.assign(num_actions, {});
   Eigen::Index c = 0;
   for (int t = 0; t < longest; ++t) {
-    for (int e : batch.episodes) {
-      if (t >= sequences[e].num_steps()) break;  // sorted: the rest are shorter
-      batch.observations.col(c) = sequences[e].observations.col(t);
-      batch.actions[c] = sequences[e].actions[t];
+    for (std::size_t i = 0; i < batch.episodes.size(); ++i) {
+      const AidaSequence& e = sequences[batch.episodes[i]];
+      if (t >= e.num_steps()) break;  // sorted: the rest are shorter
+      batch.observations.col(c) = e.observations.col(t);
+      batch.actions[c] = e.actions[t];
+      AIDA_ASSERT(e.actions[t] >= 0 && e.actions[t] < num_actions, "action index out of range");
+      if (t > 0) {
+        const int previous = e.actions[t - 1];
+        batch.after_action[previous].push_back(c);
+        batch.before_action[previous].push_back(batch.offsets[t - 1] + static_cast<Eigen::Index>(i));
+      }
       ++c;
     }
     batch.offsets.push_back(c);
@@ -33,7 +42,8 @@ AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::v
   return batch;
 }
 
-AidaObjective::AidaObjective(AidaLayout layout, AidaObjectiveWeights weights) : layout_(layout), weights_(weights) {
+AidaObjective::AidaObjective(AidaLayout layout, AidaObjectiveWeights weights, Precision flow_precision)
+    : layout_(layout), weights_(weights), flow_precision_(flow_precision) {
   AIDA_ASSERT(weights.prediction_steps >= 0 && std::isfinite(weights.lambda) && std::isfinite(weights.prediction_weight),
               "objective weights");
 }
@@ -58,10 +68,30 @@ void AidaObjective::Reserve(Eigen::Index columns) {
   }
 }
 
+template <typename T>
+void AidaObjective::NetworkForward(FlowNetwork<T>& net, const AidaBatch& batch) {
+  net.weights = plan_.masked_flow.cast<T>();
+  net.input = batch.observations.transpose().cast<T>();
+  MlpForward<T>(layout_.flow_layout(), net.weights.data(), net.input, net.output, &net.activations);
+  flow_out_ = net.output.template cast<double>();
+}
+
+template <typename T>
+void AidaObjective::NetworkBackward(FlowNetwork<T>& net, double* gradient) {
+  net.output_bar = flow_out_bar_.cast<T>();
+  net.gradient.setZero(layout_.num_flow());
+  MlpBackward<T>(layout_.flow_layout(), net.weights.data(), net.activations, net.output_bar, net.gradient.data());
+  Eigen::Map<Eigen::VectorXd>(gradient + layout_.flow_offset(), layout_.num_flow()) +=
+      net.gradient.template cast<double>().cwiseProduct(plan_.flow_mask);
+}
+
 void AidaObjective::FlowForward(const AidaBatch& batch) {
   const Eigen::Index N = columns_, D = layout_.obs_dim;
-  MlpForward<double>(layout_.flow_layout(), plan_.masked_flow.data(), batch.observations.transpose(), flow_out_,
-                     &flow_activations_);
+  if (flow_precision_ == Precision::kFloat) {
+    NetworkForward(network_float_, batch);
+  } else {
+    NetworkForward(network_double_, batch);
+  }
   // x_i = (o_i - m_i) exp(-alpha_i); log|det dx/do| = -sum_i alpha_i, added to every state's log-likelihood.
   x_.leftCols(N) = ((batch.observations - flow_out_.leftCols(D).transpose()).array() *
                     (-flow_out_.rightCols(D).transpose()).array().exp()).matrix();
@@ -185,16 +215,31 @@ void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& thet
       auto b_bar = belief_bar_.col(j);
       b_bar.array() += k_t - b_bar.dot(b);
       loglik_.col(j) = b_bar.cwiseProduct(b);
-      p_bar_ = b_bar.cwiseProduct(scaled_.col(j));
+      auto p_bar = scaled_.col(j);  // dJ/dp_t over the scaled likelihoods, which are not needed after this
+      p_bar = b_bar.cwiseProduct(p_bar);
       if (t == 0) {
-        adjoint_.initial += p_bar_;
+        adjoint_.initial += p_bar;
       } else {
         const Eigen::Index jp = batch.offsets[t - 1] + i;
-        const int a = batch.actions[jp];
-        adjoint_.transition[a].noalias() += belief_.col(jp) * p_bar_.transpose();
-        belief_bar_.col(jp).noalias() += plan_.transition[a] * p_bar_;
+        belief_bar_.col(jp).noalias() += plan_.transition[batch.actions[jp]] * p_bar;
       }
     }
+  }
+  // dJ/dT[a] = sum over the steps after action a of b_{t-1} (dJ/dp_t)^T, gathered into one product.
+  for (std::size_t a = 0; a < batch.after_action.size(); ++a) {
+    const auto& after = batch.after_action[a];
+    const auto& before = batch.before_action[a];
+    const Eigen::Index n = static_cast<Eigen::Index>(after.size());
+    if (n == 0) continue;
+    if (gathered_beliefs_.cols() < n) {
+      gathered_beliefs_.resize(S, n);
+      gathered_p_bar_.resize(S, n);
+    }
+    for (Eigen::Index m = 0; m < n; ++m) {
+      gathered_beliefs_.col(m) = belief_.col(before[m]);
+      gathered_p_bar_.col(m) = scaled_.col(after[m]);
+    }
+    adjoint_.transition[a].noalias() += gathered_beliefs_.leftCols(n) * gathered_p_bar_.leftCols(n).transpose();
   }
   if (weights_.has_prediction()) loglik_.leftCols(N) += prediction_l_bar_.leftCols(N);
   const auto l_bar = loglik_.leftCols(N);
@@ -229,14 +274,17 @@ void AidaObjective::FlowBackward(double* gradient) {
       flow_out_bar_(j, D + i) = -x_bar[i] * x[i] - det_bar;
     }
   }
-  flow_gradient_.setZero(layout_.num_flow());
-  MlpBackward(layout_.flow_layout(), plan_.masked_flow.data(), flow_activations_, flow_out_bar_, flow_gradient_.data());
-  Eigen::Map<Eigen::VectorXd>(gradient + layout_.flow_offset(), layout_.num_flow()) += flow_gradient_.cwiseProduct(plan_.flow_mask);
+  if (flow_precision_ == Precision::kFloat) {
+    NetworkBackward(network_float_, gradient);
+  } else {
+    NetworkBackward(network_double_, gradient);
+  }
 }
 
 AidaObjectiveValue AidaObjective::Evaluate(const Eigen::VectorXd& theta, const AidaBatch& batch, Eigen::VectorXd* gradient) {
   AIDA_ASSERT(theta.size() == layout_.num_parameters(), "theta size");
   AIDA_ASSERT(batch.observations.rows() == layout_.obs_dim, "observation dimension");
+  AIDA_ASSERT(static_cast<int>(batch.after_action.size()) == layout_.num_actions, "batch built for another number of actions");
   ComputePlan(layout_, theta.data(), plan_);
   Reserve(batch.num_columns());
   AidaObjectiveValue value;

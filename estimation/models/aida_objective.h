@@ -13,7 +13,8 @@
 //   w = exp(l_t - max l_t) * p_t,  b_t = w / sum w,  log sigma_t = max l_t + log sum w,  p_t = T[a_{t-1}]^T b_{t-1}.
 // Adjoint of one step, with bbar = dJ/db_t and k_t = lambda (t >= 1) or 0:
 //   dJ/dl_t = (bbar - <bbar, b_t> + k_t) * b_t,   dJ/dp_t = (bbar - <bbar, b_t> + k_t) * exp(l_t - max) / sum w,
-//   dJ/db_{t-1} += T[a_{t-1}] dJ/dp_t,   dJ/dT[a_{t-1}] += b_{t-1} (dJ/dp_t)^T.
+//   dJ/db_{t-1} += T[a_{t-1}] dJ/dp_t,   dJ/dT[a_{t-1}] += b_{t-1} (dJ/dp_t)^T,
+// the last summed after the pass as one matrix product per action over the steps that followed it.
 // The batch is time-major with episodes sorted by length, so the live episodes at step t are a prefix and
 // each step of the filter is a loop over contiguous columns. Workspaces grow to the largest batch and are
 // reused; after that, Evaluate allocates only once per call (the plan, the flow's activations), never per step.
@@ -33,13 +34,16 @@ struct AidaBatch {
   std::vector<int> actions;           // N
   std::vector<Eigen::Index> offsets;  // T_max + 1 column offsets
   std::vector<int> episodes;          // sequence index of each batch slot (longest first)
+  // Per action a: the columns j of the steps t >= 1 whose previous action a_{t-1} = a, and the columns of
+  // those previous steps (for the transition adjoint as one product per action).
+  std::vector<std::vector<Eigen::Index>> after_action, before_action;
   int num_times() const { return static_cast<int>(offsets.size()) - 1; }
   Eigen::Index num_live(int t) const { return offsets[t + 1] - offsets[t]; }
   Eigen::Index num_columns() const { return offsets.back(); }
 };
 
-// Time-major batch of `sequences[indices]`.
-AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices);
+// Time-major batch of `sequences[indices]`; actions index 0..num_actions-1.
+AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices, int num_actions);
 
 struct AidaObjectiveValue {
   double policy_log_likelihood = 0;       // sum_t log pi(a_t|b_t)
@@ -53,7 +57,9 @@ struct AidaObjectiveValue {
 
 class AidaObjective {
  public:
-  AidaObjective(AidaLayout layout, AidaObjectiveWeights weights);
+  // `flow_precision`: the arithmetic of the flow network's passes (mlp.h); the rest of the objective, and the
+  // flow's input and output transforms, are double.
+  AidaObjective(AidaLayout layout, AidaObjectiveWeights weights, Precision flow_precision = Precision::kDouble);
 
   // J on `batch`; adds dJ/dtheta to `gradient` (size num_parameters) when non-null.
   AidaObjectiveValue Evaluate(const Eigen::VectorXd& theta, const AidaBatch& batch, Eigen::VectorXd* gradient);
@@ -67,8 +73,20 @@ class AidaObjective {
   void Reserve(Eigen::Index columns);
   void Forward(const AidaBatch& batch, AidaObjectiveValue& value);
   void Backward(const AidaBatch& batch, const Eigen::VectorXd& theta, double* gradient);
+  // The flow network's buffers in its arithmetic T: weights (times the MADE mask), input rows, activations,
+  // the output's gradient and the weights' gradient.
+  template <typename T>
+  struct FlowNetwork {
+    Eigen::Matrix<T, Eigen::Dynamic, 1> weights, gradient;
+    MatrixX<T> input, output, output_bar;
+    std::vector<MatrixX<T>> activations;
+  };
   void FlowForward(const AidaBatch& batch);
   void FlowBackward(double* gradient);
+  template <typename T>
+  void NetworkForward(FlowNetwork<T>& net, const AidaBatch& batch);
+  template <typename T>
+  void NetworkBackward(FlowNetwork<T>& net, double* gradient);
   // The k-step prediction term: its value, and its adjoint into belief_bar_, adjoint_.transition and
   // prediction_l_bar_ (added to dJ/dl after the filter's backward pass).
   double PredictionForward(const AidaBatch& batch);
@@ -90,14 +108,16 @@ class AidaObjective {
   Eigen::MatrixXd log_policy_;  // A x N log pi(.|b_t); reused for dJ/dQ(b_t,.) in the backward pass
   Eigen::MatrixXd belief_bar_;  // S x N dJ/db_t
   Eigen::MatrixXd work_;        // F x N or 2D x N scratch
+  Eigen::MatrixXd gathered_beliefs_, gathered_p_bar_;  // S x (steps after one action)
   Eigen::VectorXd p_bar_;       // S
   Eigen::MatrixXd prediction_chain_;  // S x (k + 1) p_0..p_k of one prediction
   Eigen::MatrixXd prediction_l_bar_;  // S x N the prediction term's dJ/dl_t
   Eigen::VectorXd prediction_next_bar_;  // S scratch of the prediction's backward pass
-  // Flow buffers: MLP activations (rows = samples) and the output gradient.
-  std::vector<MatrixX<double>> flow_activations_;
+  // Flow: the network in its precision, its output (N x 2D: m, alpha) and the output's gradient in double.
+  Precision flow_precision_;
+  FlowNetwork<double> network_double_;
+  FlowNetwork<float> network_float_;
   MatrixX<double> flow_out_, flow_out_bar_;
-  Eigen::VectorXd flow_gradient_;
 };
 
 }  // namespace aida::models

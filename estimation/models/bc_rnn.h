@@ -51,8 +51,9 @@ T BcRnnLoss(const BcRnnLayout& L, const T* theta, const SequenceBatch& batch) {
   return total;
 }
 
-// Loss and exact gradient by backpropagation through time. `gradient` is overwritten.
-double BcRnnLossAndGradient(const BcRnnLayout& L, const double* theta, const SequenceBatch& batch, double* gradient);
+// Loss and exact gradient by backpropagation through time, in `precision` (mlp.h). `gradient` is overwritten.
+double BcRnnLossAndGradient(const BcRnnLayout& L, const double* theta, const SequenceBatch& batch, double* gradient,
+                            Precision precision = Precision::kDouble);
 
 // Per-step action probabilities of one episode (rows = steps), for evaluation.
 MatrixX<double> BcRnnActionProbabilities(const BcRnnLayout& L, const double* theta, const MatrixX<double>& inputs);

@@ -3,7 +3,8 @@
 //   n = tanh(x W_in + b_in + r * (h W_hn + b_hn)),  h' = (1 - z) * n + z * h,
 // with a learned initial state h_{-1} = h0. Sequences of unequal length are masked: where mask_t = 0 the
 // state is carried unchanged. Forward is templated on the scalar; the hand-written backward pass (BPTT) is
-// double only and is checked against finite differences and a Jet directional derivative.
+// instantiated for double (checked against finite differences and a Jet directional derivative) and float
+// (training, checked against double).
 //
 // Flat layout: W_i (I x 3H), W_h (H x 3H), b_i (3H), b_h (3H), h0 (H); gate blocks ordered r, z, n.
 #pragma once
@@ -34,8 +35,9 @@ class GruLayout {
 };
 
 // Intermediate values of one step, kept for the backward pass.
+template <typename S>
 struct GruStepCache {
-  MatrixX<double> h_prev, r, z, n, c_n;  // c_n = h W_hn + b_hn
+  MatrixX<S> h_prev, r, z, n, c_n;  // c_n = h W_hn + b_hn
 };
 
 template <typename T>
@@ -47,7 +49,7 @@ T Sigmoid(const T& x) {
 // One batched step: h (B x H) -> h' given inputs x (B x I) and mask (B, 1 = step exists).
 template <typename T>
 void GruStep(const GruLayout& L, const T* theta, const MatrixX<T>& x, const Eigen::Matrix<T, Eigen::Dynamic, 1>& mask,
-             const MatrixX<T>& h, MatrixX<T>& h_next, GruStepCache* cache = nullptr) {
+             const MatrixX<T>& h, MatrixX<T>& h_next, GruStepCache<T>* cache = nullptr) {
   using std::tanh;
   const int H = L.hidden_size();
   const Eigen::Map<const MatrixX<T>> w_i(theta + L.w_i(), L.input_size(), 3 * H), w_h(theta + L.w_h(), H, 3 * H);
@@ -57,9 +59,9 @@ void GruStep(const GruLayout& L, const T* theta, const MatrixX<T>& x, const Eige
   MatrixX<T> c = h * w_h;
   c.rowwise() += b_h;
   MatrixX<T> r, z, n;
-  if constexpr (std::is_same_v<T, double>) {
-    // Vectorised: Eigen's exp is SIMD for double, its tanh is not; tanh(v) = 2 sigmoid(2v) - 1, which
-    // saturates correctly at both ends (exp(-2v) -> inf gives -1, -> 0 gives 1).
+  if constexpr (std::is_floating_point_v<T>) {
+    // Vectorised: Eigen's exp is SIMD for double and float, its tanh is not for double; tanh(v) =
+    // 2 sigmoid(2v) - 1, which saturates correctly at both ends (exp(-2v) -> inf gives -1, -> 0 gives 1).
     r = (1.0 + (-(a.leftCols(H) + c.leftCols(H))).array().exp()).inverse().matrix();
     z = (1.0 + (-(a.middleCols(H, H) + c.middleCols(H, H))).array().exp()).inverse().matrix();
     n = (2.0 * (1.0 + (-2.0 * (a.rightCols(H) + r.cwiseProduct(c.rightCols(H)))).array().exp()).inverse() - 1.0).matrix();
@@ -78,7 +80,7 @@ void GruStep(const GruLayout& L, const T* theta, const MatrixX<T>& x, const Eige
     }
   }
   if (cache) {
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (std::is_floating_point_v<T>) {
       cache->h_prev = h;
       cache->r = r;
       cache->z = z;
@@ -97,12 +99,15 @@ MatrixX<T> GruInitialState(const GruLayout& L, const T* theta, Eigen::Index batc
 
 // Backward through one step: given dL/dh' (B x H), accumulates parameter gradients and returns dL/dh.
 // `x` and `mask` are the step's inputs.
-MatrixX<double> GruStepBackward(const GruLayout& L, const double* theta, const MatrixX<double>& x,
-                                const Eigen::VectorXd& mask, const GruStepCache& cache, const MatrixX<double>& dh_next,
-                                double* gradient);
+template <typename S>
+MatrixX<S> GruStepBackward(const GruLayout& L, const S* theta, const MatrixX<S>& x, const Eigen::Matrix<S, Eigen::Dynamic, 1>& mask,
+                           const GruStepCache<S>& cache, const MatrixX<S>& dh_next, S* gradient);
 
 // Gradient of the initial state: adds the column sums of dL/dh_{-1} to the h0 block.
-void GruInitialStateBackward(const GruLayout& L, const MatrixX<double>& dh_initial, double* gradient);
+template <typename S>
+void GruInitialStateBackward(const GruLayout& L, const MatrixX<S>& dh_initial, S* gradient) {
+  Eigen::Map<Eigen::Matrix<S, 1, Eigen::Dynamic>>(gradient + L.h0(), L.hidden_size()) += dh_initial.colwise().sum();
+}
 
 // PyTorch-style uniform(-1/sqrt(H), 1/sqrt(H)) initialisation, h0 = 0, seeded.
 Eigen::VectorXd InitialiseGru(const GruLayout& layout, std::uint64_t seed);

@@ -29,6 +29,11 @@ class MlpLayout {
 template <typename T>
 using MatrixX = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
 
+// The arithmetic of a network's training passes: double is the one checked against the oracles (finite
+// differences, Jets); float, as the authors' PyTorch code trains, halves the cost of the GEMMs that
+// dominate an epoch and is checked against double.
+enum class Precision { kDouble, kFloat };
+
 // Forward pass. `activations` (optional) receives the input and every layer's output (post-ReLU for hidden
 // layers), which the backward pass needs.
 template <typename T>

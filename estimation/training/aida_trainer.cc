@@ -132,9 +132,9 @@ AidaTrainResult TrainAida(const std::vector<models::AidaSequence>& sequences, co
     train.adam.learning_rate_scale = Eigen::VectorXd::Ones(layout.num_parameters());
     train.adam.learning_rate_scale.tail(layout.num_flow()).setConstant(options.flow_learning_rate / train.adam.learning_rate);
   }
-  models::AidaObjective objective(layout, options.weights);
+  models::AidaObjective objective(layout, options.weights, models::Precision::kFloat);
   const auto loss = [&](const Eigen::VectorXd& theta, const std::vector<int>& episodes, Eigen::VectorXd* gradient) {
-    const models::AidaBatch batch = models::MakeAidaBatch(sequences, episodes);
+    const models::AidaBatch batch = models::MakeAidaBatch(sequences, episodes, layout.num_actions);
     if (gradient) gradient->setZero(theta.size());
     const models::AidaObjectiveValue v = objective.Evaluate(theta, batch, gradient);
     const double scale = -1.0 / static_cast<double>(std::max<Eigen::Index>(1, v.num_steps));
@@ -146,7 +146,7 @@ AidaTrainResult TrainAida(const std::vector<models::AidaSequence>& sequences, co
                             [&](int e) { return sequences[e].num_steps(); }, static_cast<int>(sequences.size()), train);
   std::vector<int> all(sequences.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  const models::AidaObjectiveValue v = objective.Evaluate(result.train.parameters, models::MakeAidaBatch(sequences, all), nullptr);
+  const models::AidaObjectiveValue v = objective.Evaluate(result.train.parameters, models::MakeAidaBatch(sequences, all, layout.num_actions), nullptr);
   result.final_policy_nll_per_step = -v.policy_log_likelihood / std::max<Eigen::Index>(1, v.num_steps);
   result.final_observation_nll_per_step = -v.observation_log_likelihood / std::max<Eigen::Index>(1, v.num_steps);
   if (options.weights.has_prediction()) {

@@ -133,7 +133,7 @@ TrainResult TrainBcRnn(const models::BcRnnLayout& layout, const std::vector<Trai
       "train bc-rnn", std::move(initial),
       [&](const Eigen::VectorXd& theta, const std::vector<int>& episodes, Eigen::VectorXd* gradient) {
         const models::SequenceBatch batch = MakeSequenceBatch(inputs, data, episodes);
-        if (gradient) return models::BcRnnLossAndGradient(layout, theta.data(), batch, gradient->data());
+        if (gradient) return models::BcRnnLossAndGradient(layout, theta.data(), batch, gradient->data(), models::Precision::kFloat);
         return models::BcRnnLoss<double>(layout, theta.data(), batch);
       },
       [&](int e) { return data[e].num_steps(); }, static_cast<int>(data.size()), options);

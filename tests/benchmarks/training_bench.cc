@@ -52,9 +52,9 @@ Normalisation Norm() {
   return n;
 }
 
-// Several epochs per measurement, so the allocator's warm-up (first-touch page faults) is amortised as in
-// a real 500-epoch run; counters report seconds per epoch and the extrapolated 500 epochs.
-constexpr int kEpochsPerRun = 5;
+// 25 epochs per measurement (was 5), so the allocator's warm-up (first-touch page faults) is amortised as
+// in a real 500-epoch run; counters report seconds per epoch and the extrapolated 500 epochs.
+constexpr int kEpochsPerRun = 25;
 
 TrainOptions SomeEpochs() {
   TrainOptions o;
@@ -85,7 +85,8 @@ BENCHMARK(BM_BcRnnEpoch)->Unit(benchmark::kMillisecond);
 // AIDA at the paper's size: S = 20, A = 15, H = 30, full covariance; range(0) = flow hidden units (0: off).
 // Timed is the training loop itself (TrainResult::wall_s: the epochs and their optimiser steps), not the
 // once-per-run initialisation (k-means on 20k observations) and final evaluation on all episodes, whose
-// first-touch page faults a 5-epoch run would otherwise count 100 times too often.
+// first-touch page faults a short run would otherwise count many times too often.
+// range(1) = k of the optional k-step prediction term (0: off, as in the paper).
 // Targets (issue 14, one core): 500 epochs <= 30 s with the paper's flow.
 void BM_AidaEpoch(benchmark::State& state) {
   const auto data = PaperSizeData();

@@ -71,7 +71,7 @@ int RunInspect(const InspectArgs& a) {
   const auto sequences = training::AidaSequences(data, d.normalisation);
   std::vector<int> all(sequences.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  const models::AidaBatch batch = models::MakeAidaBatch(sequences, all);
+  const models::AidaBatch batch = models::MakeAidaBatch(sequences, all, layout.num_actions);
   models::AidaObjective objective(layout, {1.0});
   objective.Evaluate(model.parameters, batch, nullptr);
   std::ostringstream beliefs;

@@ -273,7 +273,7 @@ TEST_P(AidaGradient, BatchedObjectiveEqualsTheReferenceRecursion) {
   const Eigen::VectorXd theta = RandomTheta(layout, rng);
   const auto sequences = RandomSequences(layout, 6, rng);
   AidaObjective objective(layout, Weights(0.7));
-  const AidaObjectiveValue v = objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(6)), nullptr);
+  const AidaObjectiveValue v = objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(6), layout.num_actions), nullptr);
   EXPECT_NEAR(v.objective(Weights(0.7)), AidaReferenceObjective<double>(layout, theta.data(), sequences, Weights(0.7)), 1e-10);
   EXPECT_EQ(v.prediction_log_likelihood != 0, GetParam().prediction_steps > 0);
 }
@@ -288,7 +288,7 @@ TEST_P(AidaGradient, AdjointMatchesCentralDifferencesInEveryBlock) {
   const auto sequences = RandomSequences(layout, 5, rng);
   AidaObjective objective(layout, Weights(1.0));
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(theta.size());
-  objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(5)), &gradient);
+  objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(5), layout.num_actions), &gradient);
   Eigen::VectorXd perturbed = theta;
   for (Eigen::Index k = 0; k < theta.size(); ++k) {
     perturbed[k] = theta[k] + kFdStep;
@@ -320,7 +320,7 @@ TEST_P(AidaGradient, AdjointMatchesADirectionalJetPass) {
     const Eigen::VectorXd theta = RandomTheta(layout, rng), u = RandomVector(theta.size(), rng);
     AidaObjective objective(layout, Weights(0.5));
     Eigen::VectorXd gradient = Eigen::VectorXd::Zero(theta.size());
-    objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(7)), &gradient);
+    objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(7), layout.num_actions), &gradient);
     const double jet = DirectionalJet(layout, theta, u, sequences, Weights(0.5));
     EXPECT_NEAR(gradient.dot(u), jet, 1e-9 * std::max(1.0, std::abs(jet)));
   }
@@ -337,8 +337,28 @@ TEST_P(AidaGradient, TheChecksCatchAWrongGradient) {
   wrong.horizon = 1;
   AidaObjective objective(wrong, Weights(1.0));
   Eigen::VectorXd gradient = Eigen::VectorXd::Zero(theta.size());
-  objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(4)), &gradient);
+  objective.Evaluate(theta, MakeAidaBatch(sequences, AllIndices(4), layout.num_actions), &gradient);
   EXPECT_GT(std::abs(gradient.dot(u) - jet), 1e-3);
+}
+
+TEST_P(AidaGradient, FloatFlowAgreesWithTheDoubleObjective) {
+  // Training runs the flow network in float; against the double path (the one checked above), the objective
+  // and gradient agree to float's precision. Without a flow the two paths are the same code.
+  const AidaLayout layout = MakeLayout();
+  std::mt19937_64 rng(59);
+  const Eigen::VectorXd theta = RandomTheta(layout, rng);
+  const auto sequences = RandomSequences(layout, 6, rng);
+  const AidaBatch batch = MakeAidaBatch(sequences, AllIndices(6), layout.num_actions);
+  AidaObjective exact(layout, Weights(0.5)), fast(layout, Weights(0.5), Precision::kFloat);
+  Eigen::VectorXd g_exact = Eigen::VectorXd::Zero(theta.size()), g_fast = Eigen::VectorXd::Zero(theta.size());
+  const double j_exact = exact.Evaluate(theta, batch, &g_exact).objective(Weights(0.5));
+  const double j_fast = fast.Evaluate(theta, batch, &g_fast).objective(Weights(0.5));
+  const double tolerance = layout.has_flow() ? 1e-5 : 0.0;
+  EXPECT_NEAR(j_fast, j_exact, tolerance * std::abs(j_exact));
+  EXPECT_LE((g_fast - g_exact).lpNorm<Eigen::Infinity>(), 10 * tolerance * std::max(1.0, g_exact.lpNorm<Eigen::Infinity>()));
+  if (layout.has_flow()) {
+    EXPECT_GT((g_fast - g_exact).lpNorm<Eigen::Infinity>(), 0.0);  // float really ran
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaGradient,

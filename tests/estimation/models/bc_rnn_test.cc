@@ -54,6 +54,18 @@ TEST(BcRnn, LossOfTheBackwardPassEqualsTheTemplatedForward) {
   EXPECT_NEAR(BcRnnLossAndGradient(p.layout, p.theta.data(), p.batch, g.data()), BcRnnLoss<double>(p.layout, p.theta.data(), p.batch), 1e-12);
 }
 
+TEST(BcRnn, FloatTrainingPassAgreesWithDouble) {
+  // Training runs the passes in float; against the double path (the one checked against the oracles) the
+  // loss and gradient agree to float's precision.
+  const RnnProblem p;
+  const Eigen::VectorXd exact = p.Gradient();
+  Eigen::VectorXd fast(p.theta.size());
+  const double loss_fast = BcRnnLossAndGradient(p.layout, p.theta.data(), p.batch, fast.data(), Precision::kFloat);
+  EXPECT_NEAR(loss_fast, BcRnnLoss<double>(p.layout, p.theta.data(), p.batch), 1e-5);
+  EXPECT_LT((fast - exact).lpNorm<Eigen::Infinity>(), 1e-4 * std::max(1.0, exact.lpNorm<Eigen::Infinity>()));
+  EXPECT_GT((fast - exact).lpNorm<Eigen::Infinity>(), 0.0);  // float really ran
+}
+
 TEST(BcRnn, GradientMatchesCentralDifferences) {
   const RnnProblem p;
   const Eigen::VectorXd g = p.Gradient();

@@ -78,7 +78,7 @@ double PolicyLogLikelihoodPerStep(const AidaLayout& layout, const Eigen::VectorX
   std::vector<int> all(data.size());
   std::iota(all.begin(), all.end(), 0);
   models::AidaObjective objective(layout, {1.0});
-  const auto v = objective.Evaluate(theta, models::MakeAidaBatch(data, all), nullptr);
+  const auto v = objective.Evaluate(theta, models::MakeAidaBatch(data, all, layout.num_actions), nullptr);
   return v.policy_log_likelihood / static_cast<double>(v.num_steps);
 }
 
@@ -148,7 +148,7 @@ TEST(AidaAgent, BeliefsAndPoliciesEqualTheBatchedFilterOnARecordedEpisode) {
   models::ComputePlan(truth.layout, truth.theta.data(), *plan);
   models::AidaAgent agent(truth.layout, plan, models::InputScaling{}, Eigen::VectorXd::LinSpaced(3, -1, 1));
   models::AidaObjective objective(truth.layout, {1.0});
-  objective.Evaluate(truth.theta, models::MakeAidaBatch(data, {1}), nullptr);
+  objective.Evaluate(truth.theta, models::MakeAidaBatch(data, {1}, truth.layout.num_actions), nullptr);
   agent.Reset();
   for (int t = 0; t < data[1].num_steps(); ++t) {
     const Eigen::VectorXd o = data[1].observations.col(t);
