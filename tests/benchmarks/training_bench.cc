@@ -52,7 +52,7 @@ Normalisation Norm() {
   return n;
 }
 
-// 25 epochs per measurement (was 5), so the allocator's warm-up (first-touch page faults) is amortised as
+// 25 epochs per measurement, so the allocator's warm-up (first-touch page faults) is amortised as
 // in a real 500-epoch run; counters report seconds per epoch and the extrapolated 500 epochs.
 constexpr int kEpochsPerRun = 25;
 
