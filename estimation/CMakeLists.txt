@@ -17,7 +17,9 @@ add_library(aida::features ALIAS aida_features)
 target_include_directories(aida_features INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(aida_interaction interaction/track_csv.cc interaction/utm_projector.cc interaction/lanelet_map.cc
-                             interaction/interaction_writer.cc interaction/ngsim_reader.cc interaction/ngsim_convert.cc)
+                             interaction/interaction_writer.cc interaction/converted_scenario.cc
+                             interaction/band_limited_resampling.cc interaction/ngsim_reader.cc interaction/ngsim_convert.cc
+                             interaction/highd_reader.cc interaction/highd_convert.cc)
 add_library(aida::interaction ALIAS aida_interaction)
 target_link_libraries(aida_interaction PUBLIC aida::core aida::geometry PRIVATE pugixml::pugixml PROJ::proj fmt::fmt
                                        aida::compile_options)

@@ -9,7 +9,7 @@ aida_add_test(geometry_test SOURCES estimation/geometry/frenet_path_test.cc esti
 aida_add_test(features_test SOURCES estimation/features/car_following_features_test.cc
               LIBS aida::features Ceres::ceres)
 aida_add_test(interaction_test SOURCES estimation/interaction/track_csv_test.cc estimation/interaction/lanelet_map_test.cc
-              estimation/interaction/ngsim_test.cc
+              estimation/interaction/ngsim_test.cc estimation/interaction/highd_test.cc
               LIBS aida::interaction)
 aida_add_test(preprocess_test SOURCES estimation/preprocess/preprocess_test.cc estimation/preprocess/dataset_test.cc
               estimation/preprocess/merge_classifier_test.cc estimation/preprocess/scenario_config_test.cc

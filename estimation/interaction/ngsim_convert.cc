@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <map>
+#include <set>
 #include <tuple>
 
 #include "core/error.h"
@@ -14,8 +16,6 @@ namespace aida::interaction {
 namespace {
 
 constexpr double kStep_s = 0.1;
-constexpr double kStoppedSpeed_mps = 1.0;
-constexpr double kMaxHeading_rad = 0.3;
 
 const char* AgentType(int v_class) { return v_class == 1 ? "motorcycle" : v_class == 3 ? "truck" : "car"; }
 
@@ -36,8 +36,8 @@ double Median(std::vector<double> v) {
 }
 
 // One recording of one location: rows sorted, repeats removed, tracks split at frame gaps, converted.
-NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string name) {
-  NgsimRecording rec;
+ConvertedRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string name) {
+  ConvertedRecording rec;
   rec.name = std::move(name);
   std::stable_sort(rows.begin(), rows.end(), [](const NgsimRow* a, const NgsimRow* b) {
     return std::tie(a->vehicle_id, a->frame_id) < std::tie(b->vehicle_id, b->frame_id);
@@ -80,7 +80,7 @@ NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string n
       t.y_m = y[i];
       t.vx_mps = vx[i];
       t.vy_mps = vy[i];
-      t.psi_rad = std::hypot(t.vx_mps, t.vy_mps) < kStoppedSpeed_mps ? 0.0 : std::clamp(std::atan2(t.vy_mps, t.vx_mps), -kMaxHeading_rad, kMaxHeading_rad);
+      t.psi_rad = ConvertedHeading(t.vx_mps, t.vy_mps, 0.0);
       t.length_m = kFeet_m * r.length_ft;
       t.width_m = kFeet_m * r.width_ft;
       rec.rows.push_back(t);
@@ -99,7 +99,7 @@ NgsimRecording ConvertRecording(std::vector<const NgsimRow*> rows, std::string n
 }
 
 // Straight lanelets per Lane_ID from the observed positions of `recordings` (see the header).
-void BuildLanes(NgsimScenario& s, const std::map<int, std::vector<std::pair<double, double>>>& xy_by_lane) {
+void BuildLanes(ConvertedScenario& s, const std::map<int, std::vector<std::pair<double, double>>>& xy_by_lane) {
   struct Lane {
     int id;
     double centre_y, x_min, x_max, left_y = 0, right_y = 0;
@@ -124,41 +124,30 @@ void BuildLanes(NgsimScenario& s, const std::map<int, std::vector<std::pair<doub
     lanes[i].left_y = i == 0 ? lanes[i].centre_y + 0.5 * typical : 0.5 * (lanes[i - 1].centre_y + lanes[i].centre_y);
     lanes[i].right_y = i + 1 == lanes.size() ? lanes[i].centre_y - 0.5 * typical : 0.5 * (lanes[i].centre_y + lanes[i + 1].centre_y);
   }
-  long way_id = 1;
-  s.lanes = nlohmann::json::object();
   for (const Lane& l : lanes) {
-    const long lanelet = 1000 + l.id;
-    OsmWay left{way_id++, {{l.x_min, l.left_y}, {l.x_max, l.left_y}}}, right{way_id++, {{l.x_min, l.right_y}, {l.x_max, l.right_y}}};
-    if (&l == &lanes.front()) left.type = "road_border", left.subtype = "";
-    if (&l == &lanes.back()) right.type = "road_border", right.subtype = "";
-    s.ways.push_back(left);
-    s.ways.push_back(right);
-    s.lanelets.push_back({lanelet, left.id, right.id});
-    s.lanelet_ids.insert(lanelet);
-    s.lanes[std::to_string(l.id)] = {{"lanelet", lanelet}, {"centre_y_m", l.centre_y}, {"width_m", l.left_y - l.right_y},
-                                     {"x_range_m", {l.x_min, l.x_max}}};
+    AddStraightLanelet(s, std::to_string(l.id), 1000 + l.id, l.x_min, l.x_max, l.left_y, l.right_y, &l == &lanes.front(), &l == &lanes.back());
   }
 }
 
 }  // namespace
 
-std::vector<NgsimScenario> ConvertNgsim(const std::vector<NgsimFile>& files) {
-  std::map<std::string, NgsimScenario> by_location;
+std::vector<ConvertedScenario> ConvertNgsim(const std::vector<NgsimFile>& files) {
+  std::map<std::string, ConvertedScenario> by_location;
   std::map<std::string, std::map<int, std::vector<std::pair<double, double>>>> xy_by_lane;
   for (const NgsimFile& f : files) {
     std::vector<std::vector<const NgsimRow*>> rows_of(f.locations.size());
     for (const NgsimRow& r : f.rows) rows_of[r.location].push_back(&r);
     for (std::size_t l = 0; l < f.locations.size(); ++l) {
       if (rows_of[l].empty()) continue;
-      NgsimScenario& s = by_location[f.locations[l]];
+      ConvertedScenario& s = by_location[f.locations[l]];
       s.name = ScenarioName(f.locations[l]);
       for (const NgsimRow* r : rows_of[l]) xy_by_lane[f.locations[l]][r->lane_id].push_back(CentreOf(*r));
-      NgsimRecording rec = ConvertRecording(rows_of[l], fmt::format("vehicle_tracks_{:03d}", s.recordings.size()));
+      ConvertedRecording rec = ConvertRecording(rows_of[l], fmt::format("vehicle_tracks_{:03d}", s.recordings.size()));
       rec.summary["source"] = f.source;
       s.recordings.push_back(std::move(rec));
     }
   }
-  std::vector<NgsimScenario> out;
+  std::vector<ConvertedScenario> out;
   for (auto& [location, s] : by_location) {
     BuildLanes(s, xy_by_lane[location]);
     out.push_back(std::move(s));

@@ -14,39 +14,17 @@
 // are counted in the summary.
 #pragma once
 
-#include <map>
-#include <nlohmann/json.hpp>
-#include <set>
-#include <string>
 #include <vector>
 
-#include "interaction/interaction_writer.h"
+#include "interaction/converted_scenario.h"
 #include "interaction/ngsim_reader.h"
 
 namespace aida::interaction {
 
 inline constexpr double kFeet_m = 0.3048;
 
-struct NgsimRecording {
-  std::string name;             // vehicle_tracks_NNN
-  std::vector<TrackRow> rows;   // sorted by (track_id, frame_id)
-  // NGSIM's own Preceding of each row as a converted track id (the track of that Vehicle_ID at that frame; 0
-  // for none or a vehicle not in the file): the cross-check of our lead detection (preprocess/recorded_leads.h).
-  std::vector<int> preceding_track_id;
-  nlohmann::json summary;
-};
-
-struct NgsimScenario {
-  std::string name;  // NGSIM_<location>, e.g. NGSIM_I-80
-  std::vector<NgsimRecording> recordings;
-  std::vector<OsmWay> ways;
-  std::vector<OsmLanelet> lanelets;
-  std::set<long> lanelet_ids;
-  nlohmann::json lanes;  // per Lane_ID: lanelet id, centre y, width, x range
-};
-
 // Converts `files` (each may hold several locations). Throws InputError for a location whose lanes cannot
 // be built (fewer than 2 frames in a lane).
-std::vector<NgsimScenario> ConvertNgsim(const std::vector<NgsimFile>& files);
+std::vector<ConvertedScenario> ConvertNgsim(const std::vector<NgsimFile>& files);
 
 }  // namespace aida::interaction

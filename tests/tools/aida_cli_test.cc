@@ -110,6 +110,46 @@ TEST(AidaCli, ConvertedNgsimRunsThroughPreprocessing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "root2"));
 }
 
+// highD (25 Hz, both carriageways) -> INTERACTION layout at 10 Hz -> the unchanged preprocessing: a platoon of
+// three cars travelling +x on the lower carriageway and two trucks travelling -x on the upper one, 20 s each;
+// every follower becomes a car-following episode, and highD's precedingId agrees with our leads.
+TEST(AidaCli, ConvertedHighdRunsThroughPreprocessingInBothDirections) {
+  testing::TempDir dir;
+  std::ofstream(dir / "03_recordingMeta.csv") << "id,frameRate,locationId,upperLaneMarkings,lowerLaneMarkings\n"
+                                                  "3,25,1,8.0;12.0;16.0,21.0;25.0;29.0\n";
+  std::ofstream(dir / "03_tracksMeta.csv") << "id,width,height,class,drivingDirection\n1,4.5,1.9,Car,2\n2,4.5,1.9,Car,2\n3,4.5,1.9,Car,2\n"
+                                              "4,12.0,2.5,Truck,1\n5,12.0,2.5,Truck,1\n";
+  std::ofstream tracks(dir / "03_tracks.csv");
+  tracks << "frame,id,x,y,width,height,xVelocity,yVelocity,precedingId,laneId\n";
+  for (int id = 1; id <= 5; ++id) {
+    const bool lower = id <= 3;
+    for (int f = 1; f <= 500; ++f) {
+      const double t = (f - 1) / 25.0;
+      const double x = lower ? 100.0 - 30.0 * id + 20.0 * t : 380.0 + 40.0 * (id - 4) - 15.0 * t;
+      const int preceding = lower ? (id > 1 ? id - 1 : 0) : (id == 5 ? 4 : 0);
+      tracks << f << ',' << id << ',' << x << ',' << (lower ? 26.05 : 12.75) << ',' << (lower ? 4.5 : 12.0) << ',' << (lower ? 1.9 : 2.5) << ','
+             << (lower ? 20.0 : -15.0) << ",0," << preceding << ",3\n";
+    }
+  }
+  tracks.close();
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("convert highd --input " + d + "/03_tracks.csv --out " + d + "/root");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("5 vehicle ids -> 5 tracks"));
+  r = RunAida("preprocess --interaction-root " + d + "/root --scenario HIGHD_03 --config " + d + "/root/maps/HIGHD_03.preprocess.json --out " + d +
+              "/highd.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = ReadJsonFile(dir / "highd.aidads.summary.json");
+  EXPECT_EQ(summary["episodes"].get<long>(), 3) << summary.dump(1);
+  EXPECT_EQ(summary["recorded_lead_agreement"]["agreement"].get<double>(), 1.0) << summary.dump(1);
+  // A missing companion file is named; nothing is written.
+  std::filesystem::remove(dir / "03_tracksMeta.csv");
+  r = RunAida("convert highd --input " + d + "/03_tracks.csv --out " + d + "/root2");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("03_tracksMeta.csv: cannot open"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "root2"));
+}
+
 TEST(AidaCli, MissingMapFailsWithItsPath) {
   testing::TempDir dir;
   const RunResult r = RunAida("preprocess -q --map /nonexistent/map.osm --tracks /nonexistent --out " + (dir / "d").string());

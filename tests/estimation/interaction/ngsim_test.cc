@@ -38,12 +38,12 @@ TEST(Ngsim, OriginalFormConvertsEveryFieldToTheInteractionLayout) {
   EXPECT_FALSE(file.csv);
   ASSERT_EQ(file.rows.size(), 201u);
   EXPECT_EQ(file.rows[0].preceding, 2);
-  const std::vector<NgsimScenario> scenarios = ConvertNgsim({file});
+  const std::vector<ConvertedScenario> scenarios = ConvertNgsim({file});
   ASSERT_EQ(scenarios.size(), 1u);
-  const NgsimScenario& s = scenarios[0];
+  const ConvertedScenario& s = scenarios[0];
   EXPECT_EQ(s.name, "NGSIM_NGSIM");
   ASSERT_EQ(s.recordings.size(), 1u);
-  const NgsimRecording& r = s.recordings[0];
+  const ConvertedRecording& r = s.recordings[0];
   // Tracks: vehicle 1's two runs, vehicle 2, vehicle 3.
   EXPECT_EQ(r.summary["tracks"], 4);
   EXPECT_EQ(r.summary["vehicle_ids"], 3);
@@ -95,7 +95,7 @@ TEST(Ngsim, OpenDataCsvIsReadByColumnNameAndSplitByLocation) {
   const NgsimFile file = ParseNgsim(text, "ngsim.csv");
   EXPECT_TRUE(file.csv);
   EXPECT_EQ(file.locations, (std::vector<std::string>{"i-80", "us-101"}));
-  const std::vector<NgsimScenario> scenarios = ConvertNgsim({file});
+  const std::vector<ConvertedScenario> scenarios = ConvertNgsim({file});
   ASSERT_EQ(scenarios.size(), 2u);
   EXPECT_EQ(scenarios[0].name, "NGSIM_I-80");
   EXPECT_EQ(scenarios[1].name, "NGSIM_US-101");
