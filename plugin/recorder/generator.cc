@@ -84,7 +84,7 @@ GenerateResult Generate(const ScenarioSpec& spec, const GenerateOptions& options
     WriteGroups(options.out_dir / "maps" / (spec.name + ".preprocess.json"), spec, lanelets);
   }
 
-  RegionRecorder recorder(spec.region, options.position_noise_m, options.seed ^ 0x9e3779b97f4a7c15ULL);
+  RegionRecorder recorder(spec.region, options.noise, options.seed ^ 0x9e3779b97f4a7c15ULL);
   recorder.SetAgentTypes(agent_type_of_vtype);
   const long total_steps = std::lround(end_s * 10.0);
   const long warmup_steps = std::lround(spec.warmup_s * 10.0);
@@ -125,7 +125,7 @@ GenerateResult Generate(const ScenarioSpec& spec, const GenerateOptions& options
   result.summary = {{"scenario", spec.name},
                     {"seed", options.seed},
                     {"demand", options.demand},
-                    {"position_noise_m", options.position_noise_m},
+                    {"tracking_noise", {{"sd_m", options.noise.sd_m}, {"correlation_s", options.noise.correlation_s}}},
                     {"simulated_s", end_s},
                     {"vehicles_in_demand", result.vehicles_inserted},
                     {"vehicle_steps", result.vehicle_steps},

@@ -19,7 +19,7 @@ struct GenerateOptions {
   std::filesystem::path out_dir;
   std::uint64_t seed = 1;
   double demand = 1.0;            // multiplies every flow
-  double position_noise_m = 0.0;  // drone-like tracking noise (sd of x and y)
+  TrackingNoise noise;            // of the recorded positions (default: the scenario's)
   bool record = true;             // false: run SUMO only (the speed baseline)
   bool progress = true;
 };

@@ -2,16 +2,19 @@
 
 #include <cmath>
 
+#include "core/finite_difference.h"
+
 namespace aida::recorder {
 
-RegionRecorder::RegionRecorder(RegionBox box, double position_noise_m, std::uint64_t seed)
-    : box_(box), noise_m_(position_noise_m), rng_(seed) {}
+RegionRecorder::RegionRecorder(RegionBox box, TrackingNoise noise, std::uint64_t seed)
+    : box_(box), noise_(noise), rho_(noise.correlation_s > 0 ? std::exp(-0.1 / noise.correlation_s) : 0.0), rng_(seed) {}
 
 void RegionRecorder::BeginRecording() {
   frame_ = 0;
   open_track_.clear();
   tracks_.clear();
   rows_.clear();
+  noise_state_m_.clear();
 }
 
 void RegionRecorder::AddFrame(const std::vector<sumo::VehicleSnapshot>& vehicles) {
@@ -28,6 +31,7 @@ void RegionRecorder::AddFrame(const std::vector<sumo::VehicleSnapshot>& vehicles
       index = static_cast<int>(tracks_.size());
       tracks_.push_back({index + 1, v.id, v.type_id, frame_, frame_});
       rows_.emplace_back();
+      noise_state_m_.push_back({noise_.sd_m * normal_(rng_), noise_.sd_m * normal_(rng_)});  // stationary start
     }
     still_inside[v.id] = index;
     tracks_[index].last_frame = frame_;
@@ -40,9 +44,14 @@ void RegionRecorder::AddFrame(const std::vector<sumo::VehicleSnapshot>& vehicles
     row.agent_type = type == agent_types_.end() ? "car" : type->second;
     row.x_m = centre.x();
     row.y_m = centre.y();
-    if (noise_m_ > 0) {
-      row.x_m += noise_m_ * normal_(rng_);
-      row.y_m += noise_m_ * normal_(rng_);
+    if (noise_.sd_m > 0) {
+      auto& n = noise_state_m_[index];
+      if (rows_[index].size() > 0) {
+        const double innovation_m = noise_.sd_m * std::sqrt(1.0 - rho_ * rho_);
+        for (double& axis : n) axis = rho_ * axis + innovation_m * normal_(rng_);
+      }
+      row.x_m += n[0];
+      row.y_m += n[1];
     }
     row.vx_mps = v.speed_mps * std::cos(yaw);
     row.vy_mps = v.speed_mps * std::sin(yaw);
@@ -56,7 +65,25 @@ void RegionRecorder::AddFrame(const std::vector<sumo::VehicleSnapshot>& vehicles
 
 std::vector<interaction::TrackRow> RegionRecorder::Rows() const {
   std::vector<interaction::TrackRow> all;
-  for (const auto& track : rows_) all.insert(all.end(), track.begin(), track.end());
+  std::vector<double> x, y, vx, vy;
+  for (const auto& track : rows_) {
+    const std::size_t first = all.size();
+    all.insert(all.end(), track.begin(), track.end());
+    if (noise_.sd_m <= 0 || track.size() < 2) continue;
+    // A tracker's velocities: differences of the noisy positions.
+    x.clear();
+    y.clear();
+    for (const interaction::TrackRow& r : track) {
+      x.push_back(r.x_m);
+      y.push_back(r.y_m);
+    }
+    CentralDifference(x, 0.1, vx);
+    CentralDifference(y, 0.1, vy);
+    for (std::size_t i = 0; i < track.size(); ++i) {
+      all[first + i].vx_mps = vx[i];
+      all[first + i].vy_mps = vy[i];
+    }
+  }
   return all;
 }
 

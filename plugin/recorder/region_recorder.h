@@ -3,9 +3,14 @@
 // Track ids start at 1 per recording; a vehicle that leaves the region and comes back gets a new id.
 // Rows carry box centres (SUMO's front-bumper positions moved back by half a length), velocity
 // components along the heading, the heading psi_rad (east = 0, counter-clockwise), length and width.
-// Optional Gaussian position noise imitates drone tracking (seeded).
+// Optional tracking noise imitates video or drone tracking (seeded): per track and axis a stationary AR(1)
+// process of sd sd_m and correlation time correlation_s added to the positions,
+//   n_k = rho n_{k-1} + sd sqrt(1 - rho^2) eps_k,  rho = exp(-0.1 s / correlation_s)  (0: white),
+// n_0 ~ N(0, sd^2); a noisy track's velocity components are then the central differences of its noisy
+// positions (what a tracker reports; one-sided at the ends), its heading stays the box orientation.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <random>
@@ -14,6 +19,7 @@
 
 #include "interaction/interaction_writer.h"
 #include "recorder/lanelet_export.h"
+#include "recorder/scenario_spec.h"
 #include "sumo/sumo_session.h"
 
 namespace aida::recorder {
@@ -27,7 +33,7 @@ struct TrackIdentity {
 
 class RegionRecorder {
  public:
-  RegionRecorder(RegionBox box, double position_noise_m, std::uint64_t seed);
+  RegionRecorder(RegionBox box, TrackingNoise noise, std::uint64_t seed);
 
   // agent_type written for each SUMO vType id (default "car").
   void SetAgentTypes(std::map<std::string, std::string> agent_type_of_vtype) { agent_types_ = std::move(agent_type_of_vtype); }
@@ -44,13 +50,15 @@ class RegionRecorder {
 
  private:
   RegionBox box_;
-  double noise_m_;
+  TrackingNoise noise_;
+  double rho_ = 0;  // AR(1) coefficient per 0.1 s frame
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   int frame_ = 0;
   std::map<std::string, int> open_track_;  // SUMO id -> index into tracks_ while inside the region
   std::vector<TrackIdentity> tracks_;
   std::vector<std::vector<interaction::TrackRow>> rows_;  // per track
+  std::vector<std::array<double, 2>> noise_state_m_;      // per track: the AR(1) state of x and y
   std::map<std::string, std::string> agent_types_;
 };
 

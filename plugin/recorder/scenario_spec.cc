@@ -130,6 +130,14 @@ ScenarioSpec ReadScenarioSpec(const std::filesystem::path& path) {
       s.drivers.push_back(m);
     }
     r.CheckShares(total, "drivers");
+    if (j.contains("tracking_noise")) {
+      const json& n = j["tracking_noise"];
+      s.tracking_noise.sd_m = r.Number(n, "sd_m", "tracking_noise.");
+      if (n.contains("correlation_s")) s.tracking_noise.correlation_s = r.Number(n, "correlation_s", "tracking_noise.");
+      if (s.tracking_noise.sd_m < 0 || s.tracking_noise.sd_m > 5 || s.tracking_noise.correlation_s < 0) {
+        r.Fail("tracking_noise", "needs 0 <= sd_m <= 5 and correlation_s >= 0");
+      }
+    }
     if (j.contains("sumo_options")) s.sumo_options = j["sumo_options"].get<std::vector<std::string>>();
     if (j.contains("lane_change")) {
       for (const auto& [k, v] : j["lane_change"].items()) s.lane_change[k] = v.is_string() ? v.get<std::string>() : v.dump();

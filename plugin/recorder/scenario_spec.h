@@ -38,6 +38,12 @@ struct FlowSpec {
   std::string depart_lane = "random", depart_speed = "max";
 };
 
+// Tracking noise of the recorded positions (recorder/region_recorder.h); sd 0: exact positions.
+struct TrackingNoise {
+  double sd_m = 0;           // stationary sd of x and y
+  double correlation_s = 0;  // AR(1) correlation time; 0: white
+};
+
 struct ScenarioSpec {
   std::filesystem::path directory;  // of scenario.json; relative paths resolve against it
   std::string name;                 // scenario name in the INTERACTION layout
@@ -52,6 +58,7 @@ struct ScenarioSpec {
   std::vector<DriverModelSpec> drivers;
   std::map<std::string, std::string> lane_change;  // laneChangeModel attributes shared by all drivers
   std::vector<std::string> sumo_options;           // extra SUMO options of the scenario (after the pinned ones)
+  TrackingNoise tracking_noise;                    // "tracking_noise": {"sd_m": .., "correlation_s": ..}
 };
 
 // Reads and validates (known keys, positive durations, shares summing to 1, well-formed distributions);

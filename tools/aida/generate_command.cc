@@ -16,7 +16,7 @@ struct GenerateArgs {
   std::string scenario = "scenarios/merging_zs/scenario.json";
   std::string out = "out/data";
   std::uint64_t seed = 1;
-  double demand = 1.0, position_noise_m = 0.0;
+  double demand = 1.0, position_noise_m = -1.0;
   double recording_s = -1, warmup_s = -1;
   int recordings = -1;
   bool quiet = false, no_record = false, bench = false;
@@ -31,7 +31,8 @@ int RunGenerate(const GenerateArgs& args) {
   options.out_dir = args.out;
   options.seed = args.seed;
   options.demand = args.demand;
-  options.position_noise_m = args.position_noise_m;
+  options.noise = spec.tracking_noise;
+  if (args.position_noise_m >= 0) options.noise.sd_m = args.position_noise_m;
   options.record = !args.no_record;
   options.progress = !args.quiet;
   double baseline_wall_s = 0;
@@ -80,7 +81,9 @@ CommandRunner RegisterGenerate(CLI::App& app) {
   cmd->add_option("--duration", args->recording_s, "length of each recording, s (default: scenario's)");
   cmd->add_option("--warmup", args->warmup_s, "simulated time before the first recording, s (default: scenario's)");
   cmd->add_option("--recordings", args->recordings, "number of recordings (default: scenario's)");
-  cmd->add_option("--position-noise", args->position_noise_m, "sd of drone-like position noise, m")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--position-noise", args->position_noise_m,
+                  "sd of the tracking noise of recorded positions, m (default: the scenario's tracking_noise; correlation time from it)")
+      ->check(CLI::Range(0.0, 5.0));
   cmd->add_flag("--no-record", args->no_record, "run SUMO only, write no recordings (speed baseline)");
   cmd->add_flag("--bench", args->bench, "first run SUMO alone on the same scenario, then report the time ratio");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");

@@ -1,5 +1,6 @@
 // `aida discretise` and `aida train --model idm|bc-mlp`: the action discretisation and the baselines.
 #include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <chrono>
 
@@ -28,6 +29,7 @@ struct DiscretiseArgs {
 
 struct TrainArgs {
   std::string data, model, out, discretisation;
+  std::string idm_fit = "one-step", idm_loss = "gaussian";
   std::uint64_t seed = 0;
   int epochs = -1, batch = 100, k = 0;
   double lr = -1, validation_fraction = 0.0, clip_norm = 10.0, weight_decay = 0.0;
@@ -112,6 +114,7 @@ int RunDiscretise(const DiscretiseArgs& a) {
 }
 
 int RunTrain(const TrainArgs& a) {
+  training::IdmFitOptions idm_options = training::ParseIdmLoss(a.idm_loss, "--loss");  // checked before any work
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   model_io::ModelFile model;
   model.model_type = a.model;
@@ -141,15 +144,40 @@ int RunTrain(const TrainArgs& a) {
       }
     }
     const auto start = std::chrono::steady_clock::now();
-    const models::IdmParameters initial = IdmInitialGuess(a.seed);
-    const training::IdmFitResult fit = training::FitIdm(samples, initial);
+    training::IdmFitOptions& fit_options = idm_options;
+    fit_options.initial = IdmInitialGuess(a.seed);
+    const models::IdmParameters& initial = fit_options.initial;
+    training::IdmFitResult fit;
+    if (a.idm_fit == "trajectory") {
+      std::vector<training::IdmTrajectory> trajectories;
+      for (std::size_t i = 0; i < data.size(); ++i) {
+        if (held_out[i]) continue;
+        const preprocess::Episode& e = *episodes[i];
+        training::IdmTrajectory t;
+        t.initial_speed_mps = e.steps(0, preprocess::kSpeed);
+        for (int k = 0; k < e.num_steps(); ++k) {
+          t.ego_s_m.push_back(e.steps(k, preprocess::kEgoS));
+          t.gap_m.push_back(e.steps(k, preprocess::kGap));
+          t.lead_speed_mps.push_back(e.steps(k, preprocess::kLeadSDot));
+        }
+        trajectories.push_back(std::move(t));
+      }
+      fit = training::FitIdmTrajectories(trajectories, samples, fit_options);
+    } else {
+      fit = training::FitIdm(samples, fit_options);
+    }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto& p = fit.parameters;
     const auto& se = fit.standard_errors;
     model.parameters.resize(6);
     model.parameters << p.desired_speed_mps, p.time_headway_s, p.min_gap_m, p.max_accel_mps2, p.comfort_decel_mps2, fit.noise_sd_mps2;
     model.hyperparameters = {{"parameter_names", {"v0_mps", "tau_s", "d0_m", "a_max_mps2", "b_mps2", "sigma_mps2"}}};
-    model.training = {{"method", "Ceres Levenberg-Marquardt, log-parameters"},
+    model.training = {{"method", a.idm_fit == "trajectory" ? "closed-loop spacing least squares (Ceres, log-parameters)"
+                                                           : "one-step Gaussian maximum likelihood (Ceres Levenberg-Marquardt, log-parameters)"},
+                      {"fit", a.idm_fit},
+                      {"loss", a.idm_loss},
+                      {"spacing_rmse_m", fit.spacing_rmse_m},
+                      {"on_bounds", fit.on_bounds},
                       {"initial", {initial.desired_speed_mps, initial.time_headway_s, initial.min_gap_m, initial.max_accel_mps2,
                                    initial.comfort_decel_mps2}},
                       {"converged", fit.converged},
@@ -169,7 +197,9 @@ int RunTrain(const TrainArgs& a) {
     const double paper[] = {12.2, 0.83, 1.07, 0.21, 2.68};
     for (int k = 0; k < 5; ++k) fmt::print("  {:<8} {:>10.3f} {:>10.4f} {:>8.2f}\n", names[k], values[k], errors[k], paper[k]);
     fmt::print("  {:<8} {:>10.3f} {:>10} {:>8.2f}\n", "sigma", fit.noise_sd_mps2, "", 0.46);
-    fmt::print("  converged {}, {} iterations, {:.3f} s\n", fit.converged, fit.iterations, wall_s);
+    if (a.idm_fit == "trajectory") fmt::print("  closed-loop spacing RMSE {:.3f} m\n", fit.spacing_rmse_m);
+    fmt::print("  converged {}, {} iterations, {:.3f} s{}\n", fit.converged, fit.iterations, wall_s,
+               fit.on_bounds.empty() ? std::string() : fmt::format("; ON A BOUND: {}", fmt::join(fit.on_bounds, ", ")));
   } else if (a.model == "bc-mlp" || a.model == "bc-rnn") {
     const int num_actions = static_cast<int>(model.discretisation.mixture.num_components());
     const training::TrainOptions o = TrainOptionsOf(a, 1e-3, validation);
@@ -265,6 +295,12 @@ CommandRunner RegisterTrain(CLI::App& app) {
   cmd->add_option("--epochs", a->epochs, "epochs (default: 500)");
   cmd->add_option("--batch", a->batch, "episodes per mini-batch")->capture_default_str();
   cmd->add_option("--lr", a->lr, "learning rate (default: 0.001 for BC, 0.01 for AIDA)");
+  cmd->add_option("--fit", a->idm_fit,
+                  "IDM: one-step (the paper's Gaussian maximum likelihood of the accelerations) | trajectory (closed loop behind the "
+                  "recorded lead, spacing RMSE)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"one-step", "trajectory"}));
+  cmd->add_option("--loss", a->idm_loss, "IDM: gaussian | huber:DELTA | cauchy:DELTA (robust loss on the residuals)")->capture_default_str();
   cmd->add_option("--states", a->states, "AIDA: number of hidden states S")->capture_default_str();
   cmd->add_option("--horizon", a->horizon, "AIDA: planning horizon H in 0.1 s steps")->capture_default_str();
   cmd->add_option("--covariance", a->covariance, "AIDA: full | diagonal | tied")->capture_default_str();

@@ -3,8 +3,11 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
+#include "core/error.h"
 #include "training/idm_fit.h"
 
 namespace aida::models {
@@ -71,6 +74,106 @@ TEST(FitIdm, RecoversParametersOfNoisyIdmData) {
   // The reported standard errors are consistent with the actual errors (within 5 sd).
   EXPECT_LT(std::abs(fit.parameters.time_headway_s - truth.time_headway_s), 5 * fit.standard_errors.time_headway_s + 1e-9);
   EXPECT_LT(std::abs(fit.parameters.min_gap_m - truth.min_gap_m), 5 * fit.standard_errors.min_gap_m + 1e-9);
+}
+
+// The same data with 2 % of the accelerations replaced by tracking spikes of +-8 m/s^2: the Gaussian fit is
+// pulled away, the Huber fit (delta 0.5 m/s^2) still recovers every parameter within 5 %.
+TEST(FitIdm, HuberLossResistsAccelerationSpikes) {
+  const IdmParameters truth{14.0, 1.1, 2.5, 1.3, 1.8};
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> speed(0.0, 16.0), gap(3.0, 60.0), dv(-4.0, 4.0), u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  std::vector<training::IdmSample> samples;
+  for (int i = 0; i < 20000; ++i) {
+    training::IdmSample s{speed(rng), gap(rng), dv(rng), 0};
+    s.accel_mps2 = IdmAcceleration(truth, s.speed_mps, s.gap_m, s.rel_speed_mps) + noise(rng);
+    if (u(rng) < 0.02) s.accel_mps2 += u(rng) < 0.5 ? 8.0 : -8.0;
+    samples.push_back(s);
+  }
+  const training::IdmFitResult gaussian = training::FitIdm(samples);
+  const training::IdmFitResult huber = training::FitIdm(samples, training::ParseIdmLoss("huber:0.5", "--loss"));
+  const auto worst_relative_error = [&](const IdmParameters& p) {
+    return std::max({std::abs(p.desired_speed_mps / truth.desired_speed_mps - 1), std::abs(p.time_headway_s / truth.time_headway_s - 1),
+                     std::abs(p.min_gap_m / truth.min_gap_m - 1), std::abs(p.max_accel_mps2 / truth.max_accel_mps2 - 1),
+                     std::abs(p.comfort_decel_mps2 / truth.comfort_decel_mps2 - 1)});
+  };
+  EXPECT_LT(worst_relative_error(huber.parameters), 0.05);
+  EXPECT_GT(worst_relative_error(gaussian.parameters), 2 * worst_relative_error(huber.parameters));
+  EXPECT_TRUE(huber.on_bounds.empty());
+  EXPECT_THROW(training::ParseIdmLoss("huber:-1", "--loss"), InputError);
+  EXPECT_THROW(training::ParseIdmLoss("l1", "--loss"), InputError);
+}
+
+// A follower at the IDM equilibrium gap behind a lead at constant speed keeps that gap.
+TEST(FitIdm, SimulatedFollowerHoldsTheEquilibriumGap) {
+  const IdmParameters p{30.0, 1.2, 2.0, 1.0, 1.5};
+  const double v = 15.0;
+  // a = 0: (s*/d)^2 = 1 - (v/v0)^4, s* = d0 + v tau at dv = 0.
+  const double gap = (p.min_gap_m + v * p.time_headway_s) / std::sqrt(1 - std::pow(v / p.desired_speed_mps, 4));
+  training::IdmTrajectory t;
+  t.initial_speed_mps = v;
+  for (int k = 0; k < 200; ++k) {
+    t.ego_s_m.push_back(v * 0.1 * k);
+    t.gap_m.push_back(gap);
+    t.lead_speed_mps.push_back(v);
+  }
+  const std::vector<double> gaps = training::SimulateIdmGaps(t, p);
+  for (double g : gaps) EXPECT_NEAR(g, gap, 1e-9);
+}
+
+// Stop-and-go behind a lead whose speed oscillates between 0 and 16 m/s: trajectories of a known IDM follower
+// with 0.2 m temporally correlated position noise on the recorded positions. The closed-loop spacing fit
+// recovers all five parameters within 10 %, none on a bound.
+TEST(FitIdm, TrajectoryFitRecoversAStopAndGoFollower) {
+  const IdmParameters truth{20.0, 1.3, 2.2, 1.1, 1.9};
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<training::IdmTrajectory> trajectories;
+  std::vector<training::IdmSample> samples;
+  for (int e = 0; e < 12; ++e) {
+    const double period_s = 30.0 + 5.0 * e, phase = 0.7 * e;
+    // The lead's speed and position; the follower simulated exactly (the simulator's kinematics).
+    const int n = 900;  // 90 s
+    std::vector<double> lead_v(n), lead_s(n), ego_s(n), ego_v(n);
+    lead_s[0] = 40.0;
+    for (int k = 0; k < n; ++k) lead_v[k] = std::max(0.0, 8.0 - 9.0 * std::cos(2 * M_PI * 0.1 * k / period_s + phase));
+    for (int k = 1; k < n; ++k) lead_s[k] = lead_s[k - 1] + 0.05 * (lead_v[k - 1] + lead_v[k]);
+    ego_s[0] = 0.0;
+    ego_v[0] = lead_v[0];
+    for (int k = 0; k + 1 < n; ++k) {
+      const double a = IdmAcceleration(truth, ego_v[k], std::max(0.1, lead_s[k] - ego_s[k]), lead_v[k] - ego_v[k]);
+      if (ego_v[k] + 0.1 * a >= 0) {
+        ego_s[k + 1] = ego_s[k] + 0.1 * ego_v[k] + 0.005 * a;
+        ego_v[k + 1] = ego_v[k] + 0.1 * a;
+      } else {
+        ego_s[k + 1] = ego_s[k] + ego_v[k] * ego_v[k] / (-2 * a);
+        ego_v[k + 1] = 0;
+      }
+      samples.push_back({ego_v[k], lead_s[k] - ego_s[k], lead_v[k] - ego_v[k], a});
+    }
+    // Recorded: positions with AR(1) noise (sd 0.2 m, correlation time 1 s) on both vehicles.
+    training::IdmTrajectory t;
+    t.initial_speed_mps = ego_v[0];
+    double noise_ego = 0, noise_lead = 0;
+    const double rho = std::exp(-0.1 / 1.0), innovation = 0.2 * std::sqrt(1 - rho * rho);
+    for (int k = 0; k < n; ++k) {
+      noise_ego = rho * noise_ego + innovation * normal(rng);
+      noise_lead = rho * noise_lead + innovation * normal(rng);
+      t.ego_s_m.push_back(ego_s[k] + noise_ego);
+      t.gap_m.push_back(lead_s[k] + noise_lead - ego_s[k] - noise_ego);
+      t.lead_speed_mps.push_back(lead_v[k]);
+    }
+    trajectories.push_back(std::move(t));
+  }
+  const training::IdmFitResult fit = training::FitIdmTrajectories(trajectories, samples);
+  EXPECT_TRUE(fit.converged);
+  EXPECT_TRUE(fit.on_bounds.empty());
+  EXPECT_NEAR(fit.parameters.desired_speed_mps, truth.desired_speed_mps, 0.10 * truth.desired_speed_mps);
+  EXPECT_NEAR(fit.parameters.time_headway_s, truth.time_headway_s, 0.10 * truth.time_headway_s);
+  EXPECT_NEAR(fit.parameters.min_gap_m, truth.min_gap_m, 0.10 * truth.min_gap_m);
+  EXPECT_NEAR(fit.parameters.max_accel_mps2, truth.max_accel_mps2, 0.10 * truth.max_accel_mps2);
+  EXPECT_NEAR(fit.parameters.comfort_decel_mps2, truth.comfort_decel_mps2, 0.10 * truth.comfort_decel_mps2);
+  EXPECT_LT(fit.spacing_rmse_m, 0.5);
 }
 
 }  // namespace
