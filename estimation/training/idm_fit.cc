@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -151,14 +152,24 @@ void Solve(ceres::Problem& problem, std::array<double, kNumParameters>& log_thet
   }
 }
 
-// sigma and the Gaussian log-likelihood per sample of `p` on the one-step samples.
-void OneStepNoise(const std::vector<IdmSample>& samples, const models::IdmParameters& p, IdmFitResult& result) {
+// sigma and the Gaussian log-likelihood per sample of `p` on the one-step samples: sigma the residuals' RMS
+// (the maximum-likelihood value), or with `robust` 1.4826 times their median absolute value, which a few
+// steps at near-zero tracked gaps, where (s*/d)^2 explodes, cannot inflate.
+void OneStepNoise(const std::vector<IdmSample>& samples, const models::IdmParameters& p, bool robust, IdmFitResult& result) {
+  std::vector<double> residuals;
+  residuals.reserve(samples.size());
   double sum = 0;
   for (const IdmSample& s : samples) {
-    const double r = s.accel_mps2 - models::IdmAcceleration(p, s.speed_mps, s.gap_m, s.rel_speed_mps);
-    sum += r * r;
+    residuals.push_back(s.accel_mps2 - models::IdmAcceleration(p, s.speed_mps, s.gap_m, s.rel_speed_mps));
+    sum += residuals.back() * residuals.back();
   }
-  const double variance = sum / static_cast<double>(std::max<std::size_t>(1, samples.size()));
+  double variance = sum / static_cast<double>(std::max<std::size_t>(1, samples.size()));
+  if (robust && !residuals.empty()) {
+    for (double& r : residuals) r = std::abs(r);
+    std::nth_element(residuals.begin(), residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2), residuals.end());
+    const double scale = 1.4826 * residuals[residuals.size() / 2];
+    variance = scale * scale;
+  }
   result.noise_sd_mps2 = std::sqrt(variance);
   result.mean_log_likelihood = -0.5 * std::log(2.0 * M_PI * variance) - 0.5;
 }
@@ -182,7 +193,7 @@ IdmFitResult FitIdm(const std::vector<IdmSample>& samples, const IdmFitOptions& 
   }
   IdmFitResult result;
   Solve(problem, log_theta, result, [&] {
-    OneStepNoise(samples, result.parameters, result);
+    OneStepNoise(samples, result.parameters, o.loss != IdmLoss::kGaussian, result);
     return result.noise_sd_mps2 * result.noise_sd_mps2;
   });
   return result;
@@ -209,7 +220,7 @@ IdmFitResult FitIdmTrajectories(const std::vector<IdmTrajectory>& trajectories, 
     }
     const double variance = sum / static_cast<double>(std::max(1L, steps));
     result.spacing_rmse_m = std::sqrt(variance);
-    OneStepNoise(samples, result.parameters, result);
+    OneStepNoise(samples, result.parameters, true, result);
     return variance;
   });
   return result;

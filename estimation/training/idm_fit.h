@@ -11,7 +11,9 @@
 // simulator's kinematics (constant acceleration over a 0.1 s step, stopping within a step rather than
 // reversing), and theta minimises the spacing errors sum_t (d_sim,t - d_t)^2 over all episodes (the spacing
 // RMSE); the simulated gap is floored at 0.1 m inside the IDM so an overlap stays finite. sigma is then the
-// one-step residual SD of the fitted theta (the ensemble's noise).
+// robust one-step residual scale of the fitted theta (1.4826 MAD; the ensemble's noise): on tracked data the
+// RMS is dominated by the few steps at near-zero gaps (measured on the stop-and-go scenario: RMS 704 m/s^2).
+// Robust one-step fits take the same robust sigma.
 //
 // Standard errors: Ceres' covariance of the log-parameters scaled by the residual variance, mapped to natural
 // units by the delta method (se = theta se_log). For robust losses and for the trajectory fit (whose spacing
@@ -47,7 +49,7 @@ struct IdmFitOptions {
 struct IdmFitResult {
   models::IdmParameters parameters;
   models::IdmParameters standard_errors;  // same fields, natural units
-  double noise_sd_mps2 = 0;               // sigma: one-step residual SD
+  double noise_sd_mps2 = 0;               // sigma: one-step residual SD (robust scale; see above)
   double mean_log_likelihood = 0;         // per sample, one-step Gaussian
   double spacing_rmse_m = 0;              // trajectory fit only
   std::vector<std::string> on_bounds;     // parameters that ended on a bound ("v0", "tau", "d0", "a_max", "b")
