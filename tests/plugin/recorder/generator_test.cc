@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -164,6 +165,52 @@ TEST_F(TinyGeneration, SameSeedGivesByteIdenticalFilesAndAnotherSeedDoesNot) {
   }
   EXPECT_NE(ReadWholeFile(dir_->path() / "a/recorded_trackfiles/Tiny_Test/vehicle_tracks_000.csv"),
             ReadWholeFile(dir_->path() / "c/recorded_trackfiles/Tiny_Test/vehicle_tracks_000.csv"));
+}
+
+// Tracking noise: the same seed with and without it runs the same SUMO simulation, so the differences of the
+// recorded positions are the noise itself. They have the stated sd and the AR(1) lag-one correlation
+// exp(-0.1 s / correlation time), and a noisy track's velocities are the central differences of its positions.
+TEST(TrackingNoise, HasTheStatedSdAndCorrelationAndDrivesTheVelocities) {
+  testing::TempDir dir;
+  GenerateOptions o;
+  o.seed = 3;
+  o.progress = false;
+  o.out_dir = dir / "clean";
+  Generate(TinySpec(), o);
+  o.out_dir = dir / "noisy";
+  o.noise = {0.2, 1.0};
+  Generate(TinySpec(), o);
+  double sum2 = 0, lag_product = 0, lag_norm = 0;
+  long n = 0, pairs = 0;
+  for (int recording = 0;; ++recording) {
+    char name[96];
+    std::snprintf(name, sizeof name, "recorded_trackfiles/Tiny_Test/vehicle_tracks_%03d.csv", recording);
+    if (!fs::exists(dir / "clean" / name)) break;
+    const interaction::TrackTable clean = interaction::ReadTrackCsv(dir / "clean" / name).table;
+    const interaction::TrackTable noisy = interaction::ReadTrackCsv(dir / "noisy" / name).table;
+    ASSERT_EQ(clean.num_rows(), noisy.num_rows());
+    const auto same_track = [&](int i, int j) { return noisy.track_id[i] == noisy.track_id[j]; };
+    for (int i = 0; i < clean.num_rows(); ++i) {
+      // Both axes: x and y noise are independent draws of the same process.
+      const double e[2] = {noisy.x_m[i] - clean.x_m[i], noisy.y_m[i] - clean.y_m[i]};
+      for (double v : e) sum2 += v * v;
+      n += 2;
+      if (i == 0 || !same_track(i, i - 1)) continue;
+      const double previous[2] = {noisy.x_m[i - 1] - clean.x_m[i - 1], noisy.y_m[i - 1] - clean.y_m[i - 1]};
+      for (int k = 0; k < 2; ++k) {
+        lag_product += e[k] * previous[k];
+        lag_norm += previous[k] * previous[k];
+      }
+      pairs += 2;
+      if (i + 1 < clean.num_rows() && same_track(i, i + 1)) {
+        EXPECT_NEAR(noisy.vx_mps[i], (noisy.x_m[i + 1] - noisy.x_m[i - 1]) / 0.2, 0.011) << i;  // 3-decimal positions
+      }
+    }
+  }
+  ASSERT_GT(pairs, 2000);
+  std::printf("tracking noise: sd %.3f m, lag-1 correlation %.3f over %ld pairs\n", std::sqrt(sum2 / n), lag_product / lag_norm, pairs);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.2, 0.03);
+  EXPECT_NEAR(lag_product / lag_norm, std::exp(-0.1 / 1.0), 0.03);
 }
 
 TEST(GeneratorErrors, MissingNetFileIsAnInputError) {
