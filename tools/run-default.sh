@@ -5,7 +5,7 @@
 # evaluation, statistics, figures, report), then let the trained models drive in SUMO: AIDA behind replayed
 # recorded leads and a 30 % share of AIDA cars in mixed traffic on the default highway.
 # The same protocol runs on the stop-and-go scenario (out/paper_stop_and_go/report.md), with the IDM also
-# calibrated in closed loop (`--fit trajectory`). Outputs under out/ (override with AIDA_OUT); the report is
+# calibrated in closed loop (the variant idm-trajectory, `aida train --fit trajectory`). Outputs under out/ (override with AIDA_OUT); the report is
 # out/paper/report.md. AIDA_SEEDS=15 runs the full protocol.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,8 +30,7 @@ sg_dataset="$out/dataset/$sg.aidads"
 "$aida" generate --scenario scenarios/stop_and_go/scenario.json --out "$out/data_stop_and_go" --seed 1
 "$aida" preprocess --interaction-root "$out/data_stop_and_go" --scenario "$sg" \
   --config "$out/data_stop_and_go/maps/$sg.preprocess.json" --smooth sema:0.5 --out "$sg_dataset" --seed 0
-"$aida" paper --data "$sg_dataset" --out "$out/paper_stop_and_go" --seeds "$seeds"
-"$aida" train --model idm --fit trajectory --data "$sg_dataset" --out "$out/paper_stop_and_go/idm-trajectory-fit.json"
+"$aida" paper --data "$sg_dataset" --out "$out/paper_stop_and_go" --seeds "$seeds" --models idm,idm-trajectory,bc-mlp,bc-rnn,aida
 models="$out/paper/runs"
 "$aida_sumo" replay --data "$dataset" --model "$models/idm/seed0/idm-seed0.json" \
   --model "$models/aida/seed0/aida-seed0.json" --episodes 100 --out "$out/sumo/replay"

@@ -150,6 +150,25 @@ TEST(AidaCli, ConvertedHighdRunsThroughPreprocessingInBothDirections) {
   EXPECT_FALSE(std::filesystem::exists(dir / "root2"));
 }
 
+// Both IDM fits in one report: the paper's one-step fit and the closed-loop calibration (idm-trajectory).
+TEST(AidaCli, PaperReportsBothIdmFits) {
+  testing::TempDir dir;
+  testing::WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAida("paper -q --quick --seeds 2 --epochs 3 --episodes 4 --samples 5 --models idm,idm-trajectory,aida --data " + d + "/ds.aidads --out " + d +
+              "/paper");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string report = ReadWholeFile(dir / "paper/report.md");
+  EXPECT_THAT(report, HasSubstr("| parameter | IDM | IDM traj. | paper |"));
+  EXPECT_THAT(report, HasSubstr("IDM closed-loop calibration"));
+  const CsvTable idm = CsvTable::Read(dir / "paper/idm_parameters.csv");
+  ASSERT_EQ(idm.num_rows(), 4u);
+  EXPECT_EQ(idm.Text(2, idm.Column("model")), "idm-trajectory");
+  EXPECT_EQ(model_io::ReadModelFile(dir / "paper/runs/idm-trajectory/seed0/idm-trajectory-seed0.json").training["fit"], "trajectory");
+}
+
 TEST(AidaCli, MissingMapFailsWithItsPath) {
   testing::TempDir dir;
   const RunResult r = RunAida("preprocess -q --map /nonexistent/map.osm --tracks /nonexistent --out " + (dir / "d").string());

@@ -228,7 +228,7 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
   }
   std::string epochs;
   for (const std::string& m : r.models()) {
-    if (m == "idm") continue;
+    if (paper::VariantByName(m).model_type == "idm") continue;
     const nlohmann::json& tr = r.Run(m, r.SeedsOf(m).front()).training;
     epochs += fmt::format("{}{} {} at lr {}", epochs.empty() ? "" : ", ", paper::DisplayName(m), tr.value("epochs", 0), tr.value("learning_rate", 0.0));
   }
@@ -237,8 +237,12 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
     rows.push_back({"IDM fit", "Gaussian maximum likelihood by Ceres Levenberg-Marquardt to convergence", "maximum likelihood, 300 epochs of Adam at 0.005",
                     "the same optimum solved exactly; no epoch count to choose"});
   }
+  if (has("idm-trajectory")) {
+    rows.push_back({"IDM closed-loop calibration", "also run: spacing least squares behind the recorded leads (idm-trajectory)", "not in the paper",
+                    "the field's standard calibration (Punzo et al. 2021); the one-step fit runs to its bounds on noisy stop-and-go data"});
+  }
   for (const std::string& m : r.models()) {
-    if (m == "idm") continue;  // the first gradient-trained model's record (they share these options)
+    if (paper::VariantByName(m).model_type == "idm") continue;  // the first gradient-trained model's record (they share these options)
     const nlohmann::json& tr = r.Run(m, r.SeedsOf(m).front()).training;
     rows.push_back({"batch, clipping, weight decay",
                     fmt::format("{} episodes, gradient-norm clip {}, weight decay {}", tr.value("batch_episodes", 0), tr.value("clip_norm", 0.0),
@@ -441,7 +445,7 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--data", a->data, "car-following dataset (aida preprocess)")->required();
   cmd->add_option("--out,-o", a->out, "report directory (reruns resume in it)")->required();
   cmd->add_option("--seeds", a->seeds, "seeds 0..N-1 per model (paper: 15; --quick: 3)")->capture_default_str();
-  cmd->add_option("--models", a->models, "models to run (the paper's four; also aida-gauss, aida-s10, aida-s30, aida-h10, aida-k15, aida-diag, aida-pred5, aida-lambda<x>)")
+  cmd->add_option("--models", a->models, "models to run (the paper's four; also idm-trajectory, aida-gauss, aida-s10, aida-s30, aida-h10, aida-k15, aida-diag, aida-pred5, aida-lambda<x>)")
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_flag("--ablation", a->ablation, "also the ablations of the paper's fixed choices: no flow, S = 10/30, H = 10, K = 15, diagonal");

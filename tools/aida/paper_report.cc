@@ -154,13 +154,26 @@ void WriteReport(const fs::path& path, const PaperResults& r, const PaperResults
     md << '\n';
   }
 
-  if (std::find(r.models().begin(), r.models().end(), "idm") != r.models().end()) {
-    md << "## Fitted IDM parameters\n\nMean ± sd over seeds (paper Table IV beside; σ is the Gaussian action noise).\n\n"
-          "| parameter | this run | paper |\n|---|---:|---:|\n";
+  std::vector<std::string> idm_models;
+  for (const std::string& m : r.models()) {
+    if (!r.Run(m, r.SeedsOf(m).front()).idm_parameters.empty()) idm_models.push_back(m);
+  }
+  if (!idm_models.empty()) {
+    md << "## Fitted IDM parameters\n\nMean ± sd over seeds (paper Table IV beside; σ is the Gaussian action noise). IDM is the paper's "
+          "one-step maximum likelihood; IDM traj., when run, the closed-loop calibration (`aida train --fit trajectory`). A parameter "
+          "ending on its bound (v0 60 m/s, τ 0.05 s, d0 0.01 m, ...) is the fit failing, not a finding.\n\n| parameter |";
+    for (const std::string& m : idm_models) md << ' ' << paper::DisplayName(m) << " |";
+    md << " paper |\n|---|";
+    for (std::size_t i = 0; i < idm_models.size(); ++i) md << "---:|";
+    md << "---:|\n";
     for (std::size_t k = 0; k < kIdmParameterNames.size(); ++k) {
-      std::vector<double> v;
-      for (int seed : r.SeedsOf("idm")) v.push_back(r.Run("idm", seed).idm_parameters.at(k));
-      md << fmt::format("| {} | {} | {} |\n", kIdmSymbols[k], MeanSd(v, 3), kPaperIdm[k]);
+      md << "| " << kIdmSymbols[k] << " |";
+      for (const std::string& m : idm_models) {
+        std::vector<double> v;
+        for (int seed : r.SeedsOf(m)) v.push_back(r.Run(m, seed).idm_parameters.at(k));
+        md << ' ' << MeanSd(v, 3) << " |";
+      }
+      md << ' ' << kPaperIdm[k] << " |\n";
     }
     md << '\n';
   }

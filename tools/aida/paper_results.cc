@@ -95,7 +95,7 @@ SeedRun LoadSeedRun(const fs::path& dir, const fs::path& model_file, const std::
   run.num_parameters = static_cast<long>(file.parameters.size());
   run.hyperparameters = file.hyperparameters;
   run.training = file.training;
-  if (model == "idm") run.idm_parameters.assign(file.parameters.data(), file.parameters.data() + file.parameters.size());
+  if (file.model_type == "idm") run.idm_parameters.assign(file.parameters.data(), file.parameters.data() + file.parameters.size());
   return run;
 }
 
@@ -199,20 +199,23 @@ void PaperResults::WriteFiles(const fs::path& dir, const nlohmann::json& run_inf
                      {"df", c.welch.degrees_of_freedom}, {"p_two_sided", c.welch.p_two_sided}});
   }
   nlohmann::json idm = nlohmann::json::object();
-  idm_csv << "seed";
+  idm_csv << "model,seed";
   for (const std::string& n : kIdmParameterNames) idm_csv << ',' << n;
   idm_csv << '\n';
-  if (std::find(models_.begin(), models_.end(), "idm") != models_.end()) {
-    for (int seed : SeedsOf("idm")) {
-      idm_csv << seed;
-      for (double p : Run("idm", seed).idm_parameters) idm_csv << fmt::format(",{:.6g}", p);
+  // Every IDM-type model (the paper's one-step fit, and e.g. the closed-loop calibration idm-trajectory).
+  for (const std::string& model : models_) {
+    if (Run(model, SeedsOf(model).front()).idm_parameters.empty()) continue;
+    for (int seed : SeedsOf(model)) {
+      idm_csv << model << ',' << seed;
+      for (double p : Run(model, seed).idm_parameters) idm_csv << fmt::format(",{:.6g}", p);
       idm_csv << '\n';
     }
+    nlohmann::json& parameters = idm[model];
     for (std::size_t k = 0; k < kIdmParameterNames.size(); ++k) {
       std::vector<double> v;
-      for (int seed : SeedsOf("idm")) v.push_back(Run("idm", seed).idm_parameters.at(k));
+      for (int seed : SeedsOf(model)) v.push_back(Run(model, seed).idm_parameters.at(k));
       const double sd = evaluation::StandardDeviation(v);
-      idm[kIdmParameterNames[k]] = {{"mean", evaluation::Mean(v)}, {"sd", std::isnan(sd) ? nlohmann::json() : nlohmann::json(sd)}};
+      parameters[kIdmParameterNames[k]] = {{"mean", evaluation::Mean(v)}, {"sd", std::isnan(sd) ? nlohmann::json() : nlohmann::json(sd)}};
     }
   }
   WriteFileAtomically(dir / "seeds.csv", [&](std::ostream& os) { os << seeds_csv.str(); });

@@ -36,7 +36,7 @@ struct SeedRun {
   int seed = 0;
   std::filesystem::path dir, model_file;
   std::map<std::string, GroupMetrics> groups;  // by lane group
-  std::vector<double> idm_parameters;          // IDM only
+  std::vector<double> idm_parameters;          // IDM-type models only
   long num_parameters = 0;                     // of the model file
   nlohmann::json hyperparameters, training;    // the model file's records
   double wall_s = 0;                           // training + evaluation time of the job

@@ -17,6 +17,8 @@ constexpr int kPaperIdm = 6, kPaperBcMlp = 4125, kPaperBcRnn = 6465, kPaperAida 
 const std::vector<ModelVariant>& Registry() {
   static const std::vector<ModelVariant> variants = {
       {"idm", "IDM", "idm", {}, false, kPaperIdm, "Intelligent Driver Model, Gaussian action noise, Ceres maximum likelihood"},
+      {"idm-trajectory", "IDM traj.", "idm", {"--fit", "trajectory"}, false, kPaperIdm,
+       "IDM calibrated in closed loop behind the recorded leads (spacing RMSE; Punzo et al. 2021)"},
       {"bc-mlp", "BC-MLP", "bc-mlp", {}, false, kPaperBcMlp, "behaviour cloning, MLP 40-40-40"},
       {"bc-rnn", "BC-RNN", "bc-rnn", {}, false, kPaperBcRnn, "behaviour cloning, GRU 30 + MLP 30-30-30"},
       {"aida", "AIDA", "aida", {}, false, kPaperAida, "the paper's AIDA: S = 20, H = 30, full covariance, MADE flow 2 x 30"},
