@@ -23,6 +23,11 @@ dataset="$out/dataset/$scenario.aidads"
 "$aida" preprocess --interaction-root "$out/data" --scenario "$scenario" \
   --config "$out/data/maps/$scenario.preprocess.json" --out "$dataset" --seed 0
 "$aida" paper --data "$dataset" --out "$out/paper" --seeds "$seeds"
+models="$out/paper/runs"
+"$aida_sumo" replay --data "$dataset" --model "$models/idm/seed0/idm-seed0.json" \
+  --model "$models/aida/seed0/aida-seed0.json" --episodes 100 --out "$out/sumo/replay"
+"$aida_sumo" run -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --share-model "$models/aida/seed0/aida-seed0.json" \
+  --end 900 --seed 1 --out "$out/sumo/mixed"
 # The second embedded scenario: stop-and-go waves behind a lane drop, mixed drivers, tracking noise
 # (scenarios/stop_and_go/); smoothed as real tracked data is, then the same protocol with its own report.
 sg=AIDA_Stop_And_Go
@@ -31,8 +36,3 @@ sg_dataset="$out/dataset/$sg.aidads"
 "$aida" preprocess --interaction-root "$out/data_stop_and_go" --scenario "$sg" \
   --config "$out/data_stop_and_go/maps/$sg.preprocess.json" --smooth sema:0.5 --out "$sg_dataset" --seed 0
 "$aida" paper --data "$sg_dataset" --out "$out/paper_stop_and_go" --seeds "$seeds" --models idm,idm-trajectory,bc-mlp,bc-rnn,aida
-models="$out/paper/runs"
-"$aida_sumo" replay --data "$dataset" --model "$models/idm/seed0/idm-seed0.json" \
-  --model "$models/aida/seed0/aida-seed0.json" --episodes 100 --out "$out/sumo/replay"
-"$aida_sumo" run -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --share-model "$models/aida/seed0/aida-seed0.json" \
-  --end 900 --seed 1 --out "$out/sumo/mixed"
