@@ -5,13 +5,14 @@
 
 #include <algorithm>
 #include <cctype>
-#include <charconv>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/error.h"
+#include "core/number_text.h"
 
 namespace aida {
 
@@ -86,13 +87,10 @@ inline std::vector<std::size_t> FindColumns(const std::vector<std::string_view>&
 }
 
 inline double NumberField(std::string_view text, const std::string& source, long line, const std::string& field) {
-  double value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-    throw InputError({source, line, field}, "not a number: '" + std::string(text) + "'");
-  }
-  if (!std::isfinite(value)) throw InputError({source, line, field}, "value must be finite");
-  return value;
+  const std::optional<double> value = ParseNumber(text);
+  if (!value) throw InputError({source, line, field}, "not a number: '" + std::string(text) + "'");
+  if (!std::isfinite(*value)) throw InputError({source, line, field}, "value must be finite");
+  return *value;
 }
 
 inline int IntegerField(std::string_view text, const std::string& source, long line, const std::string& field) {

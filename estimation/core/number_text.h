@@ -9,10 +9,17 @@
 
 namespace aida {
 
-inline std::optional<double> ParseFiniteNumber(std::string_view text) {
+// The whole text as one number, NaN and infinities included.
+inline std::optional<double> ParseNumber(std::string_view text) {
   double value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+inline std::optional<double> ParseFiniteNumber(std::string_view text) {
+  const std::optional<double> value = ParseNumber(text);
+  if (!value || !std::isfinite(*value)) return std::nullopt;
   return value;
 }
 

@@ -6,15 +6,13 @@
 namespace aida::interaction {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // sinc(2 f_c tau) w(tau / T) with the Blackman window; 0 outside |tau| <= T.
 double Kernel(double tau_s, const ResamplingFilter& f) {
   if (std::abs(tau_s) >= f.half_width_s) return 0.0;
   const double u = 2.0 * f.cutoff_hz * tau_s;
-  const double sinc = u == 0.0 ? 1.0 : std::sin(kPi * u) / (kPi * u);
+  const double sinc = u == 0.0 ? 1.0 : std::sin(M_PI * u) / (M_PI * u);
   const double r = tau_s / f.half_width_s;  // -1..1
-  const double window = 0.42 + 0.5 * std::cos(kPi * r) + 0.08 * std::cos(2.0 * kPi * r);
+  const double window = 0.42 + 0.5 * std::cos(M_PI * r) + 0.08 * std::cos(2.0 * M_PI * r);
   return sinc * window;
 }
 

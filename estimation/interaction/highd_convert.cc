@@ -12,7 +12,6 @@
 namespace aida::interaction {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMapMargin_m = 5.0;  // lanelets reach this far beyond the outermost observed centre
 
 // A lane between two neighbouring markings of one carriageway, as lanelets (see the header).
@@ -99,7 +98,7 @@ ConvertedScenario ConvertHighd(const HighdRecording& recording) {
     const std::vector<double> y10 = ResampleBandLimited(cy, rate_hz, offset_s, kConvertedRate_hz, count);
     const std::vector<double> vx10 = ResampleBandLimited(vx, rate_hz, offset_s, kConvertedRate_hz, count);
     const std::vector<double> vy10 = ResampleBandLimited(vy, rate_hz, offset_s, kConvertedRate_hz, count);
-    const double road_rad = meta.driving_direction == 1 ? kPi : 0.0;
+    const double road_rad = meta.driving_direction == 1 ? M_PI : 0.0;
     for (int k = 0; k < count; ++k) {
       const long frame10 = k_first + k;
       TrackRow t;

@@ -144,9 +144,8 @@ int RunTrain(const TrainArgs& a) {
       }
     }
     const auto start = std::chrono::steady_clock::now();
-    training::IdmFitOptions& fit_options = idm_options;
-    fit_options.initial = IdmInitialGuess(a.seed);
-    const models::IdmParameters& initial = fit_options.initial;
+    idm_options.initial = IdmInitialGuess(a.seed);
+    const models::IdmParameters& initial = idm_options.initial;
     training::IdmFitResult fit;
     if (a.idm_fit == "trajectory") {
       std::vector<training::IdmTrajectory> trajectories;
@@ -162,9 +161,9 @@ int RunTrain(const TrainArgs& a) {
         }
         trajectories.push_back(std::move(t));
       }
-      fit = training::FitIdmTrajectories(trajectories, samples, fit_options);
+      fit = training::FitIdmTrajectories(trajectories, samples, idm_options);
     } else {
-      fit = training::FitIdm(samples, fit_options);
+      fit = training::FitIdm(samples, idm_options);
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto& p = fit.parameters;
