@@ -19,6 +19,9 @@ aida_add_test(preprocess_test SOURCES estimation/preprocess/preprocess_test.cc e
 aida_add_test(cli_test SOURCES tools/aida_cli_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
 target_compile_definitions(cli_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>")
 add_dependencies(cli_test aida)
+aida_add_test(idm_recovery_test SOURCES tools/idm_recovery_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
+target_compile_definitions(idm_recovery_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>")
+add_dependencies(idm_recovery_test aida)
 
 if(AIDA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

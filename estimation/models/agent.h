@@ -58,12 +58,15 @@ class DriverAgent {
 
 class IdmAgent final : public DriverAgent {
  public:
+  static constexpr double kStep_s = 0.1;  // the data's and the simulators' step
   explicit IdmAgent(const IdmParameters& parameters) : parameters_(parameters) {}
   void Reset() override {}
   void Observe(const features::CarFollowingObservation& o) override { observation_ = o; }
   const Eigen::VectorXd& ActionProbabilities() const override { return EmptyVector(); }
+  // The rule's acceleration as realised over one 0.1 s step (a car at rest stays at rest; idm.h).
   double SampleAcceleration(std::mt19937_64&) override {
-    return IdmAcceleration(parameters_, observation_.speed_mps, observation_.gap_m, observation_.rel_speed_mps);
+    const double a = IdmAcceleration(parameters_, observation_.speed_mps, observation_.gap_m, observation_.rel_speed_mps);
+    return RealisedAcceleration(a, observation_.speed_mps, kStep_s);
   }
 
  private:

@@ -33,6 +33,16 @@ T IdmAcceleration(const T& speed_mps, const T& gap_m, const T& rel_speed_mps, co
   return a_max * (T(1) - ratio2 * ratio2 - gap_ratio * gap_ratio);
 }
 
+// The acceleration a model realises over a step of step_s: a car does not reverse, so a brake that would
+// take the speed below zero within the step stops it instead, max(a, -v / step). For a car at rest behind
+// its lead the rule asks for a < 0 whenever d < d0, but the car stays at rest; scoring the rule's a against
+// the recorded 0 biases a one-step fit (measured on a one-IDM SUMO recording: d0 16 % low, tau 9 % high).
+template <typename T>
+T RealisedAcceleration(const T& accel_mps2, const T& speed_mps, double step_s) {
+  const T floor = -speed_mps / step_s;
+  return accel_mps2 < floor ? floor : accel_mps2;
+}
+
 inline double IdmAcceleration(const IdmParameters& p, double speed_mps, double gap_m, double rel_speed_mps) {
   return IdmAcceleration(speed_mps, gap_m, rel_speed_mps, p.desired_speed_mps, p.time_headway_s, p.min_gap_m,
                          p.max_accel_mps2, p.comfort_decel_mps2);

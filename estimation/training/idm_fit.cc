@@ -33,8 +33,8 @@ class IdmBlockResidual {
             b = exp(log_theta[4]);
     for (int i = 0; i < count_; ++i) {
       const IdmSample& s = samples_[i];
-      residuals[i] = T(s.accel_mps2) - models::IdmAcceleration(T(s.speed_mps), T(s.gap_m), T(s.rel_speed_mps), v0,
-                                                               tau, d0, a_max, b);
+      const T a = models::IdmAcceleration(T(s.speed_mps), T(s.gap_m), T(s.rel_speed_mps), v0, tau, d0, a_max, b);
+      residuals[i] = T(s.accel_mps2) - models::RealisedAcceleration(a, T(s.speed_mps), kStep_s);
     }
     return true;
   }
@@ -160,7 +160,8 @@ void OneStepNoise(const std::vector<IdmSample>& samples, const models::IdmParame
   residuals.reserve(samples.size());
   double sum = 0;
   for (const IdmSample& s : samples) {
-    residuals.push_back(s.accel_mps2 - models::IdmAcceleration(p, s.speed_mps, s.gap_m, s.rel_speed_mps));
+    const double a = models::IdmAcceleration(p, s.speed_mps, s.gap_m, s.rel_speed_mps);
+    residuals.push_back(s.accel_mps2 - models::RealisedAcceleration(a, s.speed_mps, kStep_s));
     sum += residuals.back() * residuals.back();
   }
   double variance = sum / static_cast<double>(std::max<std::size_t>(1, samples.size()));

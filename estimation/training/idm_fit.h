@@ -2,7 +2,9 @@
 // every parameter log-parameterised (positivity) and bounded to a physical range.
 //
 // One-step fit (the paper's method, `FitIdm`): with one shared sigma the likelihood is maximised by the
-// least-squares theta on residuals a_t - IDM(.), and sigma^2 is then the mean squared residual. Optionally
+// least-squares theta on residuals a_t - max(IDM(.), -v_t / 0.1 s), and sigma^2 is then the mean squared
+// residual. The max is the realised acceleration (models::RealisedAcceleration): a car at rest does not
+// reverse, so its recorded 0 is no evidence against a rule asking for a brake. Optionally
 // robust (Huber or Cauchy loss of scale delta on the residuals): on tracked data a few steps with a tiny gap,
 // where (s*/d)^2 explodes, or a differentiated noise spike, can otherwise pull theta onto its bounds.
 //

@@ -119,7 +119,7 @@ void WriteRouteFile(const std::filesystem::path& path, const ScenarioSpec& spec,
       const FlowSpec& flow = *std::find_if(spec.flows.begin(), spec.flows.end(), [&](const FlowSpec& f) { return f.id == d.flow_id; });
       out << "  <vehicle id=\"" << d.vehicle_id << "\" type=\"" << d.type_id << "\" route=\"r_" << d.flow_id
           << "\" depart=\"" << number << "\" departLane=\"" << flow.depart_lane << "\" departSpeed=\""
-          << flow.depart_speed << "\"/>\n";
+          << flow.depart_speed << "\" departPos=\"" << flow.depart_pos << "\"/>\n";
     }
     out << "</routes>\n";
   });

@@ -105,6 +105,7 @@ ScenarioSpec ReadScenarioSpec(const std::filesystem::path& path) {
       if (f.contains("amplitude")) flow.amplitude = r.Number(f, "amplitude", "flows." + flow.id + ".");
       if (f.contains("depart_lane")) flow.depart_lane = r.Text(f, "depart_lane", "flows." + flow.id + ".");
       if (f.contains("depart_speed")) flow.depart_speed = r.Text(f, "depart_speed", "flows." + flow.id + ".");
+      if (f.contains("depart_pos")) flow.depart_pos = r.Text(f, "depart_pos", "flows." + flow.id + ".");
       if (flow.veh_per_h < 0 || std::abs(flow.amplitude) >= 1) r.Fail("flows." + flow.id, "needs veh_per_h >= 0 and |amplitude| < 1");
       s.flows.push_back(flow);
     }

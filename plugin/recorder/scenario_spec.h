@@ -35,7 +35,9 @@ struct FlowSpec {
   std::vector<std::string> edges;
   double veh_per_h = 0;
   double period_s = 0, amplitude = 0;  // rate(t) = veh_per_h * demand * (1 + amplitude sin(2 pi t / period))
-  std::string depart_lane = "random", depart_speed = "max";
+  // SUMO's departLane, departSpeed and departPos; departPos "last" inserts behind the last vehicle, which
+  // keeps a single-lane entry from capping the inflow below the demand.
+  std::string depart_lane = "random", depart_speed = "max", depart_pos = "base";
 };
 
 // Tracking noise of the recorded positions (recorder/region_recorder.h); sd 0: exact positions.
