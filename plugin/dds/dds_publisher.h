@@ -48,7 +48,7 @@ inline constexpr const char* kEventTopic = "aida/event";
 enum class TopicKind { kStep, kMetadata, kEvent };
 dds_qos* TopicQos(TopicKind kind);
 
-enum class EventKind { kRunStart = 0, kRunEnd = 1, kAttach = 2, kDetach = 3, kCollision = 4 };
+enum class EventKind { kRunStart = 0, kRunEnd = 1, kAttach = 2, kDetach = 3, kCollision = 4, kIntervention = 5 };
 
 struct PublisherOptions {
   int domain = 0;

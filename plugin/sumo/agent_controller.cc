@@ -6,6 +6,10 @@
 #include <cmath>
 #include <set>
 
+#include <filesystem>
+
+#include <fmt/core.h>
+
 #include "core/error.h"
 #include "core/random.h"
 #include "model_io/model_file.h"
@@ -31,6 +35,7 @@ AgentController::AgentController(ControllerOptions options) : options_(std::move
   }
   if (options_.share > 0 && options_.share_model.empty()) throw InputError({"controller", 0, "share_model"}, "a share needs a model");
   step_s_ = libsumo::Simulation::getDeltaT();
+  if (options_.envelope_margin_m >= 0) envelope_.emplace(options_.envelope_margin_m, step_s_);
   for (const auto& [type, path] : options_.model_by_type) ModelIndex(path, "vType '" + type + "'");
   if (!options_.share_model.empty()) ModelIndex(options_.share_model, "the share model");
   // Fail at start for every vType of the loaded scenario that names a model.
@@ -87,6 +92,9 @@ void AgentController::Attach(const std::string& id) {
   v.agent->Reset();
   v.rng = std::make_unique<std::mt19937_64>(VehicleSeed(options_.seed, id));
   v.min_gap_m = libsumo::Vehicle::getMinGap(id);
+  v.max_accel_mps2 = libsumo::Vehicle::getAccel(id);
+  v.limits.decel_mps2 = libsumo::Vehicle::getDecel(id);
+  v.limits.emergency_decel_mps2 = std::max(v.limits.decel_mps2, libsumo::Vehicle::getEmergencyDecel(id));
   libsumo::Vehicle::setSpeedMode(id, options_.speed_mode);
   if (options_.lane_change_mode >= 0) libsumo::Vehicle::setLaneChangeMode(id, options_.lane_change_mode);
   index_[id] = vehicles_.size();
@@ -126,10 +134,12 @@ void AgentController::Release(const std::string& id, long ControllerSummary::*co
   Notify(ControllerEvent::Kind::kDetach, id, "", reason);
 }
 
-void AgentController::Report(const Vehicle& v, double speed_after_mps) {
+void AgentController::Report(Vehicle& v, double speed_after_mps) {
   const double realised_mps2 = (speed_after_mps - v.speed_mps) / step_s_;
   ++summary_.agent_steps;
+  ++summary_.agent_steps_by_model[models_[v.model].path];
   summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
+  v.history.Push(v.commanded_accel_mps2, realised_mps2);
   speed_sum_mps_ += speed_after_mps;
   summary_.mean_controlled_speed_mps = speed_sum_mps_ / static_cast<double>(summary_.agent_steps);
   if (!callback_) return;
@@ -142,6 +152,8 @@ void AgentController::Report(const Vehicle& v, double speed_after_mps) {
   s.sampled_accel_mps2 = v.sampled_accel_mps2;
   s.commanded_accel_mps2 = v.commanded_accel_mps2;
   s.realised_accel_mps2 = realised_mps2;
+  s.bounded = v.bounded;
+  s.intervened = v.intervened;
   s.speed_mps = speed_after_mps;
   s.agent = v.agent.get();
   callback_(s);
@@ -154,6 +166,65 @@ const AgentController::Vehicle* AgentController::ControlledLeader(Vehicle& v) co
   if (it == index_.end()) return nullptr;
   v.leader_slot = it->second;
   return &vehicles_[it->second];
+}
+
+void AgentController::Command(Vehicle& v, double accel_mps2, double time_s) {
+  v.sampled_accel_mps2 = accel_mps2;
+  const double bounded_mps2 = std::clamp(accel_mps2, -v.limits.emergency_decel_mps2, v.max_accel_mps2);
+  v.bounded = bounded_mps2 != accel_mps2;
+  summary_.bounded_steps += v.bounded;
+  v.commanded_mps = std::max(0.0, v.speed_mps + bounded_mps2 * step_s_);
+  v.intervened = false;
+  if (envelope_ && !v.leader.empty()) {
+    const EnvelopeDecision d = envelope_->Filter(v.limits, {v.speed_mps, v.leader_gap_m, v.leader_speed_mps, v.leader_decel_mps2}, v.commanded_mps);
+    if (d.intervened) {
+      v.intervened = true;
+      ++summary_.interventions_by_model[models_[v.model].path];
+      Notify(ControllerEvent::Kind::kIntervention, v.id, v.leader,
+             fmt::format("model {:.3f} m/s; applied {:.3f} m/s; gap {:.2f} m; leader {:.2f} m/s", v.commanded_mps, d.speed_mps, v.leader_gap_m,
+                         v.leader_speed_mps));
+      v.commanded_mps = d.speed_mps;
+    }
+  }
+  v.commanded_accel_mps2 = (v.commanded_mps - v.speed_mps) / step_s_;
+  v.step_time_s = time_s;
+  v.commanded = true;
+}
+
+ContactParty AgentController::Party(const std::string& id) const {
+  ContactParty p;
+  p.vehicle = id;
+  const auto it = index_.find(id);
+  if (it != index_.end()) {
+    const Vehicle& v = vehicles_[it->second];
+    p.controlled = true;
+    p.model = std::filesystem::path(models_[v.model].path).stem().string();
+    p.decel_mps2 = v.limits.decel_mps2;
+    p.history = &v.history;
+  }
+  try {
+    if (!p.controlled) {
+      p.model = "sumo:" + libsumo::Vehicle::getTypeID(id);
+      p.decel_mps2 = libsumo::Vehicle::getDecel(id);
+    }
+    p.speed_mps = libsumo::Vehicle::getSpeed(id);
+  } catch (const libsumo::TraCIException&) {
+    p.speed_mps = std::nan("");  // already removed by SUMO (collision.action remove/teleport)
+  }
+  return p;
+}
+
+void AgentController::RecordContact(const std::string& collider, const std::string& victim, const std::string& type) {
+  Contact c;
+  c.time_s = libsumo::Simulation::getTime();
+  c.type = type;
+  c.striker = Party(collider);
+  c.struck = Party(victim);
+  c.contact_class = ClassifyContact(c.striker, c.struck);
+  summary_.primary_contacts += c.contact_class == ContactClass::kPrimary;
+  summary_.secondary_contacts += c.contact_class == ContactClass::kSecondary;
+  Notify(ControllerEvent::Kind::kCollision, collider, victim, type + " " + ContactClassName(c.contact_class));
+  if (contact_callback_) contact_callback_(c);
 }
 
 void AgentController::BeforeStep() {
@@ -172,9 +243,12 @@ void AgentController::BeforeStep() {
   }
   for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished, "vanished");
   for (Vehicle& v : vehicles_) {
-    const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(v.id, features::kNoLeadGap_m);
+    // The envelope needs the leader as far as the follower's stopping distance, which may exceed 60 m.
+    const double lookahead_m =
+        envelope_ ? std::max(features::kNoLeadGap_m, envelope_->LookaheadDistance(v.limits, v.speed_mps, v.max_accel_mps2)) : features::kNoLeadGap_m;
+    const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(v.id, lookahead_m);
     const double gap_m = leader.second + v.min_gap_m;  // getLeader excludes the ego's minGap
-    if (leader.first.empty() || gap_m > features::kNoLeadGap_m) {
+    if (leader.first.empty() || gap_m > lookahead_m) {
       v.leader.clear();
       v.observation = features::ObserveNoLead(v.speed_mps);
       continue;
@@ -182,10 +256,13 @@ void AgentController::BeforeStep() {
     if (leader.first != v.leader) {
       v.leader = leader.first;
       v.leader_width_m = libsumo::Vehicle::getWidth(v.leader);
+      v.leader_decel_mps2 = libsumo::Vehicle::getDecel(v.leader);
     }
     const Vehicle* controlled_leader = ControlledLeader(v);
-    const double leader_speed_mps = controlled_leader ? controlled_leader->speed_mps : libsumo::Vehicle::getSpeed(v.leader);
-    v.observation = features::ObserveGap(gap_m, v.speed_mps, leader_speed_mps, v.leader_width_m);
+    v.leader_gap_m = gap_m;
+    v.leader_speed_mps = controlled_leader ? controlled_leader->speed_mps : libsumo::Vehicle::getSpeed(v.leader);
+    v.observation = gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
+                                                   : features::ObserveGap(gap_m, v.speed_mps, v.leader_speed_mps, v.leader_width_m);
   }
   // Phase 2: the agents of each model observe together; then every agent acts.
   for (Model& m : models_) {
@@ -197,14 +274,7 @@ void AgentController::BeforeStep() {
     models_[v.model].observations.push_back(v.observation);
   }
   for (Model& m : models_) m.fleet->Observe(m.members.data(), m.observations.data(), m.members.size());
-  for (Vehicle& v : vehicles_) {
-    const double accel_mps2 = v.agent->SampleAcceleration(*v.rng);
-    v.sampled_accel_mps2 = accel_mps2;
-    v.commanded_mps = std::max(0.0, v.speed_mps + accel_mps2 * step_s_);
-    v.commanded_accel_mps2 = (v.commanded_mps - v.speed_mps) / step_s_;
-    v.step_time_s = time_s;
-    v.commanded = true;
-  }
+  for (Vehicle& v : vehicles_) Command(v, v.agent->SampleAcceleration(*v.rng), time_s);
   // Phase 3: command.
   for (const Vehicle& v : vehicles_) libsumo::Vehicle::setSpeed(v.id, v.commanded_mps);
 }
@@ -219,7 +289,7 @@ void AgentController::AfterStep() {
     if (std::find(colliding_.begin(), colliding_.end(), now.back()) != colliding_.end()) continue;
     ++summary_.collisions;
     summary_.controlled_collisions += controls(c.collider) || controls(c.victim);
-    Notify(ControllerEvent::Kind::kCollision, c.collider, c.victim, c.type);
+    RecordContact(c.collider, c.victim, c.type);
   }
   colliding_ = std::move(now);
   for (const std::string& id : libsumo::Simulation::getDepartedIDList()) Attach(id);

@@ -13,8 +13,10 @@
 //
 // Each step, per controlled vehicle: speed v and leader from SUMO (getLeader's gap excludes the ego's minGap;
 // the bridge adds it back once, giving the bumper gap preprocessing computes; no leader within 60 m is the
-// no-lead observation), the agent's acceleration a, and setSpeed(max(0, v + a dt)) under the configured
-// speed mode. The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
+// no-lead observation), the agent's acceleration a clipped to the vType's [-emergencyDecel, accel] (the
+// physical bounds), and setSpeed(max(0, v + a dt)) under the configured speed mode; with the envelope on,
+// that speed is first filtered by it (safety_envelope.h; the leader is then looked for as far ahead as the
+// follower's stopping distance, beyond the 60 m of the observation). The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
 // reported then (step callback) beside the commanded one. BeforeStep works in phases: read all vehicles
 // from SUMO, step all agents of each model together (models::FleetObserver: one matrix-matrix product per
 // layer for the BC networks), sample and command all speeds.
@@ -24,6 +26,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <unordered_map>
@@ -31,6 +34,8 @@
 
 #include "features/car_following_features.h"
 #include "model_io/agent_factory.h"
+#include "sumo/contacts.h"
+#include "sumo/safety_envelope.h"
 
 namespace aida::sumo {
 
@@ -46,6 +51,9 @@ struct ControllerOptions {
   int speed_mode = 0;
   int lane_change_mode = -1;  // -1 keeps SUMO's default
   std::uint64_t seed = 0;     // each vehicle's sampling stream: seed and vehicle id
+  // The minimal-intervention envelope (safety_envelope.h) between every model and SUMO, with this
+  // standstill margin; off when negative.
+  double envelope_margin_m = -1;
 };
 
 // One controlled vehicle's step, reported when the next step reads its outcome (so a vehicle's last step
@@ -56,18 +64,22 @@ struct ControlledStep {
   const std::string* model = nullptr;  // model file
   const std::string* leader = nullptr; // empty when none within 60 m
   features::CarFollowingObservation observation;
-  double sampled_accel_mps2 = 0;  // the agent's acceleration (an action's mean), before the v >= 0 clip
+  double sampled_accel_mps2 = 0;  // the agent's acceleration (an action's mean), before any bound
   double commanded_accel_mps2 = 0, realised_accel_mps2 = 0;
+  bool bounded = false;     // the command was clipped to the vType's [-emergencyDecel, accel]
+  bool intervened = false;  // the envelope replaced the command
   double speed_mps = 0;  // after the step
   const models::DriverAgent* agent = nullptr;  // belief and action distribution of this step
 };
 
 // Agent lifetime and contacts, as they happen.
 struct ControllerEvent {
-  enum class Kind { kAttach, kDetach, kCollision } kind = Kind::kAttach;
+  enum class Kind { kAttach, kDetach, kCollision, kIntervention } kind = Kind::kAttach;
   double time_s = 0;
-  std::string vehicle, other;  // other: the victim of a collision
-  std::string detail;          // attach: the model file; detach: arrived, teleported or vanished
+  std::string vehicle, other;  // other: the victim of a collision, the leader of an intervention
+  // attach: the model file; detach: arrived, teleported or vanished; collision: SUMO's type and the
+  // contact class; intervention: the model's and the applied speed
+  std::string detail;
 };
 
 struct ControllerSummary {
@@ -75,9 +87,13 @@ struct ControllerSummary {
   long agent_steps = 0;
   long clipped_steps = 0;        // realised acceleration differs from the commanded one by > 1e-6 m/s^2
   long released_arrived = 0, released_teleported = 0, released_vanished = 0;
+  long bounded_steps = 0;        // commands clipped to the vType's [-emergencyDecel, accel]
   long collisions = 0;           // distinct collider/victim contacts, counted once while they last
   long controlled_collisions = 0;  // of those, involving a controlled vehicle
+  long primary_contacts = 0, secondary_contacts = 0;  // contacts.h
   double mean_controlled_speed_mps = 0;
+  // Per model file: agent steps and envelope interventions.
+  std::map<std::string, long> agent_steps_by_model, interventions_by_model;
 };
 
 class AgentController {
@@ -95,6 +111,8 @@ class AgentController {
 
   void set_step_callback(std::function<void(const ControlledStep&)> callback) { callback_ = std::move(callback); }
   void set_event_callback(std::function<void(const ControllerEvent&)> callback) { event_callback_ = std::move(callback); }
+  // Every contact onset, explained (contacts.h).
+  void set_contact_callback(std::function<void(const Contact&)> callback) { contact_callback_ = std::move(callback); }
   // The loaded models: file and contents, in the order they were first needed.
   std::vector<std::pair<std::string, const model_io::ModelFile*>> models() const;
   const ControllerSummary& summary() const { return summary_; }
@@ -118,12 +136,18 @@ class AgentController {
     std::unique_ptr<models::DriverAgent> agent;
     std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
     double min_gap_m = 0;
+    double max_accel_mps2 = 0;             // the vType's accel
+    EnvelopeVehicle limits;                // the vType's decel and emergencyDecel
+    AccelerationHistory history;           // the last 3 s, for contacts
     double speed_mps = 0;                  // at the start of this step
     double commanded_mps = 0, commanded_accel_mps2 = 0, sampled_accel_mps2 = 0;
     bool commanded = false;                // commanded in the previous step (its outcome is pending)
+    bool bounded = false, intervened = false;
     double step_time_s = 0;                // start of the commanded step
     std::string leader;
     double leader_width_m = 0;             // cached while the leader stays the same
+    double leader_decel_mps2 = 0;
+    double leader_gap_m = 0, leader_speed_mps = 0;  // this step's, also beyond the 60 m observation range
     std::size_t leader_slot = SIZE_MAX;    // the leader's slot in vehicles_ when last found there
     features::CarFollowingObservation observation;
   };
@@ -133,9 +157,13 @@ class AgentController {
   void Attach(const std::string& vehicle);
   void Release(const std::string& vehicle, long ControllerSummary::*counter, const char* reason);
   void Notify(ControllerEvent::Kind kind, const std::string& vehicle, const std::string& other, const std::string& detail);
-  void Report(const Vehicle& v, double speed_after_mps);
+  void Report(Vehicle& v, double speed_after_mps);
   // v's leader when it is controlled too (its speed is then in the table), else nullptr.
   const Vehicle* ControlledLeader(Vehicle& v) const;
+  // The model's acceleration bounded by the vType, then through the envelope: the speed to command.
+  void Command(Vehicle& v, double accel_mps2, double time_s);
+  ContactParty Party(const std::string& vehicle) const;
+  void RecordContact(const std::string& collider, const std::string& victim, const std::string& type);
 
   ControllerOptions options_;
   double step_s_ = 0.1;
@@ -146,6 +174,8 @@ class AgentController {
   std::vector<std::pair<std::string, std::string>> colliding_;  // contacts of the previous step
   std::function<void(const ControlledStep&)> callback_;
   std::function<void(const ControllerEvent&)> event_callback_;
+  std::function<void(const Contact&)> contact_callback_;
+  std::optional<SafetyEnvelope> envelope_;
   ControllerSummary summary_;
   double speed_sum_mps_ = 0;
 };

@@ -65,6 +65,7 @@ const char* EventName(aida_dds_EventKind k) {
     case aida_dds_ATTACH: return "attach";
     case aida_dds_DETACH: return "detach";
     case aida_dds_COLLISION: return "collision";
+    case aida_dds_INTERVENTION: return "intervention";
   }
   return "unknown";
 }

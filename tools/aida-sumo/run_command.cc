@@ -1,8 +1,11 @@
 // `aida-sumo run`: a SUMO scenario (.sumocfg, or net + routes) in which the vehicles whose vType names a
 // model (<param key="aida.model" .../>, --model TYPE=FILE) or a seeded --share of the others are driven by
 // trained agents; everyone else by SUMO. Outputs in --out: summary.json (vehicles per model, collisions,
-// throughput, speeds, headway quantiles, commanded-vs-realised clipping), headways.csv (1 Hz samples of
-// every vehicle) and, with --fcd, controlled_fcd.csv (every controlled vehicle-step).
+// throughput, speeds, headway quantiles, commanded-vs-realised clipping, contacts per million vehicle-km,
+// envelope interventions per model), headways.csv (1 Hz samples of every vehicle), contacts.csv (every
+// contact onset, explained: plugin/sumo/contacts.h), interventions.csv (with --safety envelope: every step
+// in which the envelope replaced a command) and, with --fcd, controlled_fcd.csv (every controlled
+// vehicle-step).
 #include <fmt/core.h>
 #include <libsumo/libsumo.h>
 
@@ -27,9 +30,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RunArgs {
-  std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model";
+  std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model", safety = "none";
   std::vector<std::string> models, sumo_options;
-  double share = 0, end_s = -1;
+  double share = 0, end_s = -1, envelope_margin_m = 0.5;
   int lane_change_mode = -1, seed = 0;
   bool fcd = false, quiet = false, dds = false;
   int dds_domain = 0;
@@ -74,14 +77,22 @@ int RunScenario(const RunArgs& a) {
   options.speed_mode = ParseSpeedMode(a.speed_mode);
   options.lane_change_mode = a.lane_change_mode;
   options.seed = static_cast<std::uint64_t>(a.seed);
+  if (a.safety == "envelope") options.envelope_margin_m = a.envelope_margin_m;
 
   sumo::SumoSession session(args);
   sumo::AgentController controller(options);  // fails here for a bad model
-  AtomicFileWriter fcd, headways;
+  AtomicFileWriter fcd, headways, contacts, interventions;
   if (!a.out.empty()) {
     fs::create_directories(a.out);
     headways.Open(fs::path(a.out) / "headways.csv");
     headways.stream() << "time_s,vehicle,controlled,speed_mps,gap_m,time_headway_s\n";
+    contacts.Open(fs::path(a.out) / "contacts.csv");
+    contacts.stream() << sumo::ContactCsvHeader();
+    controller.set_contact_callback([&contacts](const sumo::Contact& c) { contacts.stream() << sumo::ContactCsvRow(c); });
+    if (options.envelope_margin_m >= 0) {
+      interventions.Open(fs::path(a.out) / "interventions.csv");
+      interventions.stream() << "time_s,vehicle,leader,detail\n";
+    }
     if (a.fcd) {
       fcd.Open(fs::path(a.out) / "controlled_fcd.csv");
       fcd.stream() << "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader\n";
@@ -93,20 +104,27 @@ int RunScenario(const RunArgs& a) {
                                 fs::path(*s.model).stem().string(), p.x, p.y, s.speed_mps, s.observation.gap_m, s.observation.rel_speed_mps,
                                 s.observation.tau_inv_per_s, s.commanded_accel_mps2, s.realised_accel_mps2, *s.leader);
   };
-  // Streaming (--dds): every agent step, model metadata and agent/collision events.
+  const auto write_intervention = [&interventions](const sumo::ControllerEvent& e) {
+    if (e.kind != sumo::ControllerEvent::Kind::kIntervention || !interventions.is_open()) return;
+    interventions.stream() << fmt::format("{:.1f},{},{},{}\n", e.time_s, e.vehicle, e.other, e.detail);
+  };
+  // Streaming (--dds): every agent step, model metadata and agent/collision/intervention events.
   std::unique_ptr<dds::StepPublisher> publisher;
   if (a.dds) {
     publisher = std::make_unique<dds::StepPublisher>(
         dds::PublisherOptions{a.dds_domain, "aida-sumo", a.config.empty() ? a.net : a.config, static_cast<std::uint64_t>(a.seed), controller.step_s()});
-    StreamController(controller, *publisher, fcd.is_open() ? std::function<void(const sumo::ControlledStep&)>(write_fcd) : nullptr);
+    StreamController(controller, *publisher, fcd.is_open() ? std::function<void(const sumo::ControlledStep&)>(write_fcd) : nullptr,
+                     write_intervention);
     if (a.dds_wait_s > 0 && !publisher->WaitForSubscriber(a.dds_wait_s)) fmt::print("  DDS: no subscriber after {:.1f} s; publishing anyway\n", a.dds_wait_s);
-  } else if (fcd.is_open()) {
-    controller.set_step_callback(write_fcd);
+  } else {
+    if (fcd.is_open()) controller.set_step_callback(write_fcd);
+    controller.set_event_callback(write_intervention);
   }
   const double begin_s = session.time_s();
   const long total_s = a.end_s > 0 ? static_cast<long>(a.end_s - begin_s) : 0;
   Progress progress("aida-sumo", total_s, "simulated s", !a.quiet);
   std::vector<double> speeds_all, speeds_controlled, headway_controlled, headway_sumo;
+  double sampled_vehicle_m = 0;  // distance driven by all vehicles, from the 1 Hz speed samples
   long arrived = 0, steps = 0, vehicle_steps = 0;
   const auto start = std::chrono::steady_clock::now();
   while (session.min_expected_vehicles() > 0 && (a.end_s < 0 || session.time_s() < a.end_s - 1e-9)) {
@@ -122,6 +140,7 @@ int RunScenario(const RunArgs& a) {
       const double v = libsumo::Vehicle::getSpeed(id);
       const bool controlled = controller.controls(id);
       speeds_all.push_back(v);
+      sampled_vehicle_m += v * 10 * controller.step_s();
       if (controlled) speeds_controlled.push_back(v);
       const auto leader = libsumo::Vehicle::getLeader(id, 100.0);
       if (leader.first.empty()) continue;
@@ -139,8 +158,17 @@ int RunScenario(const RunArgs& a) {
   const double simulated_s = session.time_s() - begin_s;
   const sumo::ControllerSummary& s = controller.summary();
 
-  nlohmann::json by_model = nlohmann::json::object();
+  nlohmann::json by_model = nlohmann::json::object(), interventions_by_model = nlohmann::json::object();
   for (const auto& [model, count] : s.vehicles_by_model) by_model[model] = count;
+  for (const auto& [model, model_steps] : s.agent_steps_by_model) {
+    const auto it = s.interventions_by_model.find(model);
+    const long n = it == s.interventions_by_model.end() ? 0 : it->second;
+    interventions_by_model[model] = {{"agent_steps", model_steps},
+                                     {"interventions", n},
+                                     {"rate", model_steps > 0 ? static_cast<double>(n) / static_cast<double>(model_steps) : 0.0}};
+  }
+  const double vehicle_km = sampled_vehicle_m / 1000;
+  const auto per_million_km = [vehicle_km](long n) { return vehicle_km > 0 ? 1e6 * static_cast<double>(n) / vehicle_km : 0.0; };
   nlohmann::json summary = {
       {"sumo_arguments", args},
       {"simulated_s", simulated_s},
@@ -152,6 +180,17 @@ int RunScenario(const RunArgs& a) {
       {"released", {{"arrived", s.released_arrived}, {"teleported", s.released_teleported}, {"vanished", s.released_vanished}}},
       {"collisions", s.collisions},
       {"collisions_involving_controlled", s.controlled_collisions},
+      {"contacts", {{"primary", s.primary_contacts},
+                    {"secondary", s.secondary_contacts},
+                    {"sumo", s.collisions - s.primary_contacts - s.secondary_contacts},
+                    {"vehicle_km", vehicle_km},
+                    {"per_million_vehicle_km", {{"all", per_million_km(s.collisions)},
+                                                {"primary", per_million_km(s.primary_contacts)},
+                                                {"secondary", per_million_km(s.secondary_contacts)}}}}},
+      {"bounded_share", s.agent_steps > 0 ? static_cast<double>(s.bounded_steps) / static_cast<double>(s.agent_steps) : 0.0},
+      {"safety", a.safety},
+      {"envelope", {{"margin_m", options.envelope_margin_m >= 0 ? nlohmann::json(options.envelope_margin_m) : nlohmann::json()},
+                    {"by_model", interventions_by_model}}},
       {"sumo_collisions_total", session.num_collisions()},
       {"arrived", arrived},
       {"throughput_veh_per_h", simulated_s > 0 ? 3600.0 * static_cast<double>(arrived) / simulated_s : 0.0},
@@ -169,6 +208,8 @@ int RunScenario(const RunArgs& a) {
   }
   fcd.Commit();
   headways.Commit();
+  contacts.Commit();
+  interventions.Commit();
   if (!a.out.empty()) WriteJsonFile(fs::path(a.out) / "summary.json", summary, 1);
 
   fmt::print("aida-sumo run: {:.0f} s simulated in {:.1f} s wall ({:.2f} us per vehicle-step), speed mode {}\n", simulated_s, wall_s,
@@ -179,6 +220,16 @@ int RunScenario(const RunArgs& a) {
              100.0 * summary["clipped_share"].get<double>(), s.released_arrived, s.released_teleported, s.released_vanished);
   fmt::print("  collisions {} ({} involving model-driven vehicles); throughput {:.0f} veh/h\n", s.collisions, s.controlled_collisions,
              summary["throughput_veh_per_h"].get<double>());
+  fmt::print("  contacts per million vehicle-km ({:.0f} vehicle-km): {:.1f} (primary {:.1f}, secondary {:.1f}); commands bounded by the vType "
+             "{:.2f} %\n",
+             vehicle_km, per_million_km(s.collisions), per_million_km(s.primary_contacts), per_million_km(s.secondary_contacts),
+             100.0 * summary["bounded_share"].get<double>());
+  if (options.envelope_margin_m >= 0) {
+    for (const auto& [model, e] : interventions_by_model.items()) {
+      fmt::print("  envelope on {}: {} interventions in {} agent-steps ({:.3f} %)\n", model, e["interventions"].get<long>(),
+                 e["agent_steps"].get<long>(), 100.0 * e["rate"].get<double>());
+    }
+  }
   const auto mean_of = [](const nlohmann::json& d) { return d.contains("mean") ? d["mean"].get<double>() : std::nan(""); };
   fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway: model-driven {:.2f} s, SUMO {:.2f} s\n",
              mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), Quantile(headway_controlled, 0.5),
@@ -190,7 +241,10 @@ int RunScenario(const RunArgs& a) {
                publisher->samples() > 0 ? static_cast<double>(publisher->payload_bytes()) / static_cast<double>(publisher->samples()) : 0.0,
                publisher->dropped_samples(), 100.0 * summary["dds"]["simulation_thread_share"].get<double>());
   }
-  if (!a.out.empty()) fmt::print("  -> {}/{{summary.json, headways.csv{}}}\n", a.out, a.fcd ? ", controlled_fcd.csv" : "");
+  if (!a.out.empty()) {
+    fmt::print("  -> {}/{{summary.json, headways.csv, contacts.csv{}{}}}\n", a.out, interventions.is_open() ? ", interventions.csv" : "",
+               a.fcd ? ", controlled_fcd.csv" : "");
+  }
   return kExitOk;
 }
 
@@ -208,6 +262,12 @@ CommandRunner RegisterRun(CLI::App& app) {
   cmd->add_option("--share-model", a->share_model, "model file for the share");
   cmd->add_option("--share-vclass", a->share_vclass, "vClass that joins the share, or 'all'")->capture_default_str();
   cmd->add_option("--speed-mode", a->speed_mode, "model (the model alone), safe (SUMO's safety envelope kept) or a SUMO speed mode")
+      ->capture_default_str();
+  cmd->add_option("--safety", a->safety, "none, or envelope: a minimal-intervention safe-following filter between every model and SUMO")
+      ->check(CLI::IsMember({"none", "envelope"}))
+      ->capture_default_str();
+  cmd->add_option("--envelope-margin", a->envelope_margin_m, "standstill gap the envelope keeps behind a stopped leader, m")
+      ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
   cmd->add_option("--lane-change-mode", a->lane_change_mode, "SUMO lane-change mode of model-driven vehicles (-1: SUMO's default)")
       ->capture_default_str();

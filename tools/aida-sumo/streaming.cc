@@ -6,11 +6,15 @@
 namespace aida::sumo_cli {
 
 void StreamController(sumo::AgentController& controller, dds::StepPublisher& publisher,
-                      std::function<void(const sumo::ControlledStep&)> also) {
-  controller.set_event_callback([&publisher](const sumo::ControllerEvent& e) {
-    const dds::EventKind kind = e.kind == sumo::ControllerEvent::Kind::kAttach   ? dds::EventKind::kAttach
-                                : e.kind == sumo::ControllerEvent::Kind::kDetach ? dds::EventKind::kDetach
-                                                                                 : dds::EventKind::kCollision;
+                      std::function<void(const sumo::ControlledStep&)> also,
+                      std::function<void(const sumo::ControllerEvent&)> also_event) {
+  controller.set_event_callback([&publisher, also_event](const sumo::ControllerEvent& e) {
+    if (also_event) also_event(e);
+    using Kind = sumo::ControllerEvent::Kind;
+    const dds::EventKind kind = e.kind == Kind::kAttach       ? dds::EventKind::kAttach
+                                : e.kind == Kind::kDetach     ? dds::EventKind::kDetach
+                                : e.kind == Kind::kCollision  ? dds::EventKind::kCollision
+                                                              : dds::EventKind::kIntervention;
     publisher.PublishEvent(kind, e.vehicle, e.time_s, e.other, e.detail);
   });
   auto model_ids = std::make_shared<std::unordered_map<std::string, std::uint32_t>>();

@@ -188,6 +188,96 @@ TEST_F(BlindFollower, ScriptedCollisionIsCountedOnce) {
   EXPECT_EQ(controller.summary().controlled_collisions, 1);
 }
 
+// The same blind follower with the envelope on: it never reaches the lead, and only steps near the crash are
+// touched (the follower cruises unchanged for a while first).
+TEST_F(BlindFollower, EnvelopeAvoidsTheContactWithTheLeastIntervention) {
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  ControllerOptions o;
+  o.envelope_margin_m = 0.5;
+  AgentController controller(o);
+  long interventions = 0;
+  controller.set_event_callback([&](const ControllerEvent& e) { interventions += e.kind == ControllerEvent::Kind::kIntervention; });
+  std::vector<ControlledStep> steps;
+  controller.set_step_callback([&](const ControlledStep& s) { steps.push_back(s); });
+  double min_gap_m = 1e9;
+  for (int step = 0; step < 200; ++step) {
+    StopLeadAfter1s(session.time_s());
+    controller.Step();
+    if (step > 0) min_gap_m = std::min(min_gap_m, libsumo::Vehicle::getLeader("f0", 100).second + 2.0);
+  }
+  const ControllerSummary& s = controller.summary();
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_GT(min_gap_m, 0.0);
+  EXPECT_GT(interventions, 0);
+  EXPECT_EQ(s.interventions_by_model.at((dir_ / "blind.json").string()), interventions);
+  ASSERT_FALSE(steps.empty());
+  // The commands SUMO got are the envelope's where it intervened and the model's elsewhere.
+  for (const ControlledStep& c : steps) {
+    if (!c.intervened) {
+      EXPECT_NEAR(c.commanded_accel_mps2, std::max(c.sampled_accel_mps2, -c.observation.speed_mps / 0.1), 1e-9);
+    }
+    EXPECT_GE(c.commanded_accel_mps2, -9.0 - 1e-9);  // never beyond the vType's emergencyDecel
+  }
+}
+
+// A model car that brakes at its emergencyDecel (an IDM whose v0 is far below its speed: the rule asks for
+// -255 m/s^2, bounded to -9) in front of a SUMO driver that can brake at 1.5 m/s^2 only: the SUMO driver
+// strikes it, a secondary contact; the model's command is clipped to the vType (counted).
+TEST_F(SumoController, HardBrakingModelCarCausesASecondaryContact) {
+  testing::WriteIdmModel(dir_ / "brake.json", {3.0, 1.0, 2.0, 1.0, 1.5});
+  std::ofstream f(dir_ / "r.rou.xml");
+  f << "<routes>\n" << VTypes((dir_ / "brake.json").string())
+    << "  <vType id=\"weak\" length=\"4.5\" width=\"1.8\" minGap=\"2\" maxSpeed=\"30\" accel=\"2\" decel=\"1.5\" emergencyDecel=\"1.5\" "
+       "sigma=\"0\" speedDev=\"0\"/>\n"
+    << "  <route id=\"r0\" edges=\"road0\"/>\n"
+    << "  <vehicle id=\"m\" type=\"agent\" route=\"r0\" depart=\"0\" departPos=\"60\" departSpeed=\"12\"/>\n"
+    << "  <vehicle id=\"s\" type=\"weak\" route=\"r0\" depart=\"0\" departPos=\"45\" departSpeed=\"12\" insertionChecks=\"none\"/>\n"
+    << "</routes>\n";
+  f.close();
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  AgentController controller({});
+  std::vector<Contact> contacts;
+  double struck_min_realised_mps2 = 0;  // the history is the live one: read it in the callback
+  controller.set_contact_callback([&](const Contact& c) {
+    contacts.push_back(c);
+    struck_min_realised_mps2 = c.struck.history->min_realised_mps2();
+  });
+  for (int step = 0; step < 100; ++step) controller.Step();
+  ASSERT_EQ(contacts.size(), 1u);
+  const Contact& c = contacts[0];
+  EXPECT_EQ(c.contact_class, ContactClass::kSecondary);
+  EXPECT_EQ(c.striker.vehicle, "s");
+  EXPECT_EQ(c.striker.model, "sumo:weak");
+  EXPECT_EQ(c.struck.model, "brake");
+  EXPECT_GT(c.closing_speed_mps(), 0.0);
+  EXPECT_NEAR(struck_min_realised_mps2, -9.0, 1e-3);
+  EXPECT_GT(controller.summary().bounded_steps, 0);
+  EXPECT_EQ(controller.summary().secondary_contacts, 1);
+  EXPECT_EQ(controller.summary().primary_contacts, 0);
+}
+
+// The blind follower's contact is its own: primary, with its last commands in the record.
+TEST_F(BlindFollower, RunningIntoTheLeadIsAPrimaryContact) {
+  SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
+  AgentController controller({});
+  std::vector<Contact> contacts;
+  std::string row;
+  controller.set_contact_callback([&](const Contact& c) {
+    contacts.push_back(c);
+    row = ContactCsvRow(c);
+  });
+  for (int step = 0; step < 200; ++step) {
+    StopLeadAfter1s(session.time_s());
+    controller.Step();
+  }
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_EQ(contacts[0].contact_class, ContactClass::kPrimary);
+  EXPECT_EQ(contacts[0].striker.vehicle, "f0");
+  EXPECT_EQ(contacts[0].struck.model, "sumo:lead");
+  EXPECT_TRUE(contacts[0].striker.controlled);
+  EXPECT_THAT(row, HasSubstr(",primary,collision,f0,blind,lead0,sumo:lead,"));
+}
+
 // Positions of a stochastic policy's vehicles after 300 steps.
 std::vector<double> RunStochastic(const fs::path& net, const fs::path& routes, std::uint64_t seed) {
   SumoSession session(Arguments(net, routes));
