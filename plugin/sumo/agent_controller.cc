@@ -103,6 +103,14 @@ void AgentController::Attach(const std::string& id) {
   Notify(ControllerEvent::Kind::kAttach, id, "", models_[model].path);
 }
 
+const ControllerSummary& AgentController::summary() const {
+  for (const Model& m : models_) {
+    summary_.agent_steps_by_model[m.path] = m.agent_steps;
+    summary_.interventions_by_model[m.path] = m.interventions;
+  }
+  return summary_;
+}
+
 std::vector<std::pair<std::string, const model_io::ModelFile*>> AgentController::models() const {
   std::vector<std::pair<std::string, const model_io::ModelFile*>> out;
   for (const Model& m : models_) out.emplace_back(m.path, &m.factory->model());
@@ -137,7 +145,7 @@ void AgentController::Release(const std::string& id, long ControllerSummary::*co
 void AgentController::Report(Vehicle& v, double speed_after_mps) {
   const double realised_mps2 = (speed_after_mps - v.speed_mps) / step_s_;
   ++summary_.agent_steps;
-  ++summary_.agent_steps_by_model[models_[v.model].path];
+  ++models_[v.model].agent_steps;
   summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
   v.history.Push(v.commanded_accel_mps2, realised_mps2);
   speed_sum_mps_ += speed_after_mps;
@@ -179,7 +187,7 @@ void AgentController::Command(Vehicle& v, double accel_mps2, double time_s) {
     const EnvelopeDecision d = envelope_->Filter(v.limits, {v.speed_mps, v.leader_gap_m, v.leader_speed_mps, v.leader_decel_mps2}, v.commanded_mps);
     if (d.intervened) {
       v.intervened = true;
-      ++summary_.interventions_by_model[models_[v.model].path];
+      ++models_[v.model].interventions;
       Notify(ControllerEvent::Kind::kIntervention, v.id, v.leader,
              fmt::format("model {:.3f} m/s; applied {:.3f} m/s; gap {:.2f} m; leader {:.2f} m/s", v.commanded_mps, d.speed_mps, v.leader_gap_m,
                          v.leader_speed_mps));

@@ -115,7 +115,7 @@ class AgentController {
   void set_contact_callback(std::function<void(const Contact&)> callback) { contact_callback_ = std::move(callback); }
   // The loaded models: file and contents, in the order they were first needed.
   std::vector<std::pair<std::string, const model_io::ModelFile*>> models() const;
-  const ControllerSummary& summary() const { return summary_; }
+  const ControllerSummary& summary() const;
   std::size_t num_controlled() const { return vehicles_.size(); }
   // True when `vehicle` is driven by an agent now.
   bool controls(const std::string& vehicle) const { return index_.count(vehicle) > 0; }
@@ -129,6 +129,7 @@ class AgentController {
     // This step's members of the fleet and their observations (capacity kept across steps).
     std::vector<models::DriverAgent*> members;
     std::vector<features::CarFollowingObservation> observations;
+    long agent_steps = 0, interventions = 0;  // per model; copied into the summary when it is read
   };
   struct Vehicle {
     std::string id;
@@ -176,7 +177,7 @@ class AgentController {
   std::function<void(const ControllerEvent&)> event_callback_;
   std::function<void(const Contact&)> contact_callback_;
   std::optional<SafetyEnvelope> envelope_;
-  ControllerSummary summary_;
+  mutable ControllerSummary summary_;  // the per-model maps are filled from models_ by summary()
   double speed_sum_mps_ = 0;
 };
 

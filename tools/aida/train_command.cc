@@ -96,6 +96,14 @@ void PrintDiscretisation(const training::Discretisation& d) {
     const auto bic = d.bic_curve["bic"].get<std::vector<double>>();
     for (std::size_t i = 0; i < ks.size(); ++i) fmt::print(" K{}={:.0f}", ks[i], bic[i]);
     fmt::print("\n");
+    // A minimum on the edge of the searched range is not an optimum the data chose; and an action maps to
+    // its component's mean, so the extreme means bound what the models can do.
+    const int best = d.mixture.num_components();
+    if (!ks.empty() && (best == ks.front() || best == ks.back())) {
+      fmt::print("  warning: BIC's minimum is at the edge of the search (K = {} of {}..{}); the actions span only {:.2f} to {:.2f} m/s^2 "
+                 "(fix K with --k to widen them)\n",
+                 best, ks.front(), ks.back(), d.mixture.means.minCoeff(), d.mixture.means.maxCoeff());
+    }
   }
 }
 
