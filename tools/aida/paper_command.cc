@@ -236,10 +236,14 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
   if (has("idm")) {
     rows.push_back({"IDM fit", "Gaussian maximum likelihood by Ceres Levenberg-Marquardt to convergence", "maximum likelihood, 300 epochs of Adam at 0.005",
                     "the same optimum solved exactly; no epoch count to choose"});
+    rows.push_back({"IDM residual", "recorded acceleration minus the realised IDM acceleration max(a_IDM, -v / 0.1 s)", "a_t - a_IDM (not stated)",
+                    "a car at rest does not reverse; scoring the rule's brake against its recorded 0 biased a one-IDM recovery (d0 16 % low, "
+                    "tau 9 % high)"});
   }
   if (has("idm-trajectory")) {
     rows.push_back({"IDM closed-loop calibration", "also run: spacing least squares behind the recorded leads (idm-trajectory)", "not in the paper",
-                    "the field's standard calibration (Punzo et al. 2021); the one-step fit runs to its bounds on noisy stop-and-go data"});
+                    "the field's standard calibration (Punzo et al. 2021); the one-step fit is biased by tracking noise in its regressors "
+                    "(gap, speed) and cannot identify v0 from slow traffic"});
   }
   for (const std::string& m : r.models()) {
     if (paper::VariantByName(m).model_type == "idm") continue;  // the first gradient-trained model's record (they share these options)
