@@ -231,6 +231,7 @@ void AgentController::RecordContact(const std::string& collider, const std::stri
   c.contact_class = ClassifyContact(c.striker, c.struck);
   summary_.primary_contacts += c.contact_class == ContactClass::kPrimary;
   summary_.secondary_contacts += c.contact_class == ContactClass::kSecondary;
+  summary_.cut_in_contacts += c.contact_class == ContactClass::kCutIn;
   Notify(ControllerEvent::Kind::kCollision, collider, victim, type + " " + ContactClassName(c.contact_class));
   if (contact_callback_) contact_callback_(c);
 }

@@ -90,7 +90,7 @@ struct ControllerSummary {
   long bounded_steps = 0;        // commands clipped to the vType's [-emergencyDecel, accel]
   long collisions = 0;           // distinct collider/victim contacts, counted once while they last
   long controlled_collisions = 0;  // of those, involving a controlled vehicle
-  long primary_contacts = 0, secondary_contacts = 0;  // contacts.h
+  long primary_contacts = 0, secondary_contacts = 0, cut_in_contacts = 0;  // contacts.h
   double mean_controlled_speed_mps = 0;
   // Per model file: agent steps and envelope interventions.
   std::map<std::string, long> agent_steps_by_model, interventions_by_model;

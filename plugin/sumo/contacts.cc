@@ -9,6 +9,9 @@
 namespace aida::sumo {
 namespace {
 
+// A striker slower than the struck vehicle by more than this did not run into it (both at rest: not a cut-in).
+constexpr double kCutInSpeed_mps = 0.01;
+
 template <typename Reduce>
 double Over(const std::array<float, AccelerationHistory::kSteps>& values, int size, Reduce reduce, double init) {
   if (size == 0) return std::numeric_limits<double>::quiet_NaN();
@@ -46,6 +49,8 @@ const char* ContactClassName(ContactClass c) {
       return "primary";
     case ContactClass::kSecondary:
       return "secondary";
+    case ContactClass::kCutIn:
+      return "cut-in";
     case ContactClass::kSumo:
       break;
   }
@@ -53,6 +58,7 @@ const char* ContactClassName(ContactClass c) {
 }
 
 ContactClass ClassifyContact(const ContactParty& striker, const ContactParty& struck) {
+  if (striker.speed_mps - struck.speed_mps < -kCutInSpeed_mps) return ContactClass::kCutIn;
   if (striker.controlled) return ContactClass::kPrimary;
   if (struck.controlled && struck.history && struck.history->size() > 0 &&
       struck.history->min_realised_mps2() < -struck.decel_mps2 - 1e-6) {

@@ -2,7 +2,9 @@
 //
 // A contact's striker is SUMO's collider (the vehicle behind in a rear-end contact), the struck vehicle its
 // victim. Its class:
-//   primary   - the striker is model-driven: its own commands brought it into contact;
+//   cut-in    - the struck vehicle was faster than the striker at contact (closing speed < -0.01 m/s): it
+//               moved into the striker's path (a lane change or a merge), the striker did not run into it;
+//   primary   - otherwise, the striker is model-driven: its own commands brought it into contact;
 //   secondary - the striker is a SUMO driver and the struck vehicle is model-driven and braked, within the
 //               last 3 s, harder than its vType's decel, which is all SUMO's followers assume a leader does
 //               (SUMO's drivers are collision-free against leaders that keep to it);
@@ -34,7 +36,7 @@ class AccelerationHistory {
   int next_ = 0, size_ = 0;
 };
 
-enum class ContactClass { kPrimary, kSecondary, kSumo };
+enum class ContactClass { kPrimary, kSecondary, kCutIn, kSumo };
 const char* ContactClassName(ContactClass c);
 
 struct ContactParty {

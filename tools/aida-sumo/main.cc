@@ -25,5 +25,5 @@ int main(int argc, char** argv) {
   CLI::App app{"aida-sumo: trained driver models drive SUMO vehicles (libsumo, in-process).", "aida-sumo"};
   app.set_version_flag("--version", AIDA_CODE_VERSION);
   using namespace aida::sumo_cli;
-  return aida::cli_main::RunSubcommands(app, "aida-sumo", {RegisterRun, RegisterReplay, RegisterBench}, argc, argv);
+  return aida::cli_main::RunSubcommands(app, "aida-sumo", {RegisterRun, RegisterReplay, RegisterBench, RegisterStudy}, argc, argv);
 }

@@ -182,11 +182,13 @@ int RunScenario(const RunArgs& a) {
       {"collisions_involving_controlled", s.controlled_collisions},
       {"contacts", {{"primary", s.primary_contacts},
                     {"secondary", s.secondary_contacts},
-                    {"sumo", s.collisions - s.primary_contacts - s.secondary_contacts},
+                    {"cut_in", s.cut_in_contacts},
+                    {"sumo", s.collisions - s.primary_contacts - s.secondary_contacts - s.cut_in_contacts},
                     {"vehicle_km", vehicle_km},
                     {"per_million_vehicle_km", {{"all", per_million_km(s.collisions)},
                                                 {"primary", per_million_km(s.primary_contacts)},
-                                                {"secondary", per_million_km(s.secondary_contacts)}}}}},
+                                                {"secondary", per_million_km(s.secondary_contacts)},
+                                                {"cut_in", per_million_km(s.cut_in_contacts)}}}}},
       {"bounded_share", s.agent_steps > 0 ? static_cast<double>(s.bounded_steps) / static_cast<double>(s.agent_steps) : 0.0},
       {"safety", a.safety},
       {"envelope", {{"margin_m", options.envelope_margin_m >= 0 ? nlohmann::json(options.envelope_margin_m) : nlohmann::json()},
@@ -220,9 +222,10 @@ int RunScenario(const RunArgs& a) {
              100.0 * summary["clipped_share"].get<double>(), s.released_arrived, s.released_teleported, s.released_vanished);
   fmt::print("  collisions {} ({} involving model-driven vehicles); throughput {:.0f} veh/h\n", s.collisions, s.controlled_collisions,
              summary["throughput_veh_per_h"].get<double>());
-  fmt::print("  contacts per million vehicle-km ({:.0f} vehicle-km): {:.1f} (primary {:.1f}, secondary {:.1f}); commands bounded by the vType "
-             "{:.2f} %\n",
+  fmt::print("  contacts per million vehicle-km ({:.0f} vehicle-km): {:.1f} (primary {:.1f}, secondary {:.1f}, cut-in {:.1f}); commands "
+             "bounded by the vType {:.2f} %\n",
              vehicle_km, per_million_km(s.collisions), per_million_km(s.primary_contacts), per_million_km(s.secondary_contacts),
+             per_million_km(s.cut_in_contacts),
              100.0 * summary["bounded_share"].get<double>());
   if (options.envelope_margin_m >= 0) {
     for (const auto& [model, e] : interventions_by_model.items()) {

@@ -16,7 +16,7 @@
 #include "command.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "job_pool.h"
+#include "common/job_pool.h"
 #include "model_io/discretisation.h"
 #include "model_io/model_file.h"
 #include "paper_figures.h"

@@ -14,7 +14,7 @@
 #include "core/csv_table.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "job_pool.h"
+#include "common/job_pool.h"
 
 namespace aida::cli::paper {
 namespace {

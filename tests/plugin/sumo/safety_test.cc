@@ -113,20 +113,28 @@ TEST(AccelerationHistory, KeepsTheLastThreeSeconds) {
   EXPECT_EQ(h.overridden_steps(), 1);
 }
 
-TEST(ClassifyContact, PrimarySecondaryAndSumo) {
+TEST(ClassifyContact, PrimarySecondaryCutInAndSumo) {
   AccelerationHistory hard, gentle;
   for (int i = 0; i < 30; ++i) {
     hard.Push(-9, -9);
     gentle.Push(-1, -1);
   }
-  const ContactParty model_car{"m", "aida", true, 10, 4.5, &gentle};
+  // Strikers close in at 2 m/s.
+  const ContactParty model_car{"m", "aida", true, 12, 4.5, &gentle};
   const ContactParty braking_model_car{"m", "aida", true, 10, 4.5, &hard};
-  const ContactParty sumo_car{"s", "sumo:car", false, 10, 4.5, nullptr};
-  EXPECT_EQ(ClassifyContact(model_car, sumo_car), ContactClass::kPrimary);
+  const ContactParty sumo_car{"s", "sumo:car", false, 12, 4.5, nullptr};
+  const ContactParty struck_sumo_car{"s", "sumo:car", false, 10, 4.5, nullptr};
+  const ContactParty struck_model_car{"m", "aida", true, 10, 4.5, &gentle};
+  EXPECT_EQ(ClassifyContact(model_car, struck_sumo_car), ContactClass::kPrimary);
   EXPECT_EQ(ClassifyContact(model_car, braking_model_car), ContactClass::kPrimary);
   EXPECT_EQ(ClassifyContact(sumo_car, braking_model_car), ContactClass::kSecondary);
-  EXPECT_EQ(ClassifyContact(sumo_car, model_car), ContactClass::kSumo);
-  EXPECT_EQ(ClassifyContact(sumo_car, sumo_car), ContactClass::kSumo);
+  EXPECT_EQ(ClassifyContact(sumo_car, struck_model_car), ContactClass::kSumo);
+  EXPECT_EQ(ClassifyContact(sumo_car, struck_sumo_car), ContactClass::kSumo);
+  // A faster vehicle that the striker touches moved into its path; two cars at rest are no cut-in.
+  EXPECT_EQ(ClassifyContact(struck_model_car, model_car), ContactClass::kCutIn);
+  EXPECT_EQ(ClassifyContact(struck_sumo_car, sumo_car), ContactClass::kCutIn);
+  const ContactParty model_car_at_rest{"m", "aida", true, 0, 4.5, &gentle}, sumo_car_at_rest{"s", "sumo:car", false, 0, 4.5, nullptr};
+  EXPECT_EQ(ClassifyContact(model_car_at_rest, sumo_car_at_rest), ContactClass::kPrimary);
 }
 
 }  // namespace

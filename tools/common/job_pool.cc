@@ -1,4 +1,4 @@
-#include "job_pool.h"
+#include "common/job_pool.h"
 
 #include <sys/wait.h>
 

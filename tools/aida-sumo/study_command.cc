@@ -1,0 +1,203 @@
+// `aida-sumo study`: the mixed-traffic safety table of one SUMO scenario. For every model (NAME=FILE) x
+// safety (none, envelope) x seed, an `aida-sumo run` of a --share of the passenger cars driven by the model,
+// plus the same scenario without model cars (the baseline) per seed; each run a child process (libsumo
+// allows one simulation per process), at most --jobs at once. A rerun reuses every run whose summary.json
+// exists (written atomically by the run). Outputs in --out: runs/<name>_<safety>_seed<k>/ (each run's own
+// outputs), study.csv (one row per run) and study.md (means over seeds), both printed as a table.
+#include <fmt/core.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "command.h"
+#include "common/job_pool.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/json_file.h"
+
+namespace aida::sumo_cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StudyArgs {
+  std::string config, out;
+  std::vector<std::string> models, safety = {"none", "envelope"};
+  double share = 0.3, end_s = 900, envelope_margin_m = 0.5;
+  int seeds = 1, first_seed = 1, jobs = 2;
+  bool quiet = false;
+};
+
+struct Cell {
+  std::string name, file, safety;  // name "none" with an empty file: the baseline
+  int seed = 0;
+  fs::path dir;
+};
+
+// The quantities of one run's summary.json that the table shows.
+struct Row {
+  double contacts = 0, primary = 0, secondary = 0, cut_in = 0, sumo = 0, per_mvkm = 0, per_mvkm_primary = 0, intervention_rate = 0,
+         throughput = 0, speed = 0, headway_p10 = 0, headway_p50 = 0, headway_p90 = 0, sumo_headway_p50 = 0, bounded = 0;
+};
+
+double Value(const nlohmann::json& j, const std::string& key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+Row ReadRow(const fs::path& summary_path) {
+  const nlohmann::json s = ReadJsonFile(summary_path);
+  Row r;
+  const nlohmann::json& c = s.at("contacts");
+  r.contacts = Value(s, "collisions");
+  r.primary = Value(c, "primary");
+  r.secondary = Value(c, "secondary");
+  r.cut_in = Value(c, "cut_in");
+  r.sumo = Value(c, "sumo");
+  r.per_mvkm = Value(c["per_million_vehicle_km"], "all");
+  r.per_mvkm_primary = Value(c["per_million_vehicle_km"], "primary");
+  long steps = 0, interventions = 0;
+  for (const auto& [model, e] : s.at("envelope").at("by_model").items()) {
+    steps += e.at("agent_steps").get<long>();
+    interventions += e.at("interventions").get<long>();
+  }
+  r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;
+  r.throughput = Value(s, "throughput_veh_per_h");
+  r.speed = Value(s["speed_mps"]["all"], "mean");
+  r.headway_p10 = Value(s["time_headway_s"]["controlled"], "p10");
+  r.headway_p50 = Value(s["time_headway_s"]["controlled"], "p50");
+  r.headway_p90 = Value(s["time_headway_s"]["controlled"], "p90");
+  r.sumo_headway_p50 = Value(s["time_headway_s"]["sumo"], "p50");
+  r.bounded = Value(s, "bounded_share");
+  return r;
+}
+
+std::string Number(double v, int decimals) { return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, decimals); }
+
+int RunStudy(const StudyArgs& a) {
+  // Everything is checked before the first run starts.
+  if (!fs::is_regular_file(a.config)) throw InputError({"-c", 0, a.config}, "SUMO configuration not found");
+  if (!(a.share > 0 && a.share <= 1)) throw InputError({"--share", 0, ""}, "must be in (0, 1]");
+  if (!(a.end_s > 0 && std::isfinite(a.end_s))) throw InputError({"--end", 0, ""}, "must be a positive simulation time");
+  std::vector<std::pair<std::string, std::string>> models;
+  std::set<std::string> names;
+  for (const std::string& m : a.models) {
+    const std::size_t eq = m.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == m.size()) throw InputError({"--model", 0, m}, "expected NAME=MODEL_FILE");
+    const std::string name = m.substr(0, eq), file = m.substr(eq + 1);
+    if (name == "none" || !names.insert(name).second) throw InputError({"--model", 0, m}, "model names must be unique and not 'none'");
+    if (!fs::is_regular_file(file)) throw InputError({"--model", 0, m}, "model file not found: " + file);
+    models.emplace_back(name, file);
+  }
+  if (models.empty()) throw InputError({"--model", 0, ""}, "give at least one NAME=MODEL_FILE");
+  fs::create_directories(fs::path(a.out) / "runs");
+
+  std::vector<Cell> cells;
+  for (int k = 0; k < a.seeds; ++k) {
+    const int seed = a.first_seed + k;
+    cells.push_back({"none", "", "none", seed, fs::path(a.out) / "runs" / fmt::format("none_none_seed{}", seed)});
+    for (const auto& [name, file] : models) {
+      for (const std::string& safety : a.safety) {
+        cells.push_back({name, file, safety, seed, fs::path(a.out) / "runs" / fmt::format("{}_{}_seed{}", name, safety, seed)});
+      }
+    }
+  }
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  std::vector<cli::Job> jobs;
+  for (const Cell& c : cells) {
+    if (fs::exists(c.dir / "summary.json")) continue;  // done by an earlier invocation
+    std::vector<std::string> argv = {self, "run", "-q", "-c", a.config, "--seed", std::to_string(c.seed), "--end", fmt::format("{}", a.end_s),
+                                     "--out", c.dir.string(), "--safety", c.safety, "--envelope-margin", fmt::format("{}", a.envelope_margin_m)};
+    if (!c.file.empty()) argv.insert(argv.end(), {"--share", fmt::format("{}", a.share), "--share-model", c.file});
+    jobs.push_back({fmt::format("{} {} seed {}", c.name, c.safety, c.seed), {argv}, c.dir / "log.txt", nullptr});
+  }
+  fmt::print("aida-sumo study: {} runs ({} to do, {} reused), {} at a time; {} s of {} at {:.0f} % share\n", cells.size(), jobs.size(),
+             cells.size() - jobs.size(), a.jobs, a.end_s, a.config, 100 * a.share);
+  const std::vector<cli::JobOutcome> outcomes = cli::RunJobs(jobs, a.jobs, "study", !a.quiet);
+  int failed = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (outcomes[i].ok) continue;
+    ++failed;
+    fmt::print(stderr, "aida-sumo study: run '{}' failed (exit {}); see {}\n", outcomes[i].name, outcomes[i].exit_status, jobs[i].log.string());
+  }
+  if (failed > 0) return kExitFailure;
+
+  // One row per run, then means over seeds per (model, safety).
+  std::map<int, double> baseline_throughput;
+  std::vector<Row> rows;
+  for (const Cell& c : cells) {
+    rows.push_back(ReadRow(c.dir / "summary.json"));
+    if (c.file.empty()) baseline_throughput[c.seed] = rows.back().throughput;
+  }
+  std::ostringstream csv;
+  csv << "model,safety,seed,share,contacts,primary,secondary,cut_in,sumo,contacts_per_million_vehicle_km,primary_per_million_vehicle_km,"
+         "intervention_rate,throughput_veh_per_h,throughput_vs_baseline,mean_speed_mps,model_headway_p10_s,model_headway_p50_s,"
+         "model_headway_p90_s,sumo_headway_p50_s,bounded_share\n";
+  std::map<std::pair<std::string, std::string>, std::vector<std::pair<Row, double>>> groups;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const Cell& c = cells[i];
+    const Row& r = rows[i];
+    const double relative = r.throughput / baseline_throughput.at(c.seed);
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{:.4g},{:.4g},{:.6f},{:.1f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f}\n", c.name, c.safety,
+                       c.seed, c.file.empty() ? 0.0 : a.share, r.contacts, r.primary, r.secondary, r.cut_in, r.sumo, r.per_mvkm, r.per_mvkm_primary,
+                       r.intervention_rate, r.throughput, relative, r.speed, r.headway_p10, r.headway_p50, r.headway_p90, r.sumo_headway_p50,
+                       r.bounded);
+    const auto key = std::make_pair(c.name, c.safety);
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].emplace_back(r, relative);
+  }
+  std::ostringstream md;
+  md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds). "
+                    "Contacts by class (plugin/sumo/contacts.h): primary = a model car ran into its leader; secondary = a SUMO driver "
+                    "struck a model car that braked harder than its decel; cut-in = the struck vehicle moved into the striker's path; "
+                    "sumo = the rest. Headways: model-driven cars, p10/p50/p90; SUMO's drivers' median beside.\n\n",
+                    a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed);
+  md << "| model | safety | contacts | primary | secondary | cut-in | sumo | per 10^6 veh-km | envelope interventions | throughput veh/h "
+        "| vs no models | mean speed m/s | headway s (model) | headway p50 s (SUMO) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& key : order) {
+    const auto& g = groups[key];
+    const auto mean = [&](double Row::*f) {
+      double s = 0;
+      for (const auto& [r, rel] : g) s += r.*f;
+      return s / static_cast<double>(g.size());
+    };
+    double relative = 0;
+    for (const auto& [r, rel] : g) relative += rel / static_cast<double>(g.size());
+    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
+                      Number(mean(&Row::contacts), 1), Number(mean(&Row::primary), 1), Number(mean(&Row::secondary), 1), Number(mean(&Row::cut_in), 1),
+                      Number(mean(&Row::sumo), 1), Number(mean(&Row::per_mvkm), 0),
+                      key.second == "envelope" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
+                      Number(mean(&Row::throughput), 0), Number(100 * relative, 1) + " %", Number(mean(&Row::speed), 2),
+                      Number(mean(&Row::headway_p10), 2), Number(mean(&Row::headway_p50), 2), Number(mean(&Row::headway_p90), 2),
+                      Number(mean(&Row::sumo_headway_p50), 2));
+  }
+  WriteFileAtomically(fs::path(a.out) / "study.csv", [&](std::ostream& os) { os << csv.str(); });
+  WriteFileAtomically(fs::path(a.out) / "study.md", [&](std::ostream& os) { os << md.str(); });
+  fmt::print("{}", md.str());
+  fmt::print("  -> {}/{{study.md, study.csv, runs/}}\n", a.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner RegisterStudy(CLI::App& app) {
+  auto a = std::make_shared<StudyArgs>();
+  CLI::App* cmd = app.add_subcommand("study", "the mixed-traffic safety table: models x {no envelope, envelope} x seeds, against no model cars");
+  cmd->add_option("-c,--config", a->config, "SUMO configuration (.sumocfg)")->required();
+  cmd->add_option("--model", a->models, "NAME=MODEL_FILE (repeatable)")->required();
+  cmd->add_option("--share", a->share, "share of the passenger cars driven by the model")->capture_default_str();
+  cmd->add_option("--safety", a->safety, "safety settings to run")->check(CLI::IsMember({"none", "envelope"}))->capture_default_str();
+  cmd->add_option("--envelope-margin", a->envelope_margin_m, "the envelope's standstill margin, m")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--seeds", a->seeds, "seeds per setting")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--first-seed", a->first_seed, "first SUMO/agent seed")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_option("--end", a->end_s, "simulated time of each run, s")->capture_default_str();
+  cmd->add_option("--jobs,-j", a->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->add_option("--out,-o", a->out, "output directory")->required();
+  cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
+  return [a] { return RunStudy(*a); };
+}
+
+}  // namespace aida::sumo_cli
