@@ -3,7 +3,8 @@
 # recording in the INTERACTION layout, preprocess it into the car-following dataset, run the paper's
 # protocol (`aida paper`: IDM, BC-MLP, BC-RNN and AIDA over 3 seeds: training, offline and online
 # evaluation, statistics, figures, report), then let the trained models drive in SUMO: AIDA behind replayed
-# recorded leads and a 30 % share of AIDA cars in mixed traffic on the default highway.
+# recorded leads, and each model as a 30 % share of the cars in mixed traffic on the default highway, with
+# and without the safety envelope (`aida-sumo study`, out/sumo/study/study.md).
 # The same protocol runs on the stop-and-go scenario (out/paper_stop_and_go/report.md), with the IDM also
 # calibrated in closed loop (the variant idm-trajectory, `aida train --fit trajectory`). Outputs under out/ (override with AIDA_OUT); the report is
 # out/paper/report.md. AIDA_SEEDS=15 runs the full protocol.
@@ -26,8 +27,11 @@ dataset="$out/dataset/$scenario.aidads"
 models="$out/paper/runs"
 "$aida_sumo" replay --data "$dataset" --model "$models/idm/seed0/idm-seed0.json" \
   --model "$models/aida/seed0/aida-seed0.json" --episodes 100 --out "$out/sumo/replay"
-"$aida_sumo" run -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --share-model "$models/aida/seed0/aida-seed0.json" \
-  --end 900 --seed 1 --out "$out/sumo/mixed"
+# The mixed-traffic safety table: every model at a 30 % share, without and with the safety envelope, against
+# SUMO alone (out/sumo/study/study.md).
+"$aida_sumo" study -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --end 900 --first-seed 1 --out "$out/sumo/study" \
+  --model "IDM=$models/idm/seed0/idm-seed0.json" --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" \
+  --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json"
 # The second embedded scenario: stop-and-go waves behind a lane drop, mixed drivers, tracking noise
 # (scenarios/stop_and_go/); smoothed as real tracked data is, then the same protocol with its own report.
 sg=AIDA_Stop_And_Go

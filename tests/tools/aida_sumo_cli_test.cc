@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/atomic_file.h"
+#include "core/csv_table.h"
 #include "core/json_file.h"
 #include "test_util/model_files.h"
 #include "test_util/run_program.h"
@@ -39,6 +40,40 @@ TEST(AidaSumoCli, MixedTrafficRunIsReportedAndDeterministic) {
   r = RunAidaSumo(common + (dir / "b").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ReadWholeFile(dir / "a/controlled_fcd.csv"), ReadWholeFile(dir / "b/controlled_fcd.csv"));
+}
+
+// The safety table: a baseline and model x {none, envelope} runs, aggregated; a rerun reuses every run; a
+// missing model file is refused before anything runs.
+TEST(AidaSumoCli, StudyTabulatesEveryModelWithAndWithoutTheEnvelope) {
+  testing::TempDir dir;
+  testing::WriteRandomMlpModel(dir / "mlp.json", 3);
+  testing::WriteIdmModel(dir / "idm.json", {16.0, 1.2, 2.0, 1.0, 1.5});
+  const std::string args = "study -q -c " + kTraffic + " --share 0.5 --end 150 --jobs 2 --model MLP=" + (dir / "mlp.json").string() +
+                           " --model IDM=" + (dir / "idm.json").string() + " --out " + (dir / "study").string();
+  testing::RunResult r = RunAidaSumo(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("5 runs (5 to do, 0 reused)"));
+  const CsvTable table = CsvTable::Read(dir / "study/study.csv");
+  ASSERT_EQ(table.num_rows(), 5u);
+  const std::size_t model = table.Column("model"), safety = table.Column("safety"), rate = table.Column("intervention_rate");
+  for (std::size_t i = 0; i < table.num_rows(); ++i) {
+    const nlohmann::json summary =
+        ReadJsonFile(dir / "study/runs" / (table.Text(i, model) + "_" + table.Text(i, safety) + "_seed1") / "summary.json");
+    EXPECT_EQ(table.Number(i, table.Column("contacts")), summary["collisions"].get<double>());
+    if (table.Text(i, safety) == "none") {
+      EXPECT_EQ(table.Number(i, rate), 0.0);
+    }
+  }
+  EXPECT_EQ(table.Text(0, model), "none");
+  EXPECT_DOUBLE_EQ(table.Number(0, table.Column("throughput_vs_baseline")), 1.0);
+  EXPECT_THAT(ReadWholeFile(dir / "study/study.md"), HasSubstr("| MLP | envelope |"));
+  r = RunAidaSumo(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("5 runs (0 to do, 5 reused)"));
+  r = RunAidaSumo("study -q -c " + kTraffic + " --model X=" + (dir / "missing.json").string() + " --out " + (dir / "study2").string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("missing.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "study2"));
 }
 
 TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {

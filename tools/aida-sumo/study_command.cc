@@ -140,11 +140,14 @@ int RunStudy(const StudyArgs& a) {
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const Cell& c = cells[i];
     const Row& r = rows[i];
-    const double relative = r.throughput / baseline_throughput.at(c.seed);
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{:.4g},{:.4g},{:.6f},{:.1f},{:.4f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.6f}\n", c.name, c.safety,
-                       c.seed, c.file.empty() ? 0.0 : a.share, r.contacts, r.primary, r.secondary, r.cut_in, r.sumo, r.per_mvkm, r.per_mvkm_primary,
-                       r.intervention_rate, r.throughput, relative, r.speed, r.headway_p10, r.headway_p50, r.headway_p90, r.sumo_headway_p50,
-                       r.bounded);
+    const double baseline = baseline_throughput.at(c.seed);
+    const double relative = baseline > 0 ? r.throughput / baseline : std::nan("");  // no arrivals yet: undefined
+    // Undefined values (no arrivals, no model cars with a leader) are empty fields.
+    const auto f = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); };
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
+                       f(r.contacts), f(r.primary), f(r.secondary), f(r.cut_in), f(r.sumo), f(r.per_mvkm), f(r.per_mvkm_primary),
+                       f(r.intervention_rate), f(r.throughput), f(relative), f(r.speed), f(r.headway_p10), f(r.headway_p50), f(r.headway_p90),
+                       f(r.sumo_headway_p50), f(r.bounded));
     const auto key = std::make_pair(c.name, c.safety);
     if (!groups.count(key)) order.push_back(key);
     groups[key].emplace_back(r, relative);
