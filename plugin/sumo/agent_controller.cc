@@ -1,14 +1,12 @@
 #include "sumo/agent_controller.h"
 
+#include <fmt/core.h>
 #include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <cmath>
-#include <set>
-
 #include <filesystem>
-
-#include <fmt/core.h>
+#include <set>
 
 #include "core/error.h"
 #include "core/random.h"
