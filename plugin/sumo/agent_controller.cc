@@ -91,8 +91,9 @@ void AgentController::Attach(const std::string& id) {
   v.rng = std::make_unique<std::mt19937_64>(VehicleSeed(options_.seed, id));
   v.min_gap_m = libsumo::Vehicle::getMinGap(id);
   v.max_accel_mps2 = libsumo::Vehicle::getAccel(id);
-  v.limits.decel_mps2 = libsumo::Vehicle::getDecel(id);
-  v.limits.emergency_decel_mps2 = std::max(v.limits.decel_mps2, libsumo::Vehicle::getEmergencyDecel(id));
+  v.decel_mps2 = libsumo::Vehicle::getDecel(id);
+  v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, libsumo::Vehicle::getEmergencyDecel(id));
+  v.limits.decel_mps2 = options_.envelope_assumes_emergency ? v.limits.emergency_decel_mps2 : v.decel_mps2;
   libsumo::Vehicle::setSpeedMode(id, options_.speed_mode);
   if (options_.lane_change_mode >= 0) libsumo::Vehicle::setLaneChangeMode(id, options_.lane_change_mode);
   index_[id] = vehicles_.size();
@@ -205,7 +206,7 @@ ContactParty AgentController::Party(const std::string& id) const {
     const Vehicle& v = vehicles_[it->second];
     p.controlled = true;
     p.model = std::filesystem::path(models_[v.model].path).stem().string();
-    p.decel_mps2 = v.limits.decel_mps2;
+    p.decel_mps2 = v.decel_mps2;
     p.history = &v.history;
   }
   try {

@@ -52,8 +52,11 @@ struct ControllerOptions {
   int lane_change_mode = -1;  // -1 keeps SUMO's default
   std::uint64_t seed = 0;     // each vehicle's sampling stream: seed and vehicle id
   // The minimal-intervention envelope (safety_envelope.h) between every model and SUMO, with this
-  // standstill margin; off when negative.
+  // standstill margin; off when negative. Its condition assumes the follower brakes at its vType's decel
+  // (Gipps, Krauss), or with envelope_assumes_emergency at its emergencyDecel: fewer, later, harder
+  // interventions.
   double envelope_margin_m = -1;
+  bool envelope_assumes_emergency = false;
 };
 
 // One controlled vehicle's step, reported when the next step reads its outcome (so a vehicle's last step
@@ -138,7 +141,8 @@ class AgentController {
     std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
     double min_gap_m = 0;
     double max_accel_mps2 = 0;             // the vType's accel
-    EnvelopeVehicle limits;                // the vType's decel and emergencyDecel
+    double decel_mps2 = 0;                 // the vType's decel
+    EnvelopeVehicle limits;                // the envelope's braking assumption and the vType's emergencyDecel
     AccelerationHistory history;           // the last 3 s, for contacts
     double speed_mps = 0;                  // at the start of this step
     double commanded_mps = 0, commanded_accel_mps2 = 0, sampled_accel_mps2 = 0;

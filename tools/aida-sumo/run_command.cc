@@ -33,6 +33,7 @@ struct RunArgs {
   std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model", safety = "none";
   std::vector<std::string> models, sumo_options;
   double share = 0, end_s = -1, envelope_margin_m = 0.5;
+  std::string envelope_braking = "decel";
   int lane_change_mode = -1, seed = 0;
   bool fcd = false, quiet = false, dds = false;
   int dds_domain = 0;
@@ -78,6 +79,7 @@ int RunScenario(const RunArgs& a) {
   options.lane_change_mode = a.lane_change_mode;
   options.seed = static_cast<std::uint64_t>(a.seed);
   if (a.safety == "envelope") options.envelope_margin_m = a.envelope_margin_m;
+  options.envelope_assumes_emergency = a.envelope_braking == "emergency";
 
   sumo::SumoSession session(args);
   sumo::AgentController controller(options);  // fails here for a bad model
@@ -192,6 +194,7 @@ int RunScenario(const RunArgs& a) {
       {"bounded_share", s.agent_steps > 0 ? static_cast<double>(s.bounded_steps) / static_cast<double>(s.agent_steps) : 0.0},
       {"safety", a.safety},
       {"envelope", {{"margin_m", options.envelope_margin_m >= 0 ? nlohmann::json(options.envelope_margin_m) : nlohmann::json()},
+                    {"assumed_braking", a.envelope_braking},
                     {"by_model", interventions_by_model}}},
       {"sumo_collisions_total", session.num_collisions()},
       {"arrived", arrived},
@@ -271,6 +274,11 @@ CommandRunner RegisterRun(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--envelope-margin", a->envelope_margin_m, "standstill gap the envelope keeps behind a stopped leader, m")
       ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--envelope-braking", a->envelope_braking,
+                  "braking the envelope assumes the car can do: decel (its vType's, as Gipps and Krauss) or emergency (emergencyDecel: "
+                  "later, harder, rarer interventions)")
+      ->check(CLI::IsMember({"decel", "emergency"}))
       ->capture_default_str();
   cmd->add_option("--lane-change-mode", a->lane_change_mode, "SUMO lane-change mode of model-driven vehicles (-1: SUMO's default)")
       ->capture_default_str();

@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 struct StudyArgs {
   std::string config, out;
   std::vector<std::string> models, safety = {"none", "envelope"};
+  std::string envelope_braking = "decel";
   double share = 0.3, end_s = 900, envelope_margin_m = 0.5;
   int seeds = 1, first_seed = 1, jobs = 2;
   bool quiet = false;
@@ -109,7 +110,8 @@ int RunStudy(const StudyArgs& a) {
   for (const Cell& c : cells) {
     if (fs::exists(c.dir / "summary.json")) continue;  // done by an earlier invocation
     std::vector<std::string> argv = {self, "run", "-q", "-c", a.config, "--seed", std::to_string(c.seed), "--end", fmt::format("{}", a.end_s),
-                                     "--out", c.dir.string(), "--safety", c.safety, "--envelope-margin", fmt::format("{}", a.envelope_margin_m)};
+                                     "--out", c.dir.string(), "--safety", c.safety, "--envelope-margin", fmt::format("{}", a.envelope_margin_m),
+                                     "--envelope-braking", a.envelope_braking};
     if (!c.file.empty()) argv.insert(argv.end(), {"--share", fmt::format("{}", a.share), "--share-model", c.file});
     jobs.push_back({fmt::format("{} {} seed {}", c.name, c.safety, c.seed), {argv}, c.dir / "log.txt", nullptr});
   }
@@ -194,6 +196,9 @@ CommandRunner RegisterStudy(CLI::App& app) {
   cmd->add_option("--share", a->share, "share of the passenger cars driven by the model")->capture_default_str();
   cmd->add_option("--safety", a->safety, "safety settings to run")->check(CLI::IsMember({"none", "envelope"}))->capture_default_str();
   cmd->add_option("--envelope-margin", a->envelope_margin_m, "the envelope's standstill margin, m")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  cmd->add_option("--envelope-braking", a->envelope_braking, "the envelope's braking assumption: decel or emergency")
+      ->check(CLI::IsMember({"decel", "emergency"}))
+      ->capture_default_str();
   cmd->add_option("--seeds", a->seeds, "seeds per setting")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--first-seed", a->first_seed, "first SUMO/agent seed")->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--end", a->end_s, "simulated time of each run, s")->capture_default_str();
