@@ -45,11 +45,16 @@ struct Row {
 };
 
 double Value(const nlohmann::json& j, const std::string& key) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
 }
 
-Row ReadRow(const fs::path& summary_path) {
-  const nlohmann::json s = ReadJsonFile(summary_path);
+// j[key], or null when j has no such member (operator[] on a const json must not be given a missing key).
+const nlohmann::json& Member(const nlohmann::json& j, const std::string& key) {
+  static const nlohmann::json null;
+  return j.is_object() && j.contains(key) ? j[key] : null;
+}
+
+Row RowOf(const nlohmann::json& s) {
   Row r;
   const nlohmann::json& c = s.at("contacts");
   r.contacts = Value(s, "collisions");
@@ -57,8 +62,8 @@ Row ReadRow(const fs::path& summary_path) {
   r.secondary = Value(c, "secondary");
   r.cut_in = Value(c, "cut_in");
   r.sumo = Value(c, "sumo");
-  r.per_mvkm = Value(c["per_million_vehicle_km"], "all");
-  r.per_mvkm_primary = Value(c["per_million_vehicle_km"], "primary");
+  r.per_mvkm = Value(Member(c, "per_million_vehicle_km"), "all");
+  r.per_mvkm_primary = Value(Member(c, "per_million_vehicle_km"), "primary");
   long steps = 0, interventions = 0;
   for (const auto& [model, e] : s.at("envelope").at("by_model").items()) {
     steps += e.at("agent_steps").get<long>();
@@ -66,13 +71,23 @@ Row ReadRow(const fs::path& summary_path) {
   }
   r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;
   r.throughput = Value(s, "throughput_veh_per_h");
-  r.speed = Value(s["speed_mps"]["all"], "mean");
-  r.headway_p10 = Value(s["time_headway_s"]["controlled"], "p10");
-  r.headway_p50 = Value(s["time_headway_s"]["controlled"], "p50");
-  r.headway_p90 = Value(s["time_headway_s"]["controlled"], "p90");
-  r.sumo_headway_p50 = Value(s["time_headway_s"]["sumo"], "p50");
+  r.speed = Value(Member(Member(s, "speed_mps"), "all"), "mean");
+  const nlohmann::json& headways = Member(s, "time_headway_s");
+  r.headway_p10 = Value(Member(headways, "controlled"), "p10");
+  r.headway_p50 = Value(Member(headways, "controlled"), "p50");
+  r.headway_p90 = Value(Member(headways, "controlled"), "p90");
+  r.sumo_headway_p50 = Value(Member(headways, "sumo"), "p50");
   r.bounded = Value(s, "bounded_share");
   return r;
+}
+
+// InputError naming the file when a summary lacks what the table needs (e.g. one of an older version).
+Row ReadRow(const fs::path& summary_path) {
+  try {
+    return RowOf(ReadJsonFile(summary_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError({summary_path.string(), 0, "contacts/envelope"}, std::string("not a summary of this aida-sumo run: ") + e.what());
+  }
 }
 
 std::string Number(double v, int decimals) { return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, decimals); }
