@@ -10,6 +10,9 @@ namespace aida::features {
 // observes (d, dv, tau_inv) = (kNoLeadGap_m, 0, 0).
 inline constexpr double kNoLeadGap_m = 60.0;
 
+// The data's time step (10 Hz, DESIGN.md sec. 2), which the fits and the simulators step with too.
+inline constexpr double kStep_s = 0.1;
+
 // Gap d = (s_lead - s_ego) - (L_lead + L_ego) / 2, bumper to bumper along s (positions are centres).
 template <typename T>
 T BumperGap(const T& s_lead_m, const T& s_ego_m, const T& lead_length_m, const T& ego_length_m) {

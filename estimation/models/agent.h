@@ -58,7 +58,6 @@ class DriverAgent {
 
 class IdmAgent final : public DriverAgent {
  public:
-  static constexpr double kStep_s = 0.1;  // the data's and the simulators' step
   explicit IdmAgent(const IdmParameters& parameters) : parameters_(parameters) {}
   void Reset() override {}
   void Observe(const features::CarFollowingObservation& o) override { observation_ = o; }
@@ -66,7 +65,7 @@ class IdmAgent final : public DriverAgent {
   // The rule's acceleration as realised over one 0.1 s step (a car at rest stays at rest; idm.h).
   double SampleAcceleration(std::mt19937_64&) override {
     const double a = IdmAcceleration(parameters_, observation_.speed_mps, observation_.gap_m, observation_.rel_speed_mps);
-    return RealisedAcceleration(a, observation_.speed_mps, kStep_s);
+    return RealisedAcceleration(a, observation_.speed_mps, features::kStep_s);
   }
 
  private:

@@ -20,7 +20,7 @@ using geometry::FrenetState;
 using geometry::Point;
 using Row = std::array<double, kNumColumns>;
 
-constexpr double kStep_s = 0.1;
+using features::kStep_s;
 
 // A maximal run of car-following frames of one ego behind one lead in one lane and group.
 struct Candidate {

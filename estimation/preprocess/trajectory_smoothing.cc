@@ -10,11 +10,12 @@
 #include "core/error.h"
 #include "core/finite_difference.h"
 #include "core/number_text.h"
+#include "features/car_following_features.h"
 
 namespace aida::preprocess {
 namespace {
 
-constexpr double kStep_s = 0.1;
+using features::kStep_s;
 
 bool ParseNumber(const std::string& text, double& value) {
   const std::optional<double> v = ParseFiniteNumber(text);

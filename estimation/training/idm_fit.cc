@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/number_text.h"
+#include "features/car_following_features.h"
 
 namespace aida::training {
 namespace {
@@ -18,7 +19,7 @@ constexpr int kNumParameters = 5;  // log v0, log tau, log d0, log a_max, log b
 constexpr const char* kNames[kNumParameters] = {"v0", "tau", "d0", "a_max", "b"};
 constexpr std::array<double, kNumParameters> kLower = {0.5, 0.05, 0.01, 0.01, 0.05};
 constexpr std::array<double, kNumParameters> kUpper = {60.0, 10.0, 20.0, 10.0, 20.0};
-constexpr double kStep_s = 0.1;
+using features::kStep_s;
 constexpr double kMinSimulatedGap_m = 0.1;
 
 // Residuals of a block of samples (one cost function per block keeps Ceres' bookkeeping small).

@@ -29,6 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr int kSampleEverySteps = 10;  // the traffic sample (speeds, headways, distance): 1 Hz at 0.1 s
+
 struct RunArgs {
   std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model", safety = "none";
   std::vector<std::string> models, sumo_options;
@@ -135,14 +137,14 @@ int RunScenario(const RunArgs& a) {
     ++steps;
     arrived += libsumo::Simulation::getArrivedNumber();
     vehicle_steps += libsumo::Vehicle::getIDCount();
-    if (steps % 10 != 0) continue;
+    if (steps % kSampleEverySteps != 0) continue;
     // 1 Hz traffic sample: speeds and time headways of every vehicle.
     const double t = session.time_s();
     for (const std::string& id : libsumo::Vehicle::getIDList()) {
       const double v = libsumo::Vehicle::getSpeed(id);
       const bool controlled = controller.controls(id);
       speeds_all.push_back(v);
-      sampled_vehicle_m += v * 10 * controller.step_s();
+      sampled_vehicle_m += v * kSampleEverySteps * controller.step_s();
       if (controlled) speeds_controlled.push_back(v);
       const auto leader = libsumo::Vehicle::getLeader(id, 100.0);
       if (leader.first.empty()) continue;
@@ -163,8 +165,7 @@ int RunScenario(const RunArgs& a) {
   nlohmann::json by_model = nlohmann::json::object(), interventions_by_model = nlohmann::json::object();
   for (const auto& [model, count] : s.vehicles_by_model) by_model[model] = count;
   for (const auto& [model, model_steps] : s.agent_steps_by_model) {
-    const auto it = s.interventions_by_model.find(model);
-    const long n = it == s.interventions_by_model.end() ? 0 : it->second;
+    const long n = s.interventions_by_model.at(model);  // the summary lists every model in both maps
     interventions_by_model[model] = {{"agent_steps", model_steps},
                                      {"interventions", n},
                                      {"rate", model_steps > 0 ? static_cast<double>(n) / static_cast<double>(model_steps) : 0.0}};
