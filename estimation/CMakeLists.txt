@@ -45,7 +45,7 @@ target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features ai
 # Model maths (Eigen only): shared with the closed loop.
 add_library(aida_models models/action_gmm.cc models/mlp.cc models/gru.cc models/bc_rnn.cc models/agent.cc
                         models/aida_plan.cc models/aida_objective.cc models/aida_agent.cc
-                        models/aida_inspection.cc)
+                        models/aida_inspection.cc models/aida_edit.cc)
 add_library(aida::models ALIAS aida_models)
 target_include_directories(aida_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_models PUBLIC Eigen3::Eigen aida::features PRIVATE aida::compile_options)

@@ -38,6 +38,7 @@ aida_add_test(training_test SOURCES estimation/training/trainer_test.cc estimati
 aida_add_test(model_io_test SOURCES estimation/model_io/model_file_test.cc LIBS aida::model_io)
 aida_add_test(agent_test SOURCES estimation/models/agent_test.cc LIBS aida::models aida::test_util)
 aida_add_test(aida_model_test SOURCES estimation/models/aida_model_test.cc LIBS aida::models aida::test_util Ceres::ceres)
+aida_add_test(aida_edit_test SOURCES estimation/models/aida_edit_test.cc LIBS aida::models)
 aida_add_test(evaluation_test SOURCES estimation/evaluation/statistics_test.cc estimation/evaluation/offline_test.cc
               LIBS aida::evaluation)
 aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc LIBS aida::frenet_sim aida::test_util)

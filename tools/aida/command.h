@@ -15,6 +15,7 @@ CommandRunner RegisterPreprocess(CLI::App& app);
 CommandRunner RegisterDiscretise(CLI::App& app);
 CommandRunner RegisterTrain(CLI::App& app);
 CommandRunner RegisterInspect(CLI::App& app);
+CommandRunner RegisterEdit(CLI::App& app);
 CommandRunner RegisterEvaluate(CLI::App& app);
 CommandRunner RegisterPaper(CLI::App& app);
 

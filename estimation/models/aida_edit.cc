@@ -1,0 +1,211 @@
+#include "models/aida_edit.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "features/car_following_features.h"
+#include "models/aida_inspection.h"
+#include "models/gaussian_observation.h"
+
+namespace aida::models {
+namespace {
+
+double LogSumExp(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  const double m = v.maxCoeff();
+  return m + std::log((v.array() - m).exp().sum());
+}
+
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+// Index of transition logit (from, to) of action a in theta.
+Eigen::Index TransitionIndex(const AidaLayout& layout, int a, int from, int to) {
+  const Eigen::Index S = layout.num_states;
+  return layout.transition_offset() + a * S * S + to * S + from;  // column-major per action
+}
+
+}  // namespace
+
+bool NearCrashRegion::Contains(double gap_m, double rel_speed_mps) const {
+  const double closing = -rel_speed_mps;
+  return gap_m >= min_gap_m && gap_m <= max_gap_m && closing >= min_closing_mps && closing <= max_closing_mps &&
+         gap_m <= max_ttc_s * closing;
+}
+
+Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) {
+  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
+  Eigen::Index kept = 0;
+  for (int i = 0; i < n; ++i) {
+    const double gap = region.min_gap_m + (region.max_gap_m - region.min_gap_m) * i / std::max(1, n - 1);
+    for (int j = 0; j < n; ++j) {
+      const double closing = region.min_closing_mps + (region.max_closing_mps - region.min_closing_mps) * j / std::max(1, n - 1);
+      if (!region.Contains(gap, -closing)) continue;
+      points.col(kept++) << gap, -closing, features::InverseTimeToCollision(gap, -closing, region.lead_width_m);
+    }
+  }
+  return points.leftCols(kept);
+}
+
+void NearCrashEditOptions::Validate() const {
+  const NearCrashRegion& r = region;
+  Require(std::isfinite(r.max_ttc_s) && r.max_ttc_s > 0, "max TTC must be a positive number of seconds");
+  Require(std::isfinite(r.min_gap_m) && std::isfinite(r.max_gap_m) && r.min_gap_m >= 0 && r.max_gap_m > r.min_gap_m,
+          "the gap range must satisfy 0 <= min_gap < max_gap");
+  Require(std::isfinite(r.min_closing_mps) && std::isfinite(r.max_closing_mps) && r.min_closing_mps > 0 &&
+              r.max_closing_mps > r.min_closing_mps,
+          "the closing-speed range must satisfy 0 < min_closing < max_closing");
+  Require(std::isfinite(r.lead_width_m) && r.lead_width_m > 0, "the lead width must be positive");
+  Require(entry_probability > 0 && entry_probability < 0.5, "the entry probability must lie in (0, 0.5)");
+  Require(std::isfinite(preference_gap_nats) && preference_gap_nats > 0, "the preference gap must be a positive number of nats");
+  Require(max_escape > 0 && max_escape < 1, "the escape probability must lie in (0, 1)");
+  Require(std::isfinite(variance_floor) && variance_floor > 0, "the variance floor must be positive");
+  Require(std::isfinite(emergency_brake_mps2) && emergency_brake_mps2 >= 0, "the emergency brake must be >= 0 m/s^2 (0: none)");
+  Require(misuse > 0 && misuse < 1, "the misuse probability must lie in (0, 1)");
+}
+
+Eigen::VectorXd Widen(const AidaLayout& layout, const Eigen::VectorXd& theta, const AidaLayout& wider, int action_offset) {
+  const int S = layout.num_states, A = layout.num_actions, D = layout.obs_dim;
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(wider.num_parameters());
+  for (int a = 0; a < A; ++a) {
+    for (int to = 0; to < S; ++to) {
+      for (int from = 0; from < S; ++from) {
+        out[TransitionIndex(wider, a + action_offset, from, to)] = theta[TransitionIndex(layout, a, from, to)];
+      }
+    }
+  }
+  out.segment(wider.preference_offset(), S) = theta.segment(layout.preference_offset(), S);
+  out.segment(wider.initial_offset(), S) = theta.segment(layout.initial_offset(), S);
+  out.segment(wider.mean_offset(), static_cast<Eigen::Index>(S) * D) = theta.segment(layout.mean_offset(), static_cast<Eigen::Index>(S) * D);
+  const Eigen::Index cholesky = static_cast<Eigen::Index>(layout.num_cholesky_blocks()) * layout.cholesky_block_size();
+  out.segment(wider.cholesky_offset(), cholesky) = theta.segment(layout.cholesky_offset(), cholesky);
+  out.segment(wider.flow_offset(), layout.num_flow()) = theta.segment(layout.flow_offset(), layout.num_flow());
+  return out;
+}
+
+NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& theta, const InputScaling& scaling,
+                               const Eigen::VectorXd& action_means_mps2, const NearCrashEditOptions& options) {
+  options.Validate();
+  Require(layout.obs_dim == 3, "the edit needs the observation (gap, rel_speed, tau_inv)");
+  Require(layout.covariance != CovarianceType::kTied, "a tied covariance has no per-state block for the near-crash state");
+  Require(theta.size() == layout.num_parameters(), "parameter count does not match the layout");
+  Require(action_means_mps2.size() == layout.num_actions, "one mean acceleration per action");
+  const double strongest_brake = action_means_mps2.minCoeff();
+  Require(strongest_brake < 0, "no action brakes (every action mean is >= 0)");
+  const int S = layout.num_states, A = layout.num_actions, D = layout.obs_dim;
+
+  AidaPlan plan;
+  ComputePlan(layout, theta.data(), plan);
+  NearCrashEdit edit;
+  edit.layout = layout;
+  edit.layout.num_states = S + 1;
+  edit.danger_state = S;
+  const bool emergency = options.emergency_brake_mps2 > 0;
+  Require(!emergency || -options.emergency_brake_mps2 < strongest_brake, "the emergency brake must be stronger than every learned action");
+  edit.action_offset = emergency ? 1 : 0;
+  edit.layout.num_actions = A + edit.action_offset;
+  edit.action_means_mps2.resize(edit.layout.num_actions);
+  if (emergency) edit.action_means_mps2[0] = -options.emergency_brake_mps2;
+  edit.action_means_mps2.tail(A) = action_means_mps2;
+  const double m_min = edit.action_means_mps2.minCoeff();
+
+  // Moments of the region in the flow's base space.
+  const Eigen::Matrix3Xd physical = NearCrashObservations(options.region, 60);
+  Require(physical.cols() >= 10, "the near-crash region holds fewer than 10 grid points");
+  Eigen::Matrix3Xd x(3, physical.cols());
+  for (Eigen::Index k = 0; k < physical.cols(); ++k) {
+    const Eigen::VectorXd o = (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd);
+    Eigen::VectorXd xk = o;
+    if (layout.has_flow()) FlowForward<double>(layout, plan.masked_flow.data(), o, xk);
+    x.col(k) = xk;
+  }
+  edit.num_region_points = static_cast<int>(physical.cols());
+  edit.base_mean = x.rowwise().mean();
+  const Eigen::Matrix3Xd centred = x.colwise() - edit.base_mean;
+  edit.base_covariance = centred * centred.transpose() / static_cast<double>(x.cols());
+  if (layout.covariance == CovarianceType::kDiagonal) edit.base_covariance = Eigen::Matrix3d(edit.base_covariance.diagonal().asDiagonal());
+  for (int i = 0; i < 3; ++i) edit.base_covariance(i, i) = std::max(edit.base_covariance(i, i), options.variance_floor);
+
+  const AidaLayout& wide = edit.layout;
+  Eigen::VectorXd& out = edit.parameters = Widen(layout, theta, wide, edit.action_offset);
+  const double entry_logit = std::log(options.entry_probability / (1 - options.entry_probability));
+  // Where braking out of s* lands: the learned states that explain the region, q(s) = the region's mean
+  // posterior under a uniform prior, b(s|o) proportional to O(o|s). The danger resolved, the agent is back
+  // in the learned states nearest to it; escaping to the preferred states instead would make a detour
+  // through s* attractive (the learned states' policies then choose E to get there).
+  Eigen::VectorXd escape_target = Eigen::VectorXd::Zero(S);
+  for (Eigen::Index k = 0; k < physical.cols(); ++k) {
+    const Eigen::VectorXd l = ObservationLogDensities(layout, plan, (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd));
+    const Eigen::VectorXd posterior = (l.array() - l.maxCoeff()).exp().matrix();
+    escape_target += posterior / posterior.sum();
+  }
+  escape_target /= escape_target.sum();
+  edit.escape_target = escape_target;
+  const auto row_logsumexp = [&](int a, int s) {
+    const Eigen::Map<const Eigen::MatrixXd> logits(theta.data() + layout.transition_offset() + static_cast<Eigen::Index>(a) * S * S, S, S);
+    return LogSumExp(logits.row(s).transpose());
+  };
+  Eigen::Index learned_strongest = 0;
+  action_means_mps2.minCoeff(&learned_strongest);
+  edit.escape.resize(wide.num_actions);
+  for (int w = 0; w < wide.num_actions; ++w) {
+    const int a = w - edit.action_offset;  // the learned action, or -1 for E
+    // Into s*: logit(s, s*) = logsumexp_s' logit(s, s') + log(p / (1 - p)) gives T(s, s*) = p exactly, with
+    // p = eps for learned actions; E from a learned state: p = misuse, otherwise as the learned strongest brake.
+    for (int s = 0; s < S; ++s) {
+      if (a >= 0) {
+        out[TransitionIndex(wide, w, s, S)] = row_logsumexp(a, s) + entry_logit;
+      } else {
+        for (int to = 0; to < S; ++to) {
+          out[TransitionIndex(wide, w, s, to)] = theta[TransitionIndex(layout, static_cast<int>(learned_strongest), s, to)];
+        }
+        out[TransitionIndex(wide, w, s, S)] =
+            row_logsumexp(static_cast<int>(learned_strongest), s) + std::log(options.misuse / (1 - options.misuse));
+      }
+    }
+    // Escape: T[w](s*, s) = e_w q(s), T[w](s*, s*) = 1 - e_w (logits are log-probabilities; floored so the
+    // softmax stays finite for actions that do not brake).
+    const double e = edit.escape[w] = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
+    constexpr double kFloor = 1e-12;
+    for (int s = 0; s < S; ++s) out[TransitionIndex(wide, w, S, s)] = std::log(std::max(e * escape_target[s], kFloor));
+    out[TransitionIndex(wide, w, S, S)] = std::log(std::max(1 - e, kFloor));
+  }
+  const Eigen::VectorXd preference_logits = theta.segment(layout.preference_offset(), S);
+  out[wide.preference_offset() + S] = preference_logits.minCoeff() - options.preference_gap_nats;
+  out[wide.initial_offset() + S] = LogSumExp(theta.segment(layout.initial_offset(), S)) + entry_logit;
+  out.segment(wide.mean_offset() + static_cast<Eigen::Index>(S) * D, D) = edit.base_mean;
+  const Eigen::Matrix3d l = edit.base_covariance.llt().matrixL();
+  double* block = out.data() + wide.cholesky_offset() + static_cast<Eigen::Index>(wide.cholesky_block_of_state(S)) * wide.cholesky_block_size();
+  for (int i = 0; i < D; ++i) block[i] = std::log(l(i, i));
+  if (layout.covariance == CovarianceType::kFull) {
+    int m = D;
+    for (int i = 1; i < D; ++i) {
+      for (int j = 0; j < i; ++j) block[m++] = l(i, j);
+    }
+  }
+  return edit;
+}
+
+HeldObservationResponse RespondToHeldObservation(const AidaLayout& layout, const AidaPlan& plan, const Eigen::Vector3d& o_z,
+                                                 int steps) {
+  const Eigen::VectorXd loglik = ObservationLogDensities(layout, plan, o_z);
+  const Eigen::VectorXd likelihood = (loglik.array() - loglik.maxCoeff()).exp().matrix();
+  HeldObservationResponse r;
+  Eigen::VectorXd prediction = plan.initial;
+  for (int t = 0; t < steps; ++t) {
+    r.belief = likelihood.cwiseProduct(prediction);
+    r.belief /= r.belief.sum();
+    const Eigen::VectorXd q = plan.q1().transpose() * r.belief;
+    r.policy = (q.array() - q.maxCoeff()).exp().matrix();
+    r.policy /= r.policy.sum();
+    Eigen::Index action = 0;
+    r.policy.maxCoeff(&action);
+    prediction = plan.transition[action].transpose() * r.belief;
+  }
+  return r;
+}
+
+}  // namespace aida::models

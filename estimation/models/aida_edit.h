@@ -1,0 +1,102 @@
+// Model editing of a trained AIDA for near-crash observations (paper Sec. VI: "editing the AIDA's learned
+// environment dynamics model ... to properly recognize near-crash observation signals"), done directly on
+// the interpretable structure: one state s* is added and every learned parameter is kept bit for bit.
+//
+// Why a new state: a crash-free dataset has no near-crash observations, so the learned Gaussians reach
+// them only with their tails and the belief lands on whichever learned state's tail is widest, whose policy
+// was learned elsewhere (the paper's Fig. 11 belief "did not further respond to increasing tau^-1").
+//
+// The edit, with S learned states, actions a with mean accelerations m_a, and m_min = min_a m_a < 0:
+//   observation   O(.|s*) = N(mu*, Sigma*) in the flow's base space, the moments of the near-crash region
+//                 (closing at dv <= -min_closing with time to collision d / -dv <= max_ttc) mapped through
+//                 the learned flow;
+//   entry         T[a](s, s*) = eps for every learned s and action a (the learned rows scaled by 1 - eps:
+//                 their logits are unchanged, one logit log(eps / (1 - eps)) + logsumexp(row) is added).
+//                 With the prediction p(s*) ~ eps, the belief moves to s* exactly when
+//                 O(o|s*) eps > sum_s O(o|s) p(s): when the learned states explain o (1 / eps) times worse;
+//   escape        T[a](s*, s) = e_a q(s) over learned s and T[a](s*, s*) = 1 - e_a, with
+//                 e_a = max_escape * max(0, m_a / m_min): braking harder leaves the near-crash state sooner,
+//                 back to q, the learned states that explain the region (its mean posterior under a
+//                 uniform prior);
+//   preference    log P~(s*) = min_s log P~(s) - preference_gap (a logit added), so staying costs
+//                 preference_gap nats per step more than the worst learned state, and the expected free
+//                 energy makes the strongest brake the best action in s*;
+//   prior         p_0(s*) ~ eps (a logit added);
+//   emergency     optionally one more action E, first in the action order (the discretisation sorts by
+//   brake         mean), with mean -emergency_brake: a crash-free dataset's strongest braking component is
+//                 often far weaker than a near-crash needs (the default data's: -1.2 m/s^2). From s* it
+//                 escapes with max_escape (it is m_min now); from a learned state s it leads to s* with
+//                 probability misuse and otherwise as the learned strongest brake (logits copied), so an
+//                 emergency stop where none is needed is itself dangerous and the learned states' policies
+//                 keep (almost) no mass on it.
+// Everything else (learned transitions, preferences, prior, Gaussians, flow) keeps its learned values;
+// the learned probabilities change only by the renormalisation (factors 1 - eps and the added logit).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "models/agent.h"
+#include "models/aida_layout.h"
+#include "models/aida_plan.h"
+
+namespace aida::models {
+
+// Near-crash observations: closing (dv <= -min_closing_mps) with time to collision d / -dv <= max_ttc_s,
+// gaps in [min_gap_m, max_gap_m], closing speeds up to max_closing_mps.
+struct NearCrashRegion {
+  double max_ttc_s = 2.0;
+  double min_gap_m = 0.2, max_gap_m = 40.0;
+  double min_closing_mps = 0.5, max_closing_mps = 15.0;
+  double lead_width_m = 1.8;  // W of the looming term tau^-1
+  // Contains (d, dv) (tau^-1 follows from them).
+  bool Contains(double gap_m, double rel_speed_mps) const;
+};
+
+// Physical (gap_m, rel_speed_mps, tau_inv_per_s) of a regular grid over the region (columns), `n` x `n`
+// points in (gap, closing speed) of which those inside are kept.
+Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n);
+
+struct NearCrashEditOptions {
+  NearCrashRegion region;
+  double entry_probability = 1e-3;  // eps
+  double preference_gap_nats = 10;  // log P~(s*) below the least preferred learned state
+  double max_escape = 0.5;          // e_a of the strongest brake
+  double variance_floor = 0.05;     // per-dimension floor of Sigma* (base space, z-units squared)
+  double emergency_brake_mps2 = 0;  // > 0: add the action E with mean -emergency_brake_mps2
+  double misuse = 0.5;              // T[E](s, s*) of a learned state s
+  void Validate() const;            // throws std::invalid_argument naming the option
+};
+
+struct NearCrashEdit {
+  AidaLayout layout;            // the learned layout with one more state (and action, with E)
+  Eigen::VectorXd parameters;   // theta of `layout`
+  int danger_state = 0;         // s* = the learned S
+  int action_offset = 0;        // 1 with E (action 0), else 0: learned action a is action a + action_offset
+  Eigen::VectorXd action_means_mps2;  // of `layout` (E first when added)
+  Eigen::Vector3d base_mean;    // mu* (base space)
+  Eigen::Matrix3d base_covariance;
+  Eigen::VectorXd escape;       // e_a per action
+  Eigen::VectorXd escape_target;  // q over the learned states
+  int num_region_points = 0;    // grid points the moments were computed from
+};
+
+// The edit above. `scaling` z-scores physical observations as the model's inputs; `action_means_mps2` are
+// m_a. Requires full or diagonal covariance (a tied covariance has no per-state block to set), obs_dim 3
+// and at least one braking action (m_min < 0); throws std::invalid_argument otherwise.
+NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& theta, const InputScaling& scaling,
+                               const Eigen::VectorXd& action_means_mps2, const NearCrashEditOptions& options);
+
+// theta of `layout` re-laid out for `wider` (num_states + 1, and num_actions + action_offset with the new
+// action first): every learned value at its new place, the new entries zero.
+Eigen::VectorXd Widen(const AidaLayout& layout, const Eigen::VectorXd& theta, const AidaLayout& wider, int action_offset);
+
+// The agent's response to holding observation `o_z` (z-scored): the filter run `steps` steps from the
+// prior p_0 on o_z with the most probable action fed back each step. Returns the final belief and policy.
+struct HeldObservationResponse {
+  Eigen::VectorXd belief, policy;
+};
+HeldObservationResponse RespondToHeldObservation(const AidaLayout& layout, const AidaPlan& plan, const Eigen::Vector3d& o_z,
+                                                 int steps);
+
+}  // namespace aida::models

@@ -1,0 +1,369 @@
+// `aida edit`: model editing of a trained AIDA for near-crash observations (paper Sec. VI; the edit itself
+// is models/aida_edit.h). Writes the edited model and, beside it (--report, default <out stem>_edit/):
+//   edit.json         the options, the near-crash state (its mean observation in physical units, its
+//                     escape probability per action), what changed and by how much (learned parameters:
+//                     none; learned probabilities and per-state policies: the largest change), the policy
+//                     over the near-crash grid before/after and, with --data, how often the edited belief
+//                     enters the near-crash state on the dataset and the action log-likelihood before/after
+//   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*)
+//   policy_grid.png   the same as two heat maps (gnuplot), the near-crash boundary d = TTC_max * closing
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include "command.h"
+#include "core/atomic_file.h"
+#include "core/child_process.h"
+#include "core/error.h"
+#include "core/json_file.h"
+#include "features/car_following_features.h"
+#include "model_io/model_file.h"
+#include "models/aida_edit.h"
+#include "models/aida_inspection.h"
+#include "models/aida_objective.h"
+#include "training/aida_trainer.h"
+
+namespace aida::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// SUMO's default passenger-car decel: a firm brake a driver can hold, half SUMO's emergencyDecel.
+constexpr double kDefaultEmergencyBrake_mps2 = 4.5;
+
+struct EditArgs {
+  EditArgs() { edit.emergency_brake_mps2 = kDefaultEmergencyBrake_mps2; }
+  std::string model, out, report, data;
+  models::NearCrashEditOptions edit;
+  int grid = 40;
+};
+
+constexpr int kHoldSteps = 10;  // steps the grid's observations are held (1 s): the filter's time to react
+
+models::InputScaling ScalingOf(const model_io::Discretisation& d) {
+  models::InputScaling s;
+  s.mean = d.normalisation.mean.head<3>().transpose();
+  s.sd = d.normalisation.sd.head<3>().transpose();
+  return s;
+}
+
+// Expected acceleration sum_a pi(a) m_a of a policy.
+double ExpectedAcceleration(const Eigen::VectorXd& policy, const Eigen::VectorXd& means) { return policy.dot(means); }
+
+// The policy over a (gap, closing speed) grid for both models; returns its summary and writes the CSV text.
+struct PolicyGrid {
+  std::string csv;
+  std::string image_before, image_after;  // gnuplot matrix data ("x y value" rows, blank line per gap)
+  int near_crash_points = 0, harder_braking = 0;
+  double mean_accel_before = 0, mean_accel_after = 0, mean_danger_belief = 0, outside_max_change = 0;
+};
+
+PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layout, const models::AidaPlan& before,
+                        const models::NearCrashEdit& edit, const models::AidaPlan& after, const models::InputScaling& scaling,
+                        const Eigen::VectorXd& means_before) {
+  const models::NearCrashRegion& r = a.edit.region;
+  PolicyGrid g;
+  g.csv = "gap_m,rel_speed_mps,tau_inv_per_s,near_crash,expected_accel_before_mps2,expected_accel_after_mps2,danger_belief\n";
+  std::ostringstream image_before, image_after;
+  for (int i = 0; i < a.grid; ++i) {
+    const double gap = r.min_gap_m + (r.max_gap_m - r.min_gap_m) * i / (a.grid - 1);
+    for (int j = 0; j < a.grid; ++j) {
+      const double closing = r.max_closing_mps * j / (a.grid - 1);
+      const features::CarFollowingObservation o = features::ObserveGap(gap, 10.0, 10.0 - closing, r.lead_width_m);
+      const Eigen::Vector3d z = scaling.Scale(o);
+      const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
+      const auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
+      const double eb = ExpectedAcceleration(rb.policy, means_before), ea = ExpectedAcceleration(ra.policy, edit.action_means_mps2);
+      const double danger = ra.belief[edit.danger_state];
+      const bool inside = r.Contains(gap, -closing);
+      g.csv += fmt::format("{:.4g},{:.4g},{:.5g},{},{:.5g},{:.5g},{:.4g}\n", gap, -closing, o.tau_inv_per_s, inside ? 1 : 0, eb, ea, danger);
+      image_before << fmt::format("{:.4g} {:.4g} {:.5g}\n", gap, closing, eb);
+      image_after << fmt::format("{:.4g} {:.4g} {:.5g}\n", gap, closing, ea);
+      if (inside) {
+        ++g.near_crash_points;
+        g.harder_braking += ea < eb ? 1 : 0;
+        g.mean_accel_before += eb;
+        g.mean_accel_after += ea;
+        g.mean_danger_belief += danger;
+      } else {
+        g.outside_max_change = std::max(g.outside_max_change, std::abs(ea - eb));
+      }
+    }
+    image_before << "\n";
+    image_after << "\n";
+  }
+  if (g.near_crash_points > 0) {
+    g.mean_accel_before /= g.near_crash_points;
+    g.mean_accel_after /= g.near_crash_points;
+    g.mean_danger_belief /= g.near_crash_points;
+  }
+  g.image_before = image_before.str();
+  g.image_after = image_after.str();
+  return g;
+}
+
+// Renders the two heat maps with gnuplot (script and data kept in the report folder).
+void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, double strongest_brake) {
+  if (!fs::exists("/usr/bin/gnuplot")) {
+    throw InputError({"/usr/bin/gnuplot", 0, ""}, "gnuplot is not installed (bash tools/install-deps.sh installs gnuplot-nox)");
+  }
+  const fs::path before = dir / "policy_grid_before.dat", after = dir / "policy_grid_after.dat", script = dir / "policy_grid.gp";
+  const fs::path png = dir / "policy_grid.png", tmp = dir / "policy_grid.png.tmp";
+  WriteFileAtomically(before, [&](std::ostream& os) { os << g.image_before; });
+  WriteFileAtomically(after, [&](std::ostream& os) { os << g.image_after; });
+  // The region's boundary d = TTC_max * closing, inside the plotted range.
+  const models::NearCrashRegion& r = a.edit.region;
+  const double boundary_end_m = std::min(r.max_gap_m, r.max_ttc_s * r.max_closing_mps);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo enhanced size 1100,460 font 'DejaVu Sans,10'\n"
+     << fmt::format("set output '{}'\n", tmp.string())
+     << "set multiplot layout 1,2 title 'AIDA policy over near-crash observations, held for 1 s: expected acceleration (m/s^2)'\n"
+     << "set xlabel 'gap d (m)'\nset ylabel 'closing speed -dv (m/s)'\nset view map\n"
+     << fmt::format("set cbrange [{:.3g}:{:.3g}]\n", strongest_brake, 1.0)
+     << "set palette defined (0 '#b2182b', 0.5 '#f7f7f7', 1 '#2166ac')\n"
+     << fmt::format("set xrange [{}:{}]\nset yrange [0:{}]\n", r.min_gap_m, r.max_gap_m, r.max_closing_mps)
+     << fmt::format("set arrow from {0},{1} to {2},{3} nohead front lw 2 dt 2 lc rgb 'black'\n", r.min_gap_m, r.min_gap_m / r.max_ttc_s,
+                    boundary_end_m, boundary_end_m / r.max_ttc_s)
+     << fmt::format("set label 'TTC = {} s' at {},{} front\n", r.max_ttc_s, 0.3 * boundary_end_m, 0.62 * boundary_end_m / r.max_ttc_s)
+     << fmt::format("set title 'learned'\nsplot '{}' using 1:2:3 with pm3d notitle\n", before.string())
+     << fmt::format("set title 'edited'\nsplot '{}' using 1:2:3 with pm3d notitle\n", after.string())
+     << "unset multiplot\nunset output\n";
+  WriteFileAtomically(script, [&](std::ostream& os) { os << gp.str(); });
+  const fs::path log = dir / "policy_grid.log";
+  const int status = WaitForExit(SpawnWithLog({"/usr/bin/gnuplot", script.string()}, log, false));
+  if (status != 0 || !fs::exists(tmp)) {
+    throw InputError({script.string(), 0, ""}, fmt::format("gnuplot failed (exit {}), see {}", status, log.string()));
+  }
+  fs::rename(tmp, png);
+}
+
+// The largest change of a learned state's policy pi(.|b = e_s), of T[a](s, s') and of P~(s) (learned s, s',
+// learned a), and the largest probability a learned state's policy gives the emergency brake.
+nlohmann::json LearnedChanges(const models::AidaLayout& layout, const models::AidaPlan& before, const models::NearCrashEdit& edit,
+                              const models::AidaPlan& after) {
+  const int S = layout.num_states, A = layout.num_actions, offset = edit.action_offset;
+  const auto softmax = [](Eigen::VectorXd q) {
+    q = (q.array() - q.maxCoeff()).exp().matrix();
+    return Eigen::VectorXd(q / q.sum());
+  };
+  double policy = 0, emergency = 0, transition = 0, preference = 0, initial = 0;
+  for (int s = 0; s < S; ++s) {
+    const Eigen::VectorXd pb = softmax(before.q1().row(s).transpose()), pa = softmax(after.q1().row(s).transpose());
+    policy = std::max(policy, (pb - pa.tail(A)).cwiseAbs().maxCoeff());
+    if (offset > 0) emergency = std::max(emergency, pa[0]);
+    preference = std::max(preference, std::abs(std::exp(before.log_preference[s]) - std::exp(after.log_preference[s])));
+    initial = std::max(initial, std::abs(before.initial[s] - after.initial[s]));
+  }
+  for (int a = 0; a < A; ++a) {
+    transition = std::max(transition, (before.transition[a] - after.transition[a + offset].topLeftCorner(S, S)).cwiseAbs().maxCoeff());
+  }
+  return {{"learned_parameters_changed", 0},
+          {"max_abs_change_transition_probability", transition},
+          {"max_abs_change_preference", preference},
+          {"max_abs_change_prior", initial},
+          {"max_abs_change_state_policy", policy},
+          {"max_emergency_brake_probability_of_a_state_policy", emergency}};
+}
+
+// Action log-likelihood per step and the share of steps whose belief puts > 0.5 on s*, on a dataset split.
+struct DataEffect {
+  Eigen::Index steps = 0;
+  double log_likelihood_before = 0, log_likelihood_after = 0, danger_share = 0;
+};
+
+DataEffect OnData(const preprocess::Dataset& dataset, preprocess::Split split, const model_io::ModelFile& model,
+                  const models::AidaLayout& before_layout, const model_io::ModelFile& edited, const models::NearCrashEdit& edit) {
+  std::vector<const preprocess::Episode*> episodes;
+  for (const auto& e : dataset.episodes) {
+    if (e.split == split) episodes.push_back(&e);
+  }
+  DataEffect d;
+  if (episodes.empty()) return d;
+  // Each model's action labels come from its own discretisation (the edit may add a component).
+  const auto batch_of = [&](const model_io::ModelFile& m, int num_actions) {
+    const auto sequences = training::AidaSequences(training::MakeTrainingEpisodes(episodes, m.discretisation), m.discretisation.normalisation);
+    std::vector<int> all(sequences.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    return models::MakeAidaBatch(sequences, all, num_actions);
+  };
+  models::AidaObjective learned_objective(before_layout, {1.0}), edited_objective(edit.layout, {1.0});
+  const auto vb = learned_objective.Evaluate(model.parameters, batch_of(model, before_layout.num_actions), nullptr);
+  const models::AidaBatch edited_batch = batch_of(edited, edit.layout.num_actions);
+  const auto va = edited_objective.Evaluate(edit.parameters, edited_batch, nullptr);
+  d.steps = edited_batch.num_columns();
+  d.log_likelihood_before = vb.policy_log_likelihood / static_cast<double>(d.steps);
+  d.log_likelihood_after = va.policy_log_likelihood / static_cast<double>(d.steps);
+  const auto danger = edited_objective.beliefs().row(edit.danger_state).head(d.steps);
+  d.danger_share = (danger.array() > 0.5).cast<double>().mean();
+  return d;
+}
+
+nlohmann::json ToJson(const DataEffect& d) {
+  return {{"steps", d.steps},
+          {"action_log_likelihood_per_step_before", d.log_likelihood_before},
+          {"action_log_likelihood_per_step_after", d.log_likelihood_after},
+          {"share_of_steps_in_near_crash_state", d.danger_share}};
+}
+
+// The edited model file: the learned one with the edit's layout and parameters and, with an emergency brake,
+// its discretisation extended by that component (first, as the mixture sorts by mean; weight 1e-6 so the
+// data's labels stay those of the learned components; the widest learned variance).
+model_io::ModelFile EditedModelFile(const model_io::ModelFile& model, const models::NearCrashEdit& edit) {
+  model_io::ModelFile edited = model;
+  edited.hyperparameters["num_states"] = edit.layout.num_states;
+  edited.parameters = edit.parameters;
+  if (edit.action_offset > 0) {
+    constexpr double kWeight = 1e-6;
+    models::GaussianMixture1d& m = edited.discretisation.mixture;
+    const models::GaussianMixture1d learned = m;
+    const Eigen::Index k = learned.num_components();
+    m.means = edit.action_means_mps2;
+    m.weights.resize(k + 1);
+    m.weights << kWeight, learned.weights * (1 - kWeight);
+    m.variances.resize(k + 1);
+    m.variances << learned.variances.maxCoeff(), learned.variances;
+    edited.discretisation.id = model_io::DiscretisationId(m, edited.discretisation.normalisation);
+    edited.discretisation.bic_curve = nlohmann::json();
+  }
+  return edited;
+}
+
+// Output folders must be writable before any work is done.
+void RequireWritableDirectory(const fs::path& dir, const std::string& option) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
+    throw InputError({dir.string(), 0, option}, "cannot write here (not a writable directory)");
+  }
+}
+
+int RunEdit(EditArgs a) {
+  try {
+    a.edit.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError({"", 0, "options"}, e.what());
+  }
+  if (a.grid < 2) throw InputError({"", 0, "--grid"}, "the grid needs at least 2 points per axis");
+  if (fs::path(a.out).extension() != ".json") throw InputError({a.out, 0, "--out"}, "the edited model file must end in .json");
+  if (fs::absolute(a.out) == fs::absolute(a.model)) throw InputError({a.out, 0, "--out"}, "would overwrite the model being edited");
+  if (a.report.empty()) a.report = (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_edit")).string();
+  RequireWritableDirectory(fs::absolute(a.out).parent_path(), "--out");
+  RequireWritableDirectory(a.report, "--report");
+
+  const model_io::ModelFile model = model_io::ReadModelFile(a.model);
+  if (model.model_type != "aida") {
+    throw InputError({a.model, 0, "model_type"}, "edit needs an AIDA model, this is '" + model.model_type + "'");
+  }
+  const auto& d = model.discretisation;
+  const models::AidaLayout layout = model_io::AidaLayoutOf(model.hyperparameters, static_cast<int>(d.mixture.num_components()), a.model);
+  if (layout.covariance == models::CovarianceType::kTied) {
+    throw InputError({a.model, 0, "hyperparameters.covariance"}, "a tied covariance has no per-state block for a near-crash state");
+  }
+  if (d.mixture.means.minCoeff() >= 0 && a.edit.emergency_brake_mps2 == 0) {
+    throw InputError({a.model, 0, "discretisation"}, "no action of the discretisation brakes (add one with --emergency-brake)");
+  }
+  if (a.edit.emergency_brake_mps2 > 0 && -a.edit.emergency_brake_mps2 >= d.mixture.means.minCoeff()) {
+    throw InputError({a.model, 0, "--emergency-brake"},
+                     fmt::format("{} m/s^2 is no stronger than the learned strongest brake {:.3g} m/s^2", a.edit.emergency_brake_mps2,
+                                 d.mixture.means.minCoeff()));
+  }
+  const std::optional<preprocess::Dataset> dataset = a.data.empty() ? std::nullopt : std::optional(preprocess::ReadDataset(a.data));
+
+  const models::InputScaling scaling = ScalingOf(d);
+  const models::NearCrashEdit edit = models::EditForNearCrash(layout, model.parameters, scaling, d.mixture.means, a.edit);
+  models::AidaPlan before, after;
+  models::ComputePlan(layout, model.parameters.data(), before);
+  models::ComputePlan(edit.layout, edit.parameters.data(), after);
+  const PolicyGrid grid = EvaluateGrid(a, layout, before, edit, after, scaling, d.mixture.means);
+
+  // The near-crash state's mean observation in physical units (through the inverse flow).
+  const Eigen::VectorXd mean_z = models::InverseFlow(edit.layout, after, edit.base_mean);
+  const Eigen::Vector3d mean_physical = mean_z.cwiseProduct(scaling.sd) + scaling.mean;
+  const Eigen::VectorXd danger_policy = models::RespondToHeldObservation(edit.layout, after, mean_z, kHoldSteps).policy;
+  const model_io::ModelFile edited = EditedModelFile(model, edit);
+
+  nlohmann::json report = {
+      {"model", a.model}, {"edited_model", a.out},
+      {"options", {{"max_ttc_s", a.edit.region.max_ttc_s}, {"gap_range_m", {a.edit.region.min_gap_m, a.edit.region.max_gap_m}},
+                   {"closing_range_mps", {a.edit.region.min_closing_mps, a.edit.region.max_closing_mps}},
+                   {"lead_width_m", a.edit.region.lead_width_m}, {"entry_probability", a.edit.entry_probability},
+                   {"preference_gap_nats", a.edit.preference_gap_nats}, {"max_escape", a.edit.max_escape},
+                   {"variance_floor", a.edit.variance_floor}}},
+      {"learned_states", layout.num_states}, {"near_crash_state", edit.danger_state},
+      {"near_crash_state_mean_observation", {{"gap_m", mean_physical[0]}, {"rel_speed_mps", mean_physical[1]}, {"tau_inv_per_s", mean_physical[2]}}},
+      {"region_points", edit.num_region_points},
+      {"escape_probability_per_action", std::vector<double>(edit.escape.data(), edit.escape.data() + edit.escape.size())},
+      {"action_means_mps2", std::vector<double>(edit.action_means_mps2.data(), edit.action_means_mps2.data() + edit.action_means_mps2.size())},
+      {"emergency_brake_action", edit.action_offset > 0 ? nlohmann::json(0) : nlohmann::json()},
+      {"near_crash_state_policy_strongest_brake", danger_policy[0]},
+      {"added_parameters", edit.layout.num_parameters() - layout.num_parameters()},
+      {"learned", LearnedChanges(layout, before, edit, after)},
+      {"near_crash_grid", {{"points", grid.near_crash_points}, {"harder_braking_points", grid.harder_braking},
+                           {"mean_expected_accel_before_mps2", grid.mean_accel_before}, {"mean_expected_accel_after_mps2", grid.mean_accel_after},
+                           {"mean_near_crash_belief", grid.mean_danger_belief},
+                           {"max_abs_change_outside_region_mps2", grid.outside_max_change}}}};
+  if (dataset) {
+    report["data"] = {{"dataset", a.data},
+                      {"train", ToJson(OnData(*dataset, preprocess::Split::kTrain, model, layout, edited, edit))},
+                      {"test", ToJson(OnData(*dataset, preprocess::Split::kTest, model, layout, edited, edit))}};
+  }
+  model_io::ModelFile written = edited;
+  written.training["edit"] = report;
+  WriteFileAtomically(fs::path(a.report) / "policy_grid.csv", [&](std::ostream& os) { os << grid.csv; });
+  WriteJsonFile(fs::path(a.report) / "edit.json", report, 2);
+  RenderGrid(a.report, grid, a, edit.action_means_mps2.minCoeff());
+  model_io::WriteModelFile(a.out, written);
+
+  fmt::print("aida edit: {} -> {} ({} learned states + near-crash state {}; {} parameters added, learned parameters unchanged)\n",
+             a.model, a.out, layout.num_states, edit.danger_state, edit.layout.num_parameters() - layout.num_parameters());
+  fmt::print("  near-crash state: mean observation gap {:.2f} m, rel. speed {:.2f} m/s, 1/TTC {:.3f} 1/s; "
+             "P(strongest brake {:.2f} m/s^2) = {:.3f}\n",
+             mean_physical[0], mean_physical[1], mean_physical[2], edit.action_means_mps2[0], danger_policy[0]);
+  const nlohmann::json& learned = report["learned"];
+  fmt::print("  learned states: largest change of a transition probability {:.2g}, of a preference {:.2g}, of a state's policy {:.2g}"
+             "; largest emergency-brake probability of a state's policy {:.2g}\n",
+             learned["max_abs_change_transition_probability"].get<double>(), learned["max_abs_change_preference"].get<double>(),
+             learned["max_abs_change_state_policy"].get<double>(), learned["max_emergency_brake_probability_of_a_state_policy"].get<double>());
+  fmt::print("  near-crash grid ({} points, TTC <= {} s, held {} steps): expected accel {:.2f} -> {:.2f} m/s^2, "
+             "harder braking at {} ({:.0f} %), mean b(s*) {:.2f}; outside the region the policy moved by <= {:.2g} m/s^2\n",
+             grid.near_crash_points, a.edit.region.max_ttc_s, kHoldSteps, grid.mean_accel_before, grid.mean_accel_after,
+             grid.harder_braking, 100.0 * grid.harder_braking / std::max(1, grid.near_crash_points), grid.mean_danger_belief,
+             grid.outside_max_change);
+  if (dataset) {
+    for (const char* split : {"train", "test"}) {
+      const nlohmann::json& s = report["data"][split];
+      fmt::print("  {} data ({} steps): action log-likelihood per step {:.4f} -> {:.4f}, steps in the near-crash state {:.3f} %\n", split,
+                 s["steps"].get<Eigen::Index>(), s["action_log_likelihood_per_step_before"].get<double>(),
+                 s["action_log_likelihood_per_step_after"].get<double>(), 100.0 * s["share_of_steps_in_near_crash_state"].get<double>());
+    }
+  }
+  fmt::print("  -> {}/{{edit.json, policy_grid.csv, policy_grid.png}}\n", a.report);
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandRunner RegisterEdit(CLI::App& app) {
+  auto a = std::make_shared<EditArgs>();
+  CLI::App* cmd = app.add_subcommand("edit", "edit a trained AIDA so that near-crash observations make it brake (paper Sec. VI)");
+  cmd->add_option("--model", a->model, "AIDA model file")->required();
+  cmd->add_option("--out,-o", a->out, "edited model file (.json)")->required();
+  cmd->add_option("--report", a->report, "folder of edit.json, policy_grid.csv/png (default: <out stem>_edit beside --out)");
+  cmd->add_option("--data", a->data, "dataset: how often the edited belief enters the near-crash state, log-likelihood before/after");
+  models::NearCrashEditOptions& e = a->edit;
+  cmd->add_option("--max-ttc", e.region.max_ttc_s, "near-crash: closing with time to collision <= this (s)")->capture_default_str();
+  cmd->add_option("--min-closing", e.region.min_closing_mps, "near-crash: closing speed at least (m/s)")->capture_default_str();
+  cmd->add_option("--entry-probability", e.entry_probability, "T(s, s*) of every learned state and action")->capture_default_str();
+  cmd->add_option("--preference-gap", e.preference_gap_nats, "log P~(s*) below the least preferred learned state (nats)")->capture_default_str();
+  cmd->add_option("--max-escape", e.max_escape, "T(s*, learned) under the strongest brake")->capture_default_str();
+  cmd->add_option("--emergency-brake", e.emergency_brake_mps2, "add an action braking at this (m/s^2, > 0; 0: only the learned actions)")
+      ->capture_default_str();
+  cmd->add_option("--misuse", e.misuse, "T[E](s, s*) of a learned state s: an emergency stop without need is dangerous")->capture_default_str();
+  cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
+  return [a] { return RunEdit(*a); };
+}
+
+}  // namespace aida::cli
