@@ -27,11 +27,18 @@ dataset="$out/dataset/$scenario.aidads"
 models="$out/paper/runs"
 "$aida_sumo" replay --data "$dataset" --model "$models/idm/seed0/idm-seed0.json" \
   --model "$models/aida/seed0/aida-seed0.json" --episodes 100 --out "$out/sumo/replay"
-# The mixed-traffic safety table: every model at a 30 % share, without and with the safety envelope, against
-# SUMO alone (out/sumo/study/study.md).
+# Model editing (paper Sec. VI): AIDA with a near-crash state and an emergency brake, then the edited model
+# in the same offline and online evaluation as the learned one.
+edited="$out/edited/aida-seed0-edited.json"
+"$aida" edit --model "$models/aida/seed0/aida-seed0.json" --data "$dataset" --out "$edited"
+"$aida" evaluate offline -q --data "$dataset" --model "$edited" --out "$out/edited" --seed 0
+"$aida" evaluate online --data "$dataset" --model "$edited" --out "$out/edited" --seed 0
+# The mixed-traffic safety table: every model (and the edited AIDA) at a 30 % share, without and with the
+# safety envelope, against SUMO alone (out/sumo/study/study.md).
 "$aida_sumo" study -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --end 900 --first-seed 1 --out "$out/sumo/study" \
   --model "IDM=$models/idm/seed0/idm-seed0.json" --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" \
-  --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json"
+  --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json" \
+  --model "AIDA-edited=$edited"
 # The second embedded scenario: stop-and-go waves behind a lane drop, mixed drivers, tracking noise
 # (scenarios/stop_and_go/); smoothed as real tracked data is, then the same protocol with its own report.
 sg=AIDA_Stop_And_Go

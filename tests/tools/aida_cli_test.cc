@@ -227,6 +227,35 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("needs an AIDA model"));
   EXPECT_FALSE(std::filesystem::exists(dir / "inspect-idm"));
+
+  // The near-crash edit: an edited model with one more state and an emergency brake, its report, and the
+  // edited model runs through evaluation like any other.
+  r = RunAida("edit --grid 8 --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/edited/aida-edited.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("4 learned states + near-crash state 4"));
+  const model_io::ModelFile edited = model_io::ReadModelFile(dir / "edited/aida-edited.json");
+  EXPECT_EQ(edited.hyperparameters["num_states"], 5);
+  EXPECT_EQ(edited.discretisation.mixture.num_components(), 4);
+  EXPECT_DOUBLE_EQ(edited.discretisation.mixture.means[0], -4.5);
+  const nlohmann::json report = ReadJsonFile(dir / "edited/aida-edited_edit/edit.json");
+  EXPECT_EQ(report["learned"]["learned_parameters_changed"], 0);
+  EXPECT_GT(report["near_crash_grid"]["harder_braking_points"].get<int>(), 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "edited/aida-edited_edit/policy_grid.png"));
+  EXPECT_THAT(ReadWholeFile(dir / "edited/aida-edited_edit/policy_grid.csv"), HasSubstr("expected_accel_after_mps2"));
+  r = RunAida("evaluate online --episodes 4 --data " + d + "/ds.aidads --model " + d + "/edited/aida-edited.json --out " + d + "/eval-edited");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Editing what cannot be edited is an input error that writes nothing.
+  r = RunAida("edit --model " + d + "/idm.json --out " + d + "/edit-idm/idm-edited.json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("needs an AIDA model"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "edit-idm"));
+  r = RunAida("edit --model " + d + "/aida.json --out " + d + "/aida.json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("would overwrite"));
+  r = RunAida("edit --max-ttc -1 --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("max TTC"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "edit-bad"));
 }
 
 // Welch's t from two samples, written out here independently of evaluation/statistics.

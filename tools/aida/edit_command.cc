@@ -107,9 +107,6 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
 
 // Renders the two heat maps with gnuplot (script and data kept in the report folder).
 void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, double strongest_brake) {
-  if (!fs::exists("/usr/bin/gnuplot")) {
-    throw InputError({"/usr/bin/gnuplot", 0, ""}, "gnuplot is not installed (bash tools/install-deps.sh installs gnuplot-nox)");
-  }
   const fs::path before = dir / "policy_grid_before.dat", after = dir / "policy_grid_after.dat", script = dir / "policy_grid.gp";
   const fs::path png = dir / "policy_grid.png", tmp = dir / "policy_grid.png.tmp";
   WriteFileAtomically(before, [&](std::ostream& os) { os << g.image_before; });
@@ -231,12 +228,13 @@ model_io::ModelFile EditedModelFile(const model_io::ModelFile& model, const mode
   return edited;
 }
 
-// Output folders must be writable before any work is done.
+// An output folder must be creatable and writable before any work is done; nothing is created here (the
+// nearest existing ancestor is checked), so a refused run leaves no trace.
 void RequireWritableDirectory(const fs::path& dir, const std::string& option) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir) || access(dir.c_str(), W_OK) != 0) {
-    throw InputError({dir.string(), 0, option}, "cannot write here (not a writable directory)");
+  fs::path existing = fs::absolute(dir);
+  while (!fs::exists(existing) && existing.has_parent_path() && existing != existing.parent_path()) existing = existing.parent_path();
+  if (!fs::is_directory(existing) || access(existing.c_str(), W_OK) != 0) {
+    throw InputError({dir.string(), 0, option}, "cannot write here (" + existing.string() + " is not a writable directory)");
   }
 }
 
@@ -252,6 +250,9 @@ int RunEdit(EditArgs a) {
   if (a.report.empty()) a.report = (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_edit")).string();
   RequireWritableDirectory(fs::absolute(a.out).parent_path(), "--out");
   RequireWritableDirectory(a.report, "--report");
+  if (!fs::exists("/usr/bin/gnuplot")) {
+    throw InputError({"/usr/bin/gnuplot", 0, ""}, "gnuplot is not installed (bash tools/install-deps.sh installs gnuplot-nox)");
+  }
 
   const model_io::ModelFile model = model_io::ReadModelFile(a.model);
   if (model.model_type != "aida") {
