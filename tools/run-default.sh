@@ -39,6 +39,8 @@ edited="$out/edited/aida-seed0-edited.json"
   --model "IDM=$models/idm/seed0/idm-seed0.json" --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" \
   --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json" \
   --model "AIDA-edited=$edited"
+# The report with the SUMO study's table (every run is done: this only aggregates again).
+"$aida" paper --data "$dataset" --out "$out/paper" --seeds "$seeds" --sumo-study "$out/sumo/study"
 # The second embedded scenario: stop-and-go waves behind a lane drop, mixed drivers, tracking noise
 # (scenarios/stop_and_go/); smoothed as real tracked data is, then the same protocol with its own report.
 sg=AIDA_Stop_And_Go

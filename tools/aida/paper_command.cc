@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "command.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "common/job_pool.h"
@@ -33,7 +34,7 @@ namespace fs = std::filesystem;
 using paper::Metric;
 
 struct PaperArgs {
-  std::string data, out, discretisation;
+  std::string data, out, discretisation, sumo_study;
   int seeds = 15, jobs = 0, episodes = 100, samples = 30, epochs = -1, extra_seeds = 3;
   double validation_fraction = 0;
   std::vector<std::string> models = paper::kProtocolModels;
@@ -290,6 +291,8 @@ int RunPaper(const PaperArgs& a) {
   if (a.seeds < 1) throw InputError({"--seeds", 0, ""}, "needs at least one seed");
   if (a.extra_seeds < 1) throw InputError({"--extra-seeds", 0, ""}, "needs at least one seed");
   const RunPlan plan = PlanRuns(a);
+  // The SUMO study's table is read up front: a missing one is refused before any work.
+  const std::string sumo_study = a.sumo_study.empty() ? "" : ReadWholeFile(fs::path(a.sumo_study) / "study.md");
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const int parallel = a.jobs > 0 ? a.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const fs::path out = fs::absolute(a.out), runs = out / "runs";
@@ -408,6 +411,8 @@ int RunPaper(const PaperArgs& a) {
   context.ablation_models = plan.ablation;
   for (const auto& [lambda, run] : plan.lambda_models) context.lambda_models.push_back(run);
   context.protocol = ProtocolRows(a, results, dataset, disc);
+  context.sumo_study_markdown = sumo_study;
+  context.sumo_study_path = a.sumo_study.empty() ? "" : (fs::path(a.sumo_study) / "study.md").string();
   context.total_jobs = execution.reused + execution.run;
   context.reused_jobs = execution.reused;
   context.compute_s = execution.compute_s;
@@ -464,6 +469,7 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--samples", a->samples, "offline sampled actions per step (--quick: 10)")->capture_default_str();
   cmd->add_option("--epochs", a->epochs, "training epochs of BC and AIDA (default: 500; --quick: 15)");
   cmd->add_option("--discretisation", a->discretisation, "use this discretisation instead of fitting one");
+  cmd->add_option("--sumo-study", a->sumo_study, "an `aida-sumo study` folder whose table the report shows (its study.md)");
   cmd->add_flag("--quick", a->quick, "a CI-sized run of every stage (numbers are not the paper's protocol)");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   return [a, cmd] {

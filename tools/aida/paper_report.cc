@@ -204,6 +204,10 @@ void WriteReport(const fs::path& path, const PaperResults& r, const PaperResults
       EmbedFigure(md, figures, file);
     }
   }
+  if (!c.sumo_study_markdown.empty()) {
+    md << "## Learned drivers in SUMO traffic\n\nFrom `" << c.sumo_study_path << "` (`aida-sumo study`), shown as written there.\n\n"
+       << c.sumo_study_markdown << "\n";
+  }
   md << "Each figure's gnuplot script and data are in `figures/src/`; rerun `gnuplot figures/src/<name>.gp` to restyle it.\n";
   WriteFileAtomically(path, [&](std::ostream& os) { os << md.str(); });
 }

@@ -28,6 +28,7 @@ struct ReportContext {
   int reused_jobs = 0, total_jobs = 0;
   std::vector<ProtocolRow> protocol;
   std::vector<std::string> ablation_models, lambda_models;  // run names in `all` (report sections when non-empty)
+  std::string sumo_study_markdown, sumo_study_path;  // `aida-sumo study`'s study.md (a section when non-empty)
 };
 
 // "0.123 +- 0.004" over the finite values; the sd is omitted for one value, "–" for none.
