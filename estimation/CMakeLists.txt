@@ -53,13 +53,13 @@ target_link_libraries(aida_models PUBLIC Eigen3::Eigen aida::features PRIVATE ai
 # Model files and the shared discretisation: what the closed loop loads (no training code).
 add_library(aida_model_io model_io/discretisation.cc model_io/model_file.cc model_io/agent_factory.cc)
 add_library(aida::model_io ALIAS aida_model_io)
-target_link_libraries(aida_model_io PUBLIC aida::models aida::core PRIVATE aida::compile_options)
+target_link_libraries(aida_model_io PUBLIC aida::models aida::core PRIVATE fmt::fmt aida::compile_options)
 
 # Training: optimisers and trainers (the Ceres fits are in aida::ceres_fits above).
 add_library(aida_training training/training_data.cc training/bc_mlp_trainer.cc
                           training/aida_trainer.cc)
 add_library(aida::training ALIAS aida_training)
-target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess aida::ceres_fits PRIVATE aida::compile_options)
+target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess aida::ceres_fits PRIVATE fmt::fmt aida::compile_options)
 
 # Evaluation: offline prediction, IQM and Welch's t-test (Boost.Math for the Student t distribution).
 add_library(aida_evaluation evaluation/statistics.cc evaluation/offline.cc evaluation/test_episodes.cc)

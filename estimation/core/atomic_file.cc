@@ -33,6 +33,35 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::function<
   }
 }
 
+namespace {
+
+// The nearest existing ancestor of `start` (itself when it exists) must be a directory we may write in;
+// errors name `path`, the output the user gave.
+void RequireWritableAncestor(const std::filesystem::path& path, const std::filesystem::path& start, const std::string& option) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path existing = fs::absolute(start, ec);
+  while (!fs::exists(existing, ec) && existing.has_parent_path() && existing != existing.parent_path()) existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec)) {
+    throw InputError({path.string(), 0, option}, "cannot write here: " + existing.string() + " is a file, not a directory");
+  }
+  if (::access(existing.c_str(), W_OK) != 0) {
+    throw InputError({path.string(), 0, option}, "cannot write here: " + existing.string() + " is not writable");
+  }
+}
+
+}  // namespace
+
+void RequireWritableFile(const std::filesystem::path& path, const std::string& option) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError({path.string(), 0, option}, "is a directory, not a file");
+  RequireWritableAncestor(path, path.has_parent_path() ? path.parent_path() : std::filesystem::path("."), option);
+}
+
+void RequireWritableDirectory(const std::filesystem::path& path, const std::string& option) {
+  RequireWritableAncestor(path, path, option);
+}
+
 AtomicFileWriter::AtomicFileWriter() = default;
 
 AtomicFileWriter::~AtomicFileWriter() {

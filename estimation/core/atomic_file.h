@@ -36,6 +36,13 @@ class AtomicFileWriter {
   std::unique_ptr<std::ofstream> file_;
 };
 
+// Checks, before any work, that an output can be written there later, and creates nothing (a refused run
+// leaves no trace). RequireWritableFile: `path` is not a directory and its nearest existing ancestor is a
+// writable directory. RequireWritableDirectory: `path` is a directory or does not exist yet, and its nearest
+// existing ancestor is a writable directory. InputError naming `path` and `option` otherwise.
+void RequireWritableFile(const std::filesystem::path& path, const std::string& option);
+void RequireWritableDirectory(const std::filesystem::path& path, const std::string& option);
+
 // Reads a whole file into memory; throws InputError naming the path when it cannot be read.
 std::string ReadWholeFile(const std::filesystem::path& path);
 

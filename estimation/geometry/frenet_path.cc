@@ -12,6 +12,8 @@ constexpr double kMergeDistance_m = 1e-3;
 // overshoots on long straight pieces next to curves; with knots at most 2 m apart the overshoot decays
 // within a few knots of a corner.
 constexpr double kMaxKnotSpacing_m = 2.0;
+// The longest straight piece of a lane centreline accepted (100 km): longer means a node far off the map.
+constexpr double kMaxSegment_m = 1e5;
 constexpr double kSampleSpacing_m = 0.5;
 constexpr double kCellSize_m = 2.0;
 // 1 - kappa d is clamped here: a point at or beyond the centre of curvature has no unique projection.
@@ -37,7 +39,12 @@ double WrapAngle(double angle_rad) {
 
 FrenetPath::FrenetPath(const std::vector<Point>& centreline) {
   for (const Point& p : centreline) {
+    if (!p.allFinite()) throw std::invalid_argument("a reference path point is not finite");
     if (!knots_.empty() && (p - knots_.back()).norm() < kMergeDistance_m) continue;
+    // A lane longer than this is not a road map (a mis-projected node): refused before resampling it.
+    if (!knots_.empty() && (p - knots_.back()).norm() > kMaxSegment_m) {
+      throw std::invalid_argument("a reference path segment is longer than 100 km (a node far off the map?)");
+    }
     if (!knots_.empty()) {
       const Point from = knots_.back();
       const int pieces = static_cast<int>(std::ceil((p - from).norm() / kMaxKnotSpacing_m));

@@ -90,6 +90,9 @@ class MapParser {
       const long id = RequireId(node);
       const double lat = RequireFinite(node, "lat");
       const double lon = RequireFinite(node, "lon");
+      // UTM is defined for latitudes -80..84 (the poles use UPS); beyond, the projection is not the map.
+      if (lat < -80 || lat > 84) Fail(node, "lat", "node " + std::to_string(id) + ": latitude " + node.attribute("lat").value() + " is outside UTM's -80..84");
+      if (lon < -180 || lon > 180) Fail(node, "lon", "node " + std::to_string(id) + ": longitude " + node.attribute("lon").value() + " is outside -180..180");
       const MapXY xy = projector_.Forward({lat, lon});
       if (!nodes_.emplace(id, Point(xy.x_m, xy.y_m)).second) Fail(node, "id", "duplicate node id " + std::to_string(id));
     }

@@ -1,9 +1,12 @@
 #include "model_io/model_file.h"
 
+#include <fmt/core.h>
+
 #include <ostream>
 
 #include "core/json_file.h"
 #include "core/error.h"
+#include "models/aida_plan.h"
 #include "models/bc_rnn.h"
 #include "models/mlp.h"
 
@@ -74,6 +77,42 @@ void WriteModelFile(const std::filesystem::path& path, const ModelFile& model) {
   WriteJsonFile(path, j, 1);
 }
 
+namespace {
+
+// Parameters that parse but make no sense are refused on load: the IDM's must lie in physical ranges
+// (a negative headway or a 1e308 m/s desired speed would be driven as given); an AIDA's must give a finite
+// plan (probabilities, observation coefficients and Q values), which 1e30 logits or log-sds do not.
+void RequireMeaningfulParameters(const ModelFile& m, const std::string& source) {
+  if (m.model_type == "idm") {
+    struct Range {
+      const char* name;
+      double lo, hi;
+    };
+    // v0 m/s, T s, s0 m, a m/s^2, b m/s^2, sigma m/s^2 (the order of the IDM parameter vector).
+    const Range ranges[] = {{"v0_mps", 0.1, 100}, {"tau_s", 0.01, 20}, {"d0_m", 0, 50}, {"a_max_mps2", 0.01, 20}, {"b_mps2", 0.01, 30},
+                            {"sigma_mps2", 0, 20}};
+    for (int k = 0; k < 6; ++k) {
+      const double v = m.parameters[k];
+      if (v < ranges[k].lo || v > ranges[k].hi) {
+        throw InputError({source, 0, std::string("parameters[") + std::to_string(k) + "] (" + ranges[k].name + ")"},
+                         fmt::format("{} is outside the physical range [{}, {}]", v, ranges[k].lo, ranges[k].hi));
+      }
+    }
+  } else if (m.model_type == "aida") {
+    const models::AidaLayout layout = AidaLayoutOf(m.hyperparameters, static_cast<int>(m.discretisation.mixture.num_components()), source);
+    models::AidaPlan plan;
+    models::ComputePlan(layout, m.parameters.data(), plan);
+    bool finite = plan.initial.allFinite() && plan.log_preference.allFinite() && plan.quadratic.allFinite() && plan.reward.allFinite();
+    for (const auto& t : plan.transition) finite = finite && t.allFinite();
+    for (const auto& q : plan.q) finite = finite && q.allFinite();
+    if (!finite) {
+      throw InputError({source, 0, "parameters"}, "the AIDA parameters give non-finite probabilities or values (diverged or corrupted model)");
+    }
+  }
+}
+
+}  // namespace
+
 ModelFile ReadModelFile(const std::filesystem::path& path) {
   const std::string source = path.string();
   const nlohmann::json j = ReadJsonFile(path);
@@ -104,6 +143,7 @@ ModelFile ReadModelFile(const std::filesystem::path& path) {
     }
     m.parameters = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
     if (!m.parameters.allFinite()) throw InputError({source, 0, "parameters"}, "contains NaN or inf");
+    RequireMeaningfulParameters(m, source);
   } catch (const nlohmann::json::exception& e) {
     throw InputError({source, 0, ""}, std::string("invalid model file: ") + e.what());
   }

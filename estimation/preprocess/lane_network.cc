@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -58,7 +59,11 @@ LaneNetwork::LaneNetwork(interaction::LaneletMap map) : map_(std::move(map)) {
         centre.insert(centre.end(), c.begin() + (i == 0 ? 0 : 1), c.end());
         id += (i ? "-" : "") + std::to_string(map_.lanelets[path[i]].id);
       }
-      lanes_.push_back(Lane{std::move(id), path, geometry::FrenetPath(centre)});
+      try {
+        lanes_.push_back(Lane{id, path, geometry::FrenetPath(centre)});
+      } catch (const std::invalid_argument& e) {
+        throw InputError({map_.source, 0, "lanelet"}, "lane of lanelets " + id + ": " + e.what());
+      }
     }
     on_path[lanelet] = 0;
     path.pop_back();

@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <random>
+
+#include <fmt/core.h>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -74,9 +77,18 @@ TrainResult TrainModel(const std::string& label, Eigen::VectorXd initial, const 
       const std::vector<int> batch(train.begin() + b, train.begin() + std::min(train.size(), b + options.batch_episodes));
       long steps = 0;
       for (int e : batch) steps += steps_of(e);
-      epoch_loss += steps * loss(result.parameters, batch, &gradient);
+      const double batch_loss = loss(result.parameters, batch, &gradient);
+      // A diverged run is refused here, before its parameters could be written as a model.
+      if (!std::isfinite(batch_loss) || !gradient.allFinite()) {
+        throw InputError({label, 0, "learning rate"}, fmt::format("training diverged in epoch {} (loss {}, gradient {}); lower --lr",
+                                                                 epoch + 1, batch_loss, gradient.allFinite() ? "finite" : "not finite"));
+      }
+      epoch_loss += steps * batch_loss;
       epoch_steps += steps;
       adam.Step(result.parameters, gradient);
+    }
+    if (!result.parameters.allFinite()) {
+      throw InputError({label, 0, "learning rate"}, fmt::format("training diverged in epoch {} (parameters not finite); lower --lr", epoch + 1));
     }
     result.train_loss.push_back(epoch_loss / std::max(1L, epoch_steps));
     if (!validation.empty()) result.validation_loss.push_back(loss(result.parameters, validation, nullptr));

@@ -258,6 +258,80 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_FALSE(std::filesystem::exists(dir / "edit-bad"));
 }
 
+// Hostile inputs of issue 18, each refused with its cause before any work and without leaving output.
+TEST(AidaCli, HostileInputsAreRefusedBeforeAnyWork) {
+  testing::TempDir dir;
+  testing::WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAida("discretise --data " + d + "/ds.aidads --k 3 --out " + d + "/disc.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string train = "train -q --data " + d + "/ds.aidads --discretisation " + d + "/disc.json ";
+
+  // Option values that parse but make no sense: usage errors (exit 2) that name the option.
+  for (const std::string bad : {"--batch 0", "--epochs 0", "--epochs -3", "--lr nan", "--lr inf", "--seed -1", "--validation-fraction 1.0",
+                                 "--states 0"}) {
+    r = RunAida(train + "--model bc-mlp " + bad + " --out " + d + "/bad.json");
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(bad.substr(0, bad.find(' ')))) << bad;
+  }
+  r = RunAida("preprocess -q --max-lead-gap -1 --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/bad.aidads");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.aidads"));
+
+  // An output that cannot be written is refused before training (a file where a folder is needed).
+  r = RunAida(train + "--model bc-mlp --epochs 2 --out " + d + "/ds.aidads/model.json");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is a file, not a directory"));
+  r = RunAida("evaluate offline --data " + d + "/ds.aidads --model " + d + "/none.json --out " + d + "/disc.json");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--out"));
+
+  // Training that diverges exits non-zero and writes no model.
+  r = RunAida(train + "--model aida --states 4 --horizon 5 --epochs 3 --lr 1e6 --out " + d + "/diverged.json");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("diverged"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "diverged.json"));
+
+  // Model files whose parameters parse but are meaningless are refused on load.
+  r = RunAida(train + "--model idm --out " + d + "/idm.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json idm = ReadJsonFile(dir / "idm.json");
+  idm["parameters"][1] = -1.0;  // tau
+  WriteJsonFile(dir / "idm-bad.json", idm, 1);
+  r = RunAida("evaluate offline --data " + d + "/ds.aidads --model " + d + "/idm-bad.json --out " + d + "/eval-bad");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tau_s"));
+  r = RunAida(train + "--model aida --states 4 --horizon 5 --epochs 2 --out " + d + "/aida.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json aida = ReadJsonFile(dir / "aida.json");
+  for (auto& v : aida["parameters"]) v = 1e30;
+  WriteJsonFile(dir / "aida-bad.json", aida, 1);
+  r = RunAida("inspect --model " + d + "/aida-bad.json --data " + d + "/ds.aidads --out " + d + "/inspect-bad");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("non-finite"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "eval-bad"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "inspect-bad"));
+
+  // Map nodes outside UTM's latitudes or the longitudes are refused with the node's line.
+  for (const std::string coordinate : {"lat=\"89.9\"", "lat=\"91\"", "lon=\"1000\""}) {
+    std::filesystem::copy_file(dir / "road.osm", dir / "hostile.osm", std::filesystem::copy_options::overwrite_existing);
+    const std::string key = coordinate.substr(0, 4);
+    std::string text = ReadWholeFile(dir / "hostile.osm");
+    const std::size_t at = text.find(key + "\"");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, text.find('"', at + 5) + 1 - at, coordinate);
+    WriteFileAtomically(dir / "hostile.osm", [&](std::ostream& os) { os << text; });
+    r = RunAida("preprocess -q --map " + d + "/hostile.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/hostile.aidads");
+    EXPECT_EQ(r.exit_code, 3) << coordinate << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("hostile.osm:")) << coordinate;
+    EXPECT_THAT(r.output, HasSubstr(key == "lat=" ? "latitude" : "longitude")) << coordinate;
+    EXPECT_FALSE(std::filesystem::exists(dir / "hostile.aidads"));
+  }
+}
+
 // Welch's t from two samples, written out here independently of evaluation/statistics.
 double WelchT(const std::vector<double>& a, const std::vector<double>& b) {
   const auto moments = [](const std::vector<double>& x) {

@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "core/json_file.h"
 #include "subscriber.h"
+#include "common/cli_checks.h"
 
 namespace aida::monitor {
 namespace {
@@ -216,6 +217,10 @@ int main(int argc, char** argv) {
   app.add_option("--refresh", a.refresh_s, "seconds between view updates")->capture_default_str();
   app.add_flag("--quiet,-q", a.quiet, "no live view (summary at the end only)");
   app.add_flag("--reliable-steps", a.reliable_steps, "request reliable step delivery (incompatible with the publisher; reported)");
+  app.get_option("--domain")->check(aida::cli_checks::IntegerIn(0, 232));
+  app.get_option("--count")->check(aida::cli_checks::IntegerIn(1));
+  app.get_option("--duration")->check(aida::cli_checks::FinitePositive());
+  app.get_option("--refresh")->check(aida::cli_checks::FinitePositive());
   std::string plot_record, plot_vehicle, plot_out;
   CLI::App* plot = app.add_subcommand("plot", "belief and action heat maps of one vehicle from a recording (PNG, gnuplot)");
   plot->add_option("--record", plot_record, "recording directory")->required();

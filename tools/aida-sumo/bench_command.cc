@@ -21,6 +21,7 @@
 #include "sumo/agent_controller.h"
 #include "sumo/straight_network.h"
 #include "sumo/sumo_session.h"
+#include "common/cli_checks.h"
 
 namespace aida::sumo_cli {
 namespace {
@@ -198,6 +199,8 @@ CommandRunner RegisterBench(CLI::App& app) {
   cmd->add_option("--out,-o", a->out, "results JSON");
   cmd->add_flag("--dds", a->dds, "also time AIDA with every step published on DDS (domain 0; run aida-monitor -q to subscribe)");
   cmd->add_option("--work", a->work, "scratch directory for the network and routes")->capture_default_str();
+  cmd->get_option("--steps")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--repetitions")->check(aida::cli_checks::IntegerIn(1, 1000));
   return [a] { return RunBench(*a); };
 }
 

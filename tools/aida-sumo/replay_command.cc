@@ -15,6 +15,7 @@
 #include "evaluation/test_episodes.h"
 #include "model_io/model_file.h"
 #include "sumo/sumo_replay.h"
+#include "common/cli_checks.h"
 
 namespace aida::sumo_cli {
 namespace {
@@ -29,6 +30,7 @@ struct ReplayArgs {
 };
 
 int RunReplay(const ReplayArgs& a) {
+  if (!a.out.empty()) RequireWritableDirectory(a.out, "--out");
   const int speed_mode = ParseSpeedMode(a.speed_mode);
   for (const std::string& m : a.models) model_io::ReadModelFile(m);  // every model valid before any run
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
@@ -88,6 +90,8 @@ CommandRunner RegisterReplay(CLI::App& app) {
   cmd->add_option("--episodes", a->episodes, "random test episodes per lane group")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the episode choice (as aida evaluate online) and the agents")->capture_default_str();
   cmd->add_option("--speed-mode", a->speed_mode, "model, safe or a SUMO speed mode")->capture_default_str();
+  cmd->get_option("--episodes")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
   return [a] { return RunReplay(*a); };
 }
 

@@ -16,6 +16,7 @@
 #include <numeric>
 
 #include "command.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/progress.h"
@@ -23,6 +24,7 @@
 #include "streaming.h"
 #include "sumo/agent_controller.h"
 #include "sumo/sumo_session.h"
+#include "common/cli_checks.h"
 
 namespace aida::sumo_cli {
 namespace {
@@ -59,6 +61,7 @@ nlohmann::json Distribution(const std::vector<double>& v) {
 }
 
 int RunScenario(const RunArgs& a) {
+  if (!a.out.empty()) RequireWritableDirectory(a.out, "--out");
   std::vector<std::string> args = sumo::PinnedSumoOptions(a.seed);
   if (!a.config.empty()) {
     args.insert(args.end(), {"-c", a.config});
@@ -293,6 +296,11 @@ CommandRunner RegisterRun(CLI::App& app) {
   cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--dds-wait", a->dds_wait_s, "wait up to this many seconds for a subscriber before simulating");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
+  cmd->get_option("--share")->check(aida::cli_checks::FiniteIn(0, 1));
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
+  cmd->get_option("--end")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--dds-domain")->check(aida::cli_checks::IntegerIn(0, 232));
+  cmd->get_option("--dds-wait")->check(aida::cli_checks::FiniteIn(0, 86400));
   return [a] { return RunScenario(*a); };
 }
 

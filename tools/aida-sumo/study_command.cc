@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
+#include "common/cli_checks.h"
 
 namespace aida::sumo_cli {
 namespace {
@@ -93,6 +94,7 @@ Row ReadRow(const fs::path& summary_path) {
 std::string Number(double v, int decimals) { return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, decimals); }
 
 int RunStudy(const StudyArgs& a) {
+  RequireWritableDirectory(a.out, "--out");
   // Everything is checked before the first run starts.
   if (!fs::is_regular_file(a.config)) throw InputError({"-c", 0, a.config}, "SUMO configuration not found");
   if (!(a.share > 0 && a.share <= 1)) throw InputError({"--share", 0, ""}, "must be in (0, 1]");
@@ -220,6 +222,8 @@ CommandRunner RegisterStudy(CLI::App& app) {
   cmd->add_option("--jobs,-j", a->jobs, "runs at once")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->add_option("--out,-o", a->out, "output directory")->required();
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
+  cmd->get_option("--share")->check(aida::cli_checks::FiniteIn(0, 1));
+  cmd->get_option("--end")->check(aida::cli_checks::FinitePositive());
   return [a] { return RunStudy(*a); };
 }
 

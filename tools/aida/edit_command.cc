@@ -8,7 +8,6 @@
 //   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*)
 //   policy_grid.png   the same as two heat maps (gnuplot), the near-crash boundary d = TTC_max * closing
 #include <fmt/core.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <optional>
@@ -25,6 +24,7 @@
 #include "models/aida_inspection.h"
 #include "models/aida_objective.h"
 #include "training/aida_trainer.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -228,16 +228,6 @@ model_io::ModelFile EditedModelFile(const model_io::ModelFile& model, const mode
   return edited;
 }
 
-// An output folder must be creatable and writable before any work is done; nothing is created here (the
-// nearest existing ancestor is checked), so a refused run leaves no trace.
-void RequireWritableDirectory(const fs::path& dir, const std::string& option) {
-  fs::path existing = fs::absolute(dir);
-  while (!fs::exists(existing) && existing.has_parent_path() && existing != existing.parent_path()) existing = existing.parent_path();
-  if (!fs::is_directory(existing) || access(existing.c_str(), W_OK) != 0) {
-    throw InputError({dir.string(), 0, option}, "cannot write here (" + existing.string() + " is not a writable directory)");
-  }
-}
-
 int RunEdit(EditArgs a) {
   try {
     a.edit.Validate();
@@ -248,7 +238,7 @@ int RunEdit(EditArgs a) {
   if (fs::path(a.out).extension() != ".json") throw InputError({a.out, 0, "--out"}, "the edited model file must end in .json");
   if (fs::absolute(a.out) == fs::absolute(a.model)) throw InputError({a.out, 0, "--out"}, "would overwrite the model being edited");
   if (a.report.empty()) a.report = (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_edit")).string();
-  RequireWritableDirectory(fs::absolute(a.out).parent_path(), "--out");
+  RequireWritableFile(a.out, "--out");
   RequireWritableDirectory(a.report, "--report");
   if (!fs::exists("/usr/bin/gnuplot")) {
     throw InputError({"/usr/bin/gnuplot", 0, ""}, "gnuplot is not installed (bash tools/install-deps.sh installs gnuplot-nox)");
@@ -364,6 +354,14 @@ CommandRunner RegisterEdit(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--misuse", e.misuse, "T[E](s, s*) of a learned state s: an emergency stop without need is dangerous")->capture_default_str();
   cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
+  cmd->get_option("--max-ttc")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--min-closing")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--entry-probability")->check(aida::cli_checks::FiniteIn(1e-12, 0.49));
+  cmd->get_option("--preference-gap")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--max-escape")->check(aida::cli_checks::FiniteIn(1e-3, 0.999));
+  cmd->get_option("--emergency-brake")->check(aida::cli_checks::FiniteIn(0, 15));
+  cmd->get_option("--misuse")->check(aida::cli_checks::FiniteIn(1e-3, 0.999));
+  cmd->get_option("--grid")->check(aida::cli_checks::IntegerIn(2, 1000));
   return [a] { return RunEdit(*a); };
 }
 

@@ -32,6 +32,7 @@
 #include "frenet_sim/frenet_simulator.h"
 #include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -53,6 +54,7 @@ using evaluation::SeededOrder;
 using evaluation::TestEpisodesByGroup;
 
 int RunOffline(const EvaluateArgs& a) {
+  RequireWritableDirectory(a.out, "--out");
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
   nlohmann::json results = nlohmann::json::object();
@@ -139,6 +141,7 @@ void AppendBeliefTrace(std::ostringstream& csv, const std::string& prefix, const
 }
 
 int RunOnline(const EvaluateArgs& a) {
+  RequireWritableDirectory(a.out, "--out");
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
   // The same seeded choice of episodes for every model.
@@ -307,6 +310,14 @@ CommandRunner RegisterEvaluate(CLI::App& app) {
   online->add_flag("--dds", a->dds, "publish every simulated step on Cyclone DDS (loopback config by default)");
   online->add_option("--dds-domain", a->dds_domain, "DDS domain id")->capture_default_str();
   online->add_option("--dds-wait", a->dds_wait_s, "wait up to this many seconds for a subscriber before simulating");
+  offline->get_option("--samples")->check(aida::cli_checks::IntegerIn(1, 100000));
+  offline->get_option("--trace-episodes")->check(aida::cli_checks::IntegerIn(0));
+  offline->get_option("--seed")->check(aida::cli_checks::Seed());
+  offline->get_option("--trace-seed")->check(aida::cli_checks::Seed());
+  online->get_option("--episodes")->check(aida::cli_checks::IntegerIn(1));
+  online->get_option("--seed")->check(aida::cli_checks::Seed());
+  online->get_option("--dds-domain")->check(aida::cli_checks::IntegerIn(0, 232));
+  online->get_option("--dds-wait")->check(aida::cli_checks::FiniteIn(0, 86400));
   return [a, offline, online] {
     if (offline->parsed()) return RunOffline(*a);
     if (online->parsed()) return RunOnline(*a);

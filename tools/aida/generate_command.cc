@@ -5,9 +5,11 @@
 #include <ostream>
 
 #include "command.h"
+#include "core/atomic_file.h"
 #include "core/json_file.h"
 #include "core/error.h"
 #include "recorder/generator.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -23,6 +25,7 @@ struct GenerateArgs {
 };
 
 int RunGenerate(const GenerateArgs& args) {
+  RequireWritableDirectory(args.out, "--out");
   recorder::ScenarioSpec spec = recorder::ReadScenarioSpec(args.scenario);
   if (args.recording_s > 0) spec.recording_s = args.recording_s;
   if (args.warmup_s >= 0) spec.warmup_s = args.warmup_s;
@@ -87,6 +90,10 @@ CommandRunner RegisterGenerate(CLI::App& app) {
   cmd->add_flag("--no-record", args->no_record, "run SUMO only, write no recordings (speed baseline)");
   cmd->add_flag("--bench", args->bench, "first run SUMO alone on the same scenario, then report the time ratio");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
+  cmd->get_option("--duration")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--warmup")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--position-noise")->check(aida::cli_checks::FiniteIn(0, 100));
   return [args] { return RunGenerate(*args); };
 }
 

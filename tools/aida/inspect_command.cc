@@ -19,6 +19,7 @@
 #include "models/aida_inspection.h"
 #include "models/aida_objective.h"
 #include "training/aida_trainer.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -39,6 +40,7 @@ Eigen::VectorXd Physical(const model_io::Normalisation& n, const Eigen::VectorXd
 }
 
 int RunInspect(const InspectArgs& a) {
+  RequireWritableDirectory(a.out, "--out");
   const model_io::ModelFile model = model_io::ReadModelFile(a.model);
   if (model.model_type != "aida") {
     throw InputError({a.model, 0, "model_type"}, "inspect needs an AIDA model, this is '" + model.model_type + "'");
@@ -135,6 +137,8 @@ CommandRunner RegisterInspect(CLI::App& app) {
   cmd->add_option("--group", a->group, "only test episodes of this lane group (default: all)");
   cmd->add_option("--samples", a->samples, "observation samples per state")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the observation samples")->capture_default_str();
+  cmd->get_option("--samples")->check(aida::cli_checks::IntegerIn(1, 100000));
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
   return [a] { return RunInspect(*a); };
 }
 

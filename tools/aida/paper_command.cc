@@ -26,6 +26,7 @@
 #include "paper_variants.h"
 #include "preprocess/dataset.h"
 #include "training/aida_trainer.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -287,6 +288,7 @@ std::string UtcNow() {
 }
 
 int RunPaper(const PaperArgs& a) {
+  RequireWritableDirectory(a.out, "--out");
   const auto start = std::chrono::steady_clock::now();
   if (a.seeds < 1) throw InputError({"--seeds", 0, ""}, "needs at least one seed");
   if (a.extra_seeds < 1) throw InputError({"--extra-seeds", 0, ""}, "needs at least one seed");
@@ -472,6 +474,13 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--sumo-study", a->sumo_study, "an `aida-sumo study` folder whose table the report shows (its study.md)");
   cmd->add_flag("--quick", a->quick, "a CI-sized run of every stage (numbers are not the paper's protocol)");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
+  cmd->get_option("--seeds")->check(aida::cli_checks::IntegerIn(1, 1000));
+  cmd->get_option("--extra-seeds")->check(aida::cli_checks::IntegerIn(1, 1000));
+  cmd->get_option("--validation-fraction")->check(aida::cli_checks::FractionBelowOne());
+  cmd->get_option("--jobs")->check(aida::cli_checks::IntegerIn(1, 256));
+  cmd->get_option("--episodes")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--samples")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--epochs")->check(aida::cli_checks::IntegerIn(1));
   return [a, cmd] {
     ApplyQuick(*a, *cmd);
     a->command_line = "aida paper --data " + a->data + " --out " + a->out + " --seeds " + std::to_string(a->seeds) +

@@ -16,6 +16,7 @@
 #include "preprocess/preprocess.h"
 #include "preprocess/recorded_leads.h"
 #include "preprocess/trajectory_smoothing.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -109,6 +110,9 @@ void PrintSummary(const nlohmann::json& s, const fs::path& out) {
 }
 
 int RunPreprocess(const PreprocessArgs& args) {
+  RequireWritableFile(args.out, "--out");
+  if (!args.summary.empty()) RequireWritableFile(args.summary, "--summary");
+  if (!args.csv.empty()) RequireWritableFile(args.csv, "--csv");
   fs::path map_path = args.map;
   std::vector<std::string> track_inputs = args.tracks;
   if (!args.interaction_root.empty()) {
@@ -231,6 +235,11 @@ CommandRunner RegisterPreprocess(CLI::App& app) {
                   "trajectory smoothing before differentiating: none | sema:T (Thiemann et al. 2008, T = 0.5 s) | savgol:W,P")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
+  cmd->get_option("--min-train-s")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--min-dense-test-s")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--min-sparse-test-s")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--max-lead-gap")->check(aida::cli_checks::FiniteIn(0.1, 1000));
   return [args] { return RunPreprocess(*args); };
 }
 

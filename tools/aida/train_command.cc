@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "command.h"
+#include "core/atomic_file.h"
 #include "core/json_file.h"
 #include "core/error.h"
 #include "core/random.h"
@@ -15,6 +16,7 @@
 #include "training/idm_fit.h"
 #include "training/aida_trainer.h"
 #include "model_io/model_file.h"
+#include "common/cli_checks.h"
 
 namespace aida::cli {
 namespace {
@@ -108,6 +110,7 @@ void PrintDiscretisation(const training::Discretisation& d) {
 }
 
 int RunDiscretise(const DiscretiseArgs& a) {
+  RequireWritableFile(a.out, "--out");
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   training::DiscretisationOptions o;
   o.fixed_k = a.k;
@@ -122,6 +125,7 @@ int RunDiscretise(const DiscretiseArgs& a) {
 }
 
 int RunTrain(const TrainArgs& a) {
+  RequireWritableFile(a.out, "--out");
   training::IdmFitOptions idm_options = training::ParseIdmLoss(a.idm_loss, "--loss");  // checked before any work
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   model_io::ModelFile model;
@@ -287,6 +291,10 @@ CommandRunner RegisterDiscretise(CLI::App& app) {
   cmd->add_option("--k-min", a->k_min, "smallest K of the BIC search")->capture_default_str();
   cmd->add_option("--k-max", a->k_max, "largest K of the BIC search")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of k-means++ and the BIC subsample")->capture_default_str();
+  cmd->get_option("--k")->check(aida::cli_checks::IntegerIn(1, 100));
+  cmd->get_option("--k-min")->check(aida::cli_checks::IntegerIn(1, 100));
+  cmd->get_option("--k-max")->check(aida::cli_checks::IntegerIn(1, 100));
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
   return [a] { return RunDiscretise(*a); };
 }
 
@@ -332,6 +340,22 @@ CommandRunner RegisterTrain(CLI::App& app) {
   cmd->add_option("--validation-seed", a->validation_seed, "seed of the hold-out (not --seed: every model and seed holds out the same episodes)")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
+  cmd->get_option("--seed")->check(aida::cli_checks::Seed());
+  cmd->get_option("--k")->check(aida::cli_checks::IntegerIn(1, 100));
+  cmd->get_option("--epochs")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--batch")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--lr")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--states")->check(aida::cli_checks::IntegerIn(1, 1000));
+  cmd->get_option("--horizon")->check(aida::cli_checks::IntegerIn(1, 10000));
+  cmd->get_option("--flow-hidden")->check(aida::cli_checks::IntegerIn(0, 10000));
+  cmd->get_option("--flow-lr")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--lambda")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--prediction-steps")->check(aida::cli_checks::IntegerIn(0, 1000));
+  cmd->get_option("--prediction-weight")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--clip-norm")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--weight-decay")->check(aida::cli_checks::FiniteIn(0));
+  cmd->get_option("--validation-fraction")->check(aida::cli_checks::FractionBelowOne());
+  cmd->get_option("--validation-seed")->check(aida::cli_checks::Seed());
   return [a] { return RunTrain(*a); };
 }
 

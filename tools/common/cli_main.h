@@ -1,10 +1,16 @@
 // The common main() of the project's programs (aida, aida-sumo, aida-monitor): parse the command line with
 // CLI11 (--help and --version exit 0, usage errors exit 2), run, and report an InputError as
-// "<program>: error: <file, line, field and message>" with exit code 3 (core/error.h).
+// "<program>: error: <file, line, field and message>" with exit code 3 (core/error.h). Every other exception
+// ends the same way, never as an abort: a filesystem error names its paths (exit 3: a path the user gave
+// cannot be used), any other std::exception (a library's, e.g. libsumo's TraCIException) its message
+// (exit 3), running out of memory exit 1.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <new>
+#include <string>
 #include <functional>
 #include <initializer_list>
 #include <utility>
@@ -24,6 +30,17 @@ inline int ParseAndRun(CLI::App& app, const char* program, int argc, char** argv
   try {
     return run();
   } catch (const InputError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return kExitInputError;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::string paths = e.path1().string();
+    if (!e.path2().empty()) paths += ", " + e.path2().string();
+    std::fprintf(stderr, "%s: error: %s: %s\n", program, paths.c_str(), e.code().message().c_str());
+    return kExitInputError;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", program);
+    return kExitFailure;
+  } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", program, e.what());
     return kExitInputError;
   }
