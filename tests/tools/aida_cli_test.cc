@@ -315,6 +315,39 @@ TEST(AidaCli, HostileInputsAreRefusedBeforeAnyWork) {
   EXPECT_FALSE(std::filesystem::exists(dir / "eval-bad"));
   EXPECT_FALSE(std::filesystem::exists(dir / "inspect-bad"));
 
+  // A model type that does not exist is refused before the discretisation is fitted.
+  r = RunAida("train -q --model lstm --data " + d + "/ds.aidads --out " + d + "/lstm.json");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("lstm"));
+  // Two models of the same file name would overwrite each other's results.
+  std::filesystem::create_directories(dir / "other");
+  std::filesystem::copy_file(dir / "idm.json", dir / "other/idm.json");
+  r = RunAida("evaluate offline --data " + d + "/ds.aidads --model " + d + "/idm.json --model " + d + "/other/idm.json --out " + d + "/eval-twice");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("same name"));
+  // The same tracks twice, a header-only track file, a config key given twice, a config of another scenario.
+  const std::string tracks = d + "/vehicle_tracks_000.csv";
+  std::filesystem::create_directories(dir / "copy");
+  std::filesystem::copy_file(tracks, dir / "copy/vehicle_tracks_000.csv");
+  r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + tracks + " --tracks " + d + "/copy/vehicle_tracks_000.csv --out " + d + "/twice.aidads");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("given twice"));
+  const std::string track_text = ReadWholeFile(tracks);
+  WriteFileAtomically(dir / "empty/vehicle_tracks_000.csv", [&](std::ostream& os) { os << track_text.substr(0, track_text.find('\n') + 1); });
+  r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/empty/vehicle_tracks_000.csv --out " + d + "/empty.aidads");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no track rows"));
+  WriteFileAtomically(dir / "twice.json", [](std::ostream& os) { os << R"({"groups": {"dense": [1000]}, "groups": {"dense": [2000]}})"; });
+  r = RunAida("preprocess -q --config " + d + "/twice.json --map " + d + "/road.osm --tracks " + tracks + " --out " + d + "/k.aidads");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("field 'groups': key given twice"));
+  WriteFileAtomically(dir / "other.json", [](std::ostream& os) { os << R"({"scenario": "Other", "groups": {"dense": [1000]}})"; });
+  r = RunAida("preprocess -q --config " + d + "/other.json --scenario Mine --map " + d + "/road.osm --tracks " + tracks + " --out " + d + "/k.aidads");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--scenario is 'Mine'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "twice.aidads"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "k.aidads"));
+
   // Map nodes outside UTM's latitudes or the longitudes are refused with the node's line.
   for (const std::string coordinate : {"lat=\"89.9\"", "lat=\"91\"", "lon=\"1000\""}) {
     std::filesystem::copy_file(dir / "road.osm", dir / "hostile.osm", std::filesystem::copy_options::overwrite_existing);

@@ -86,6 +86,16 @@ TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {
   r = RunAidaSumo("run -q -c " + kTraffic + " --model car_idm --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("VTYPE=MODEL_FILE"));
+  // A vType the scenario does not define would drive nothing.
+  r = RunAidaSumo("run -q -c " + kTraffic + " --model NOSUCHTYPE=" + (dir / "m.json").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("no vType 'NOSUCHTYPE'"));
+  // Ranges that used to run the whole demand or give NaN statistics are usage errors.
+  for (const std::string bad : {"--end -5", "--end nan", "--share 1.5", "--seed -1"}) {
+    r = RunAidaSumo("run -q -c " + kTraffic + " " + bad + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out/summary.json"));
 }
 
 TEST(AidaSumoCli, ReplaysRecordedLeadsInSumo) {

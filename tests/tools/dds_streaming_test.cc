@@ -69,6 +69,23 @@ TEST_F(DdsStreaming, MonitorReceivesStepsAndLateJoinerGetsMetadata) {
       kMonitor, "plot --record " + (dir_ / "rec").string() + " --vehicle " + vehicle + " --out " + (dir_ / "v.png").string());
   EXPECT_EQ(plot.exit_code, 0) << plot.output;
   EXPECT_EQ(ReadWholeFile(dir_ / "v.png").substr(1, 3), "PNG");
+
+  // A recording whose belief is not a probability (nan) is an input error naming the line, not a crash.
+  std::filesystem::copy(dir_ / "rec", dir_ / "rec-bad", std::filesystem::copy_options::recursive);
+  const std::string header = steps.substr(0, line - 1);
+  std::size_t column = 0;
+  for (std::size_t at = 0; at < header.find("belief"); ++at) column += header[at] == ',' ? 1 : 0;
+  std::size_t field = line;
+  for (std::size_t c = 0; c < column; ++c) field = steps.find(',', field) + 1;
+  std::string bad = steps;
+  bad.replace(field, steps.find(',', field) - field, "nan");
+  WriteFileAtomically(dir_ / "rec-bad/steps.csv", [&](std::ostream& os) { os << bad; });
+  const std::string bad_vehicle = bad.substr(a, bad.find(',', a) - a);
+  const testing::RunResult bad_plot = testing::RunProgram(
+      kMonitor, "plot --record " + (dir_ / "rec-bad").string() + " --vehicle " + bad_vehicle + " --out " + (dir_ / "bad.png").string());
+  EXPECT_EQ(bad_plot.exit_code, 3) << bad_plot.output;
+  EXPECT_THAT(bad_plot.output, HasSubstr("steps.csv:2: field 'belief'"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "bad.png"));
 }
 
 // The same run with a monitor that keeps up (the baseline: the publisher then serialises and sends every

@@ -18,10 +18,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<double> Numbers(const std::string& joined) {
+// The space-separated probabilities of one recorded field; a token that is not a finite number in [0, 1]
+// (nan, inf, garbage) is an InputError naming the file, line and field. Empty is allowed: models without a
+// belief (BC) or an action distribution (IDM) record none.
+std::vector<double> Probabilities(const std::string& joined, const fs::path& file, std::size_t row, const char* field) {
   std::vector<double> v;
   std::istringstream in(joined);
-  for (double x; in >> x;) v.push_back(x);
+  for (std::string token; in >> token;) {
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !(x >= 0 && x <= 1 + 1e-9)) {
+      throw InputError({file.string(), static_cast<long>(row) + 2, field}, "'" + token + "' is not a probability");
+    }
+    v.push_back(x);
+  }
   return v;
 }
 
@@ -48,8 +58,8 @@ int RunPlot(const std::string& record, const std::string& vehicle, const std::st
     series.rel_speed_mps.push_back(steps.Number(i, cd));
     series.tau_inv_per_s.push_back(steps.Number(i, ci));
     series.accel_mps2.push_back(steps.Number(i, ca));
-    series.belief.push_back(Numbers(steps.Text(i, cb)));
-    series.policy.push_back(Numbers(steps.Text(i, cp)));
+    series.belief.push_back(Probabilities(steps.Text(i, cb), steps_path, i, "belief"));
+    series.policy.push_back(Probabilities(steps.Text(i, cp), steps_path, i, "action_probabilities"));
   }
   if (series.t_s.empty()) throw InputError({steps_path.string(), 0, "vehicle"}, "no samples of vehicle '" + vehicle + "'");
   style.title = fmt::format("vehicle {} ({} steps)", vehicle, series.t_s.size());

@@ -87,6 +87,15 @@ int RunScenario(const RunArgs& a) {
   options.envelope_assumes_emergency = a.envelope_braking == "emergency";
 
   sumo::SumoSession session(args);
+  // A --model for a vType the scenario does not define would drive nothing: refused, with the known ones.
+  const std::vector<std::string> types = libsumo::VehicleType::getIDList();
+  for (const auto& [type, path] : options.model_by_type) {
+    if (std::find(types.begin(), types.end(), type) == types.end()) {
+      std::string known;
+      for (const std::string& t : types) known += (known.empty() ? "" : ", ") + t;
+      throw InputError({"--model", 0, type + "=" + path}, "the scenario has no vType '" + type + "' (it has: " + known + ")");
+    }
+  }
   sumo::AgentController controller(options);  // fails here for a bad model
   AtomicFileWriter fcd, headways, contacts, interventions;
   if (!a.out.empty()) {

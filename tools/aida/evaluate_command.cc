@@ -53,8 +53,18 @@ struct EvaluateArgs {
 using evaluation::SeededOrder;
 using evaluation::TestEpisodesByGroup;
 
+// Results are keyed by the model file's stem: two models of the same file name would overwrite each other.
+void RequireDistinctModelNames(const std::vector<std::string>& models) {
+  std::map<std::string, std::string> by_name;
+  for (const std::string& path : models) {
+    const auto [it, added] = by_name.emplace(fs::path(path).stem().string(), path);
+    if (!added) throw InputError({path, 0, "--model"}, "has the same name as " + it->second + " (results are keyed by file name)");
+  }
+}
+
 int RunOffline(const EvaluateArgs& a) {
   RequireWritableDirectory(a.out, "--out");
+  RequireDistinctModelNames(a.models);
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
   nlohmann::json results = nlohmann::json::object();
@@ -142,6 +152,7 @@ void AppendBeliefTrace(std::ostringstream& csv, const std::string& prefix, const
 
 int RunOnline(const EvaluateArgs& a) {
   RequireWritableDirectory(a.out, "--out");
+  RequireDistinctModelNames(a.models);
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   const auto test_by_group = TestEpisodesByGroup(dataset, a.data);
   // The same seeded choice of episodes for every model.

@@ -134,6 +134,9 @@ int RunPreprocess(const PreprocessArgs& args) {
     if (!args.quiet) fmt::print(stderr, "aida preprocess: no --config: every lanelet is in group 'dense'\n");
   } else {
     config = preprocess::ReadScenarioConfig(args.config);
+    if (!config.scenario.empty() && !args.scenario.empty() && config.scenario != args.scenario) {
+      throw InputError({args.config, 0, "scenario"}, "is '" + config.scenario + "' but --scenario is '" + args.scenario + "'");
+    }
     for (const auto& [group, ids] : config.groups) {
       for (long id : ids) {
         if (!lanelet_ids.count(id)) {
@@ -146,6 +149,7 @@ int RunPreprocess(const PreprocessArgs& args) {
   std::vector<preprocess::Recording> recordings;
   std::map<std::string, preprocess::RecordedLeads> recorded_leads;  // by recording, when a leads_*.csv is beside it
   nlohmann::json sources = nlohmann::json::array();
+  std::map<std::string, std::string> seen;  // content hash -> first file: the same recording twice is refused
   for (const fs::path& file : ExpandTrackPaths(track_inputs)) {
     const std::string recording = file.parent_path().filename().string() + "/" + file.stem().string();
     const fs::path leads = preprocess::RecordedLeadsPath(file);
@@ -153,7 +157,11 @@ int RunPreprocess(const PreprocessArgs& args) {
     const std::string text = ReadWholeFile(file);
     Fnv1a64 hash;
     hash.Update(text);
+    if (const auto [it, added] = seen.emplace(hash.hex(), file.string()); !added) {
+      throw InputError({file.string(), 0, "--tracks"}, "the same tracks as " + it->second + " (given twice, its episodes would be doubled)");
+    }
     recordings.push_back({recording, interaction::ParseTrackCsv(text, file.string())});
+    if (recordings.back().tracks.table.num_rows() == 0) throw InputError({file.string(), 2, ""}, "no track rows after the header");
     sources.push_back({{"path", file.string()}, {"fnv1a64", hash.hex()}, {"rows", recordings.back().tracks.table.num_rows()}});
   }
 

@@ -302,7 +302,7 @@ CommandRunner RegisterTrain(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   CLI::App* cmd = app.add_subcommand("train", "train a driver model on a dataset");
   cmd->add_option("--data", a->data, "dataset file")->required();
-  cmd->add_option("--model", a->model, "idm | bc-mlp | bc-rnn | aida")->required();
+  cmd->add_option("--model", a->model, "idm | bc-mlp | bc-rnn | aida")->required()->check(CLI::IsMember({"idm", "bc-mlp", "bc-rnn", "aida"}));
   cmd->add_option("--out,-o", a->out, "model file to write")->required();
   cmd->add_option("--seed", a->seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--discretisation", a->discretisation, "discretisation JSON from `aida discretise` (default: fit here)");

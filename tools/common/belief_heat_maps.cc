@@ -40,6 +40,19 @@ std::string WriteBeliefHeatMaps(const BeliefSeries& e, const HeatMapStyle& style
               [&](int a, int b) { return style.action_means_mps2[a] < style.action_means_mps2[b]; });
   }
   const std::vector<int> state_order = style.state_order.size() == num_states ? style.state_order : Identity(num_states);
+  // Every step must have a full, finite distribution (a recording's row may be empty, nan or inf).
+  const auto check = [&](const std::vector<std::vector<double>>& rows, std::size_t n, const char* what) {
+    if (!rows.empty() && rows.size() != e.t_s.size()) throw InputError({base, 0, what}, "not one distribution per step");
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const auto bad = std::find_if(rows[k].begin(), rows[k].end(), [](double p) { return !(p >= -1e-9 && p <= 1 + 1e-9); });
+      if (rows[k].size() != n || bad != rows[k].end()) {
+        throw InputError({base, 0, what}, fmt::format("step at t = {:.2f} s: {} values, {} expected, each a probability in [0, 1]{}", e.t_s[k],
+                                                      rows[k].size(), n, bad != rows[k].end() ? fmt::format(" (found {})", *bad) : ""));
+      }
+    }
+  };
+  check(e.policy, num_actions, "policy");
+  check(e.belief, num_states, "belief");
   std::ostringstream obs;
   obs << "# t_s gap_m rel_speed_mps tau_inv_per_s accel_mps2\n";
   for (std::size_t k = 0; k < e.t_s.size(); ++k) {
