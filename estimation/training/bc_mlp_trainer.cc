@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/progress.h"
 #include "models/softmax_loss.h"
 
@@ -74,6 +75,7 @@ TrainResult TrainModel(const std::string& label, Eigen::VectorXd initial, const 
     double epoch_loss = 0;
     long epoch_steps = 0;
     for (std::size_t b = 0; b < train.size(); b += options.batch_episodes) {
+      ThrowIfInterrupted();
       const std::vector<int> batch(train.begin() + b, train.begin() + std::min(train.size(), b + options.batch_episodes));
       long steps = 0;
       for (int e : batch) steps += steps_of(e);

@@ -3,7 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
@@ -96,6 +100,29 @@ TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
   }
   EXPECT_FALSE(fs::exists(dir / "out/summary.json"));
+}
+
+// SIGTERM (or Ctrl-C) mid-run: the run stops at its next step, removes its temporary files and exits
+// 128 + 15, with no summary claiming a finished run.
+TEST(AidaSumoCli, TerminatedRunLeavesNoTemporaryFiles) {
+  testing::TempDir dir;
+  const fs::path out = dir / "out";
+  const pid_t pid = testing::StartProgram(AIDA_SUMO_BINARY, "run -q -c " + kTraffic + " --end 3600 --out " + out.string(), (dir / "log.txt").string());
+  ASSERT_GT(pid, 0);
+  const auto has_temporary = [&] {
+    if (!fs::exists(out)) return false;
+    for (const auto& e : fs::directory_iterator(out)) {
+      if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+    }
+    return false;
+  };
+  for (int i = 0; i < 300 && !has_temporary(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(has_temporary()) << ReadWholeFile(dir / "log.txt");
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(testing::WaitProgram(pid), 128 + SIGTERM) << ReadWholeFile(dir / "log.txt");
+  EXPECT_FALSE(has_temporary());
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_THAT(ReadWholeFile(dir / "log.txt"), HasSubstr("interrupted by signal 15"));
 }
 
 TEST(AidaSumoCli, ReplaysRecordedLeadsInSumo) {

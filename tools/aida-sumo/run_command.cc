@@ -18,6 +18,7 @@
 #include "command.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "core/progress.h"
 #include "dds/dds_publisher.h"
@@ -144,6 +145,7 @@ int RunScenario(const RunArgs& a) {
   long arrived = 0, steps = 0, vehicle_steps = 0;
   const auto start = std::chrono::steady_clock::now();
   while (session.min_expected_vehicles() > 0 && (a.end_s < 0 || session.time_s() < a.end_s - 1e-9)) {
+    ThrowIfInterrupted();  // SIGINT/SIGTERM: unwinds through the writers, which remove their temporary files
     controller.Step();
     if (publisher) publisher->Flush();
     ++steps;

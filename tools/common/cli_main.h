@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace aida::cli_main {
 
@@ -27,8 +28,12 @@ inline int ParseAndRun(CLI::App& app, const char* program, int argc, char** argv
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
+  InstallInterruptHandlers();
   try {
     return run();
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "%s: %s; nothing half-written was left\n", program, e.what());
+    return 128 + e.signal_number();
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", program, e.what());
     return kExitInputError;

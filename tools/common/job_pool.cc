@@ -1,5 +1,6 @@
 #include "common/job_pool.h"
 
+#include <signal.h>
 #include <sys/wait.h>
 
 #include <cerrno>
@@ -8,6 +9,7 @@
 
 #include "core/child_process.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/progress.h"
 
 namespace aida::cli {
@@ -42,10 +44,16 @@ std::vector<JobOutcome> RunJobs(const std::vector<Job>& jobs, int parallel, cons
     if (running.empty()) continue;
     int wait_status = 0;
     const pid_t pid = ::waitpid(-1, &wait_status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      AIDA_ASSERT(false, "waitpid failed with children running");
+    if (pid < 0 && errno != EINTR) AIDA_ASSERT(false, "waitpid failed with children running");
+    try {
+      ThrowIfInterrupted();
+    } catch (const Interrupted&) {
+      // Stop the children too (they write their outputs atomically and leave no partial file) and wait.
+      for (const auto& [child, r] : running) ::kill(child, SIGTERM);
+      for (const auto& [child, r] : running) WaitForExit(child);
+      throw;
     }
+    if (pid < 0) continue;
     const auto it = running.find(pid);
     if (it == running.end()) continue;  // not ours
     const Running r = it->second;
