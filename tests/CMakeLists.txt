@@ -53,6 +53,8 @@ aida_add_test(aida_sumo_cli_test SOURCES tools/aida_sumo_cli_test.cc LIBS aida::
 target_compile_definitions(aida_sumo_cli_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>" AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>"
                            AIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(aida_sumo_cli_test aida aida-sumo)
+aida_add_test(sequence_loss_test SOURCES tools/sequence_loss_test.cc LIBS aida::core)
+target_include_directories(sequence_loss_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 aida_add_test(dds_streaming_test SOURCES tools/dds_streaming_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration
               SERIAL)
 target_compile_definitions(dds_streaming_test PRIVATE AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>" AIDA_BINARY="$<TARGET_FILE:aida>"

@@ -118,7 +118,10 @@ class Parser {
       if (pos_ < text_.size() && text_[pos_] == ',') Fail(name, "too many fields (expected 11)");
       SkipLineEnd();
     } else {
-      if (pos_ >= text_.size() || text_[pos_] != ',') Fail(name, "missing field (line has only " + std::to_string(field_) + " of 11 fields)");
+      // The line ends after this field: the next column is the one missing.
+      if (pos_ >= text_.size() || text_[pos_] != ',') {
+        Fail(kColumns[static_cast<std::size_t>(field_)], "missing field (line has only " + std::to_string(field_) + " of 11 fields)");
+      }
       ++pos_;
     }
     if (value.empty()) Fail(name, "empty value");

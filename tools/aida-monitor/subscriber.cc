@@ -133,10 +133,7 @@ int Subscriber::Poll(int timeout_ms) {
   n += TakeAll<aida_dds_AgentStep>(step_reader_, [&](const aida_dds_AgentStep& s) {
     step_.vehicle = s.vehicle;  // reuses the string's capacity
     VehicleStats& stats = vehicles_[step_.vehicle];
-    const auto sequence = static_cast<std::int64_t>(s.sequence_number);
-    if (stats.last_sequence >= 0 && sequence > stats.last_sequence + 1) stats.lost += static_cast<std::uint64_t>(sequence - stats.last_sequence - 1);
-    stats.last_sequence = std::max(stats.last_sequence, sequence);
-    ++stats.received;
+    loss_.Observe(stats, static_cast<std::int64_t>(s.sequence_number), static_cast<std::int64_t>(s.sim_time_ms));
     if (!on_step) return;
     StepSample& out = step_;
     out.sim_time_ms = s.sim_time_ms;

@@ -3,6 +3,7 @@
 // numbers, and reports of incompatible QoS.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -47,6 +48,28 @@ struct VehicleStats {
   std::int64_t last_sequence = -1;
 };
 
+// Loss by sequence number (per vehicle, 0 on its first published step, +1 per step). Gaps between received
+// samples are lost; so are the samples before a vehicle's first received one when the vehicle appeared
+// while the monitor was already receiving (its first sample is later than the monitor's first): it was
+// born under observation, so its sequence numbers 0.. were published to us. Vehicles already driving when
+// the monitor joined count from their first received sample.
+class SequenceLoss {
+ public:
+  void Observe(VehicleStats& stats, std::int64_t sequence, std::int64_t sim_time_ms) {
+    if (first_sim_time_ms_ < 0) first_sim_time_ms_ = sim_time_ms;
+    if (stats.last_sequence < 0) {
+      if (sim_time_ms > first_sim_time_ms_) stats.lost += static_cast<std::uint64_t>(sequence);
+    } else if (sequence > stats.last_sequence + 1) {
+      stats.lost += static_cast<std::uint64_t>(sequence - stats.last_sequence - 1);
+    }
+    stats.last_sequence = std::max(stats.last_sequence, sequence);
+    ++stats.received;
+  }
+
+ private:
+  std::int64_t first_sim_time_ms_ = -1;
+};
+
 class Subscriber {
  public:
   // `reliable_steps` requests reliable delivery on the step topic, which the best-effort publisher cannot
@@ -72,6 +95,7 @@ class Subscriber {
   int participant_ = 0, waitset_ = 0;
   int step_reader_ = 0, model_reader_ = 0, run_reader_ = 0, event_reader_ = 0;
   std::map<std::string, VehicleStats> vehicles_;
+  SequenceLoss loss_;
   StepSample step_;  // reused for every step sample: its vectors keep their capacity
 };
 

@@ -88,8 +88,11 @@ TEST(TrackCsv, RejectsZeroWidth) {
 
 TEST(TrackCsv, RejectsEmptyField) { ExpectError(kHeader + "1,1,100,car,,2,3,4,0,4,1.8\n", 2, "x", "empty value"); }
 
+// The error names the column that is missing, not the last one present.
 TEST(TrackCsv, RejectsMissingField) {
-  ExpectError(kHeader + "1,1,100,car,1,2,3,4,0,4\n", 2, "length", "missing field");
+  ExpectError(kHeader + "1,1,100,car,1,2,3,4,0,4\n", 2, "width", "missing field (line has only 10 of 11 fields)");
+  ExpectError(kHeader + "1,1,100,car,1,2,3,4,0\n", 2, "length", "missing field (line has only 9 of 11 fields)");
+  ExpectError(kHeader + "1,1,100\n", 2, "agent_type", "missing field");
 }
 
 TEST(TrackCsv, RejectsTooManyFields) {
