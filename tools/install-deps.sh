@@ -12,6 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libboost-math-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core
+  xvfb xauth
 )
 
 missing=()

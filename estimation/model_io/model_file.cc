@@ -88,8 +88,10 @@ void RequireMeaningfulParameters(const ModelFile& m, const std::string& source) 
       const char* name;
       double lo, hi;
     };
-    // v0 m/s, T s, s0 m, a m/s^2, b m/s^2, sigma m/s^2 (the order of the IDM parameter vector).
-    const Range ranges[] = {{"v0_mps", 0.1, 100}, {"tau_s", 0.01, 20}, {"d0_m", 0, 50}, {"a_max_mps2", 0.01, 20}, {"b_mps2", 0.01, 30},
+    // v0 m/s, T s, s0 m, a m/s^2, b m/s^2, sigma m/s^2 (the order of the IDM parameter vector). b only
+    // scales the braking term, and a very large b switches it off (a "blind" follower, as tests script
+    // one), so it is bounded loosely.
+    const Range ranges[] = {{"v0_mps", 0.1, 100}, {"tau_s", 0, 20}, {"d0_m", 0, 50}, {"a_max_mps2", 1e-3, 20}, {"b_mps2", 1e-3, 1e6},
                             {"sigma_mps2", 0, 20}};
     for (int k = 0; k < 6; ++k) {
       const double v = m.parameters[k];

@@ -300,6 +300,14 @@ void AgentController::AfterStep() {
     RecordContact(c.collider, c.victim, c.type);
   }
   colliding_ = std::move(now);
+  if (options_.attach_from_id_list) {
+    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+      if (index_.count(id) || not_driven_.count(id)) continue;
+      Attach(id);
+      if (!index_.count(id)) not_driven_.insert(id);
+    }
+    return;
+  }
   for (const std::string& id : libsumo::Simulation::getDepartedIDList()) Attach(id);
   for (const std::string& id : libsumo::Simulation::getEndingTeleportIDList()) Attach(id);
 }

@@ -30,6 +30,7 @@
 #include <random>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "features/car_following_features.h"
@@ -51,6 +52,10 @@ struct ControllerOptions {
   int speed_mode = 0;
   int lane_change_mode = -1;  // -1 keeps SUMO's default
   std::uint64_t seed = 0;     // each vehicle's sampling stream: seed and vehicle id
+  // Find new vehicles by comparing the vehicle list with the known ones instead of SUMO's departed and
+  // ending-teleport lists, which sumo-gui (1.15, in-process) leaves empty: measured, 0 of 506 departures
+  // in 600 s reported. Needed for GUI runs; costs one id list per step.
+  bool attach_from_id_list = false;
   // The minimal-intervention envelope (safety_envelope.h) between every model and SUMO, with this
   // standstill margin; off when negative. Its condition assumes the follower brakes at its vType's decel
   // (Gipps, Krauss), or with envelope_assumes_emergency at its emergencyDecel: fewer, later, harder
@@ -176,6 +181,7 @@ class AgentController {
   std::unordered_map<std::string, int> model_of_type_;  // cached per vType
   std::vector<Vehicle> vehicles_;                       // controlled now; order follows attach/release events
   std::unordered_map<std::string, std::size_t> index_;  // id -> position in vehicles_
+  std::unordered_set<std::string> not_driven_;  // attach_from_id_list: vehicles Attach declined (no model)
   std::vector<std::pair<std::string, std::string>> colliding_;  // contacts of the previous step
   std::function<void(const ControlledStep&)> callback_;
   std::function<void(const ControllerEvent&)> event_callback_;

@@ -38,13 +38,34 @@ geometry::Point VehicleSnapshot::centre_m() const {
   return front_m - 0.5 * length_m * geometry::Point(std::cos(yaw), std::sin(yaw));
 }
 
-SumoSession::SumoSession(const std::vector<std::string>& arguments) {
+namespace {
+constexpr const char* kGuiWindowSize = "1280,960";  // also the screenshots' size
+}  // namespace
+
+SumoSession::SumoSession(const std::vector<std::string>& arguments, bool gui) {
   // SUMO looks up its data (e.g. XML schemas) under SUMO_HOME; Debian installs it in /usr/share/sumo.
   ::setenv("SUMO_HOME", "/usr/share/sumo", /*overwrite=*/0);
-  std::vector<std::string> command = {"sumo"};
-  command.insert(command.end(), arguments.begin(), arguments.end());
+  if (gui) {
+    std::vector<std::string> command = {"sumo-gui"};
+    command.insert(command.end(), arguments.begin(), arguments.end());
+    command.insert(command.end(), {"--start", "--quit-on-end"});
+    // SUMO 1.15's GUI start copies the command into an argv of exactly command.size() pointers, and FOX
+    // writes the terminating NULL one past its end: with an odd count that lands on the next heap chunk's
+    // header ("corrupted size vs. prev_size" later, measured). An even count leaves that word inside
+    // malloc's 16-byte rounding, so the window size is given as one token or two to make the count even.
+    if (command.size() % 2 == 1) {
+      command.push_back("--window-size=" + std::string(kGuiWindowSize));
+    } else {
+      command.insert(command.end(), {"--window-size", kGuiWindowSize});
+    }
+    Guard("start sumo-gui", [&] {
+      libsumo::Simulation::start(command);
+      return 0;
+    });
+    return;
+  }
   Guard("start", [&] {
-    libsumo::Simulation::load(std::vector<std::string>(command.begin() + 1, command.end()));
+    libsumo::Simulation::load(arguments);
     return 0;
   });
 }

@@ -39,9 +39,11 @@ struct LaneGeometry {
 
 // An in-process SUMO simulation; destroying it closes the simulation. Throws InputError (field "sumo")
 // when SUMO refuses to start (bad config, missing file); libsumo errors never escape unconverted.
+// With `gui`, sumo-gui opens in this process (Debian's libsumo links the GUI; no TraCI socket), started
+// and closed with the run (--start --quit-on-end); it needs a display (xvfb-run without one).
 class SumoSession {
  public:
-  explicit SumoSession(const std::vector<std::string>& arguments);
+  explicit SumoSession(const std::vector<std::string>& arguments, bool gui = false);
   ~SumoSession();
   SumoSession(const SumoSession&) = delete;
   SumoSession& operator=(const SumoSession&) = delete;

@@ -253,8 +253,8 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("would overwrite"));
   r = RunAida("edit --max-ttc -1 --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
-  EXPECT_EQ(r.exit_code, 3);
-  EXPECT_THAT(r.output, HasSubstr("max TTC"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--max-ttc"));
   EXPECT_FALSE(std::filesystem::exists(dir / "edit-bad"));
 }
 

@@ -5,9 +5,15 @@
 
 #include <signal.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
+#include <set>
+#include <sstream>
 #include <thread>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
@@ -100,6 +106,83 @@ TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
   }
   EXPECT_FALSE(fs::exists(dir / "out/summary.json"));
+}
+
+// The rows of a CSV without its header, sorted (the order of vehicles within a step follows attach order).
+std::vector<std::string> SortedRows(const fs::path& csv) {
+  std::istringstream in(ReadWholeFile(csv));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) rows.push_back(line);
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// Pixels of an uncompressed 24-bit BMP (as sumo-gui writes them): width, height and how many are within
+// `tolerance` of `rgb`, and how many distinct colours there are.
+struct BmpStats {
+  int width = 0, height = 0;
+  long matching = 0;
+  std::size_t colours = 0;
+};
+BmpStats ReadBmp(const fs::path& path, std::array<int, 3> rgb, int tolerance) {
+  const std::string data = ReadWholeFile(path);
+  BmpStats s;
+  if (data.size() < 54 || data.substr(0, 2) != "BM") return s;
+  const auto u32 = [&](std::size_t at) {
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(data[at])) | static_cast<std::uint32_t>(static_cast<unsigned char>(data[at + 1])) << 8 |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(data[at + 2])) << 16 | static_cast<std::uint32_t>(static_cast<unsigned char>(data[at + 3])) << 24;
+  };
+  const std::uint32_t offset = u32(10);
+  s.width = static_cast<int>(u32(18));
+  s.height = std::abs(static_cast<std::int32_t>(u32(22)));
+  const int bits = static_cast<unsigned char>(data[28]) | static_cast<unsigned char>(data[29]) << 8;
+  const int bytes = bits / 8;
+  const std::size_t stride = (static_cast<std::size_t>(s.width) * bytes + 3) / 4 * 4;
+  std::set<std::uint32_t> colours;
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const std::size_t at = offset + y * stride + static_cast<std::size_t>(x) * bytes;
+      if (at + 2 >= data.size()) return s;
+      const int b = static_cast<unsigned char>(data[at]), g = static_cast<unsigned char>(data[at + 1]), r = static_cast<unsigned char>(data[at + 2]);
+      colours.insert(static_cast<std::uint32_t>(r << 16 | g << 8 | b));
+      if (std::abs(r - rgb[0]) <= tolerance && std::abs(g - rgb[1]) <= tolerance && std::abs(b - rgb[2]) <= tolerance) ++s.matching;
+    }
+  }
+  s.colours = colours.size();
+  return s;
+}
+
+// sumo-gui in this process under Xvfb: the model-driven cars are drawn in their model's colour, the
+// screenshots are real images, and the agents drive exactly as in the headless run.
+TEST(AidaSumoCli, GuiRunDrivesAsHeadlessAndShowsModelCars) {
+  testing::TempDir dir;
+  testing::WriteRandomMlpModel(dir / "mlp.json", 3);
+  const std::string common = "run -q -c " + kTraffic + " --share 0.3 --share-model " + (dir / "mlp.json").string() + " --end 40 --seed 1 --fcd ";
+  testing::RunResult r = RunAidaSumo(common + "--out " + (dir / "headless").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Follow the first model-driven car of the headless run, zoomed in so that cars are many pixels wide.
+  const std::vector<std::string> headless = SortedRows(dir / "headless/controlled_fcd.csv");
+  ASSERT_FALSE(headless.empty());
+  const std::string first = ReadWholeFile(dir / "headless/controlled_fcd.csv");
+  const std::size_t row = first.find('\n') + 1, comma = first.find(',', row) + 1;
+  const std::string vehicle = first.substr(comma, first.find(',', comma) - comma);
+  r = testing::RunProgram("xvfb-run", "-a -s '-screen 0 1280x1024x24' " + std::string(AIDA_SUMO_BINARY) + " " + common + "--out " +
+                                          (dir / "gui").string() + " --gui --gui-track " + vehicle +
+                                          " --gui-zoom 3000 --screenshot-every 10 --screenshot-format bmp --screenshot-dir " + (dir / "shots").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gui: mlp drives the vehicles coloured rgb(228, 26, 28)"));
+  EXPECT_EQ(SortedRows(dir / "gui/controlled_fcd.csv"), headless);
+  const BmpStats shot = ReadBmp(dir / "shots/t000030.1.bmp", {228, 26, 28}, 3);
+  EXPECT_GT(shot.width, 1000);  // the 1280-pixel window less its frame
+  EXPECT_GT(shot.height, 500);
+  EXPECT_GT(shot.colours, 3u);     // not blank
+  EXPECT_GT(shot.matching, 100);   // the tracked model-driven car, in its model's colour
+  // GUI options without --gui are refused.
+  r = RunAidaSumo(common + "--gui-zoom 200 --out " + (dir / "nogui").string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("need --gui"));
 }
 
 // SIGTERM (or Ctrl-C) mid-run: the run stops at its next step, removes its temporary files and exits

@@ -11,9 +11,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <optional>
 
 #include "command.h"
 #include "core/atomic_file.h"
@@ -22,6 +25,7 @@
 #include "core/json_file.h"
 #include "core/progress.h"
 #include "dds/dds_publisher.h"
+#include "gui_view.h"
 #include "streaming.h"
 #include "sumo/agent_controller.h"
 #include "sumo/sumo_session.h"
@@ -36,6 +40,9 @@ constexpr int kSampleEverySteps = 10;  // the traffic sample (speeds, headways, 
 
 struct RunArgs {
   std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model", safety = "none";
+  bool gui = false;
+  std::string colour_by = "model", gui_track, screenshot_dir, screenshot_format = "png";
+  double gui_delay_ms = 0, screenshot_every_s = 0, gui_zoom = 0;
   std::vector<std::string> models, sumo_options;
   double share = 0, end_s = -1, envelope_margin_m = 0.5;
   std::string envelope_braking = "decel";
@@ -86,8 +93,18 @@ int RunScenario(const RunArgs& a) {
   options.seed = static_cast<std::uint64_t>(a.seed);
   if (a.safety == "envelope") options.envelope_margin_m = a.envelope_margin_m;
   options.envelope_assumes_emergency = a.envelope_braking == "emergency";
+  options.attach_from_id_list = a.gui;
 
-  sumo::SumoSession session(args);
+  const bool screenshots = a.screenshot_every_s > 0;
+  if (!a.gui && (screenshots || !a.gui_track.empty() || a.gui_delay_ms > 0 || a.gui_zoom > 0)) {
+    throw InputError({"command line", 0, "--gui"}, "--screenshot-every, --gui-track, --gui-zoom and --gui-delay need --gui");
+  }
+  if (screenshots && a.screenshot_dir.empty()) throw InputError({"command line", 0, "--screenshot-dir"}, "--screenshot-every needs --screenshot-dir");
+  if (screenshots) RequireWritableDirectory(a.screenshot_dir, "--screenshot-dir");
+  const sumo_cli::ColourBy colour_by = ParseColourBy(a.colour_by);
+  if (a.gui && a.gui_delay_ms > 0) args.insert(args.end(), {"--delay", fmt::format("{}", a.gui_delay_ms)});
+
+  sumo::SumoSession session(args, a.gui);
   // A --model for a vType the scenario does not define would drive nothing: refused, with the known ones.
   const std::vector<std::string> types = libsumo::VehicleType::getIDList();
   for (const auto& [type, path] : options.model_by_type) {
@@ -127,14 +144,27 @@ int RunScenario(const RunArgs& a) {
   };
   // Streaming (--dds): every agent step, model metadata and agent/collision/intervention events.
   std::unique_ptr<dds::StepPublisher> publisher;
+  // The GUI's view (colours, parameters, tracking, screenshots): only in GUI runs, and it only looks.
+  std::optional<GuiView> gui;
+  if (a.gui) gui.emplace(GuiOptions{colour_by, a.gui_track, a.gui_zoom, a.screenshot_every_s, a.screenshot_dir, a.screenshot_format});
+  std::function<void(const sumo::ControlledStep&)> on_step;
+  if (fcd.is_open() && gui) {
+    on_step = [&](const sumo::ControlledStep& s) {
+      write_fcd(s);
+      gui->OnStep(s);
+    };
+  } else if (fcd.is_open()) {
+    on_step = write_fcd;
+  } else if (gui) {
+    on_step = [&](const sumo::ControlledStep& s) { gui->OnStep(s); };
+  }
   if (a.dds) {
     publisher = std::make_unique<dds::StepPublisher>(
         dds::PublisherOptions{a.dds_domain, "aida-sumo", a.config.empty() ? a.net : a.config, static_cast<std::uint64_t>(a.seed), controller.step_s()});
-    StreamController(controller, *publisher, fcd.is_open() ? std::function<void(const sumo::ControlledStep&)>(write_fcd) : nullptr,
-                     write_intervention);
+    StreamController(controller, *publisher, on_step, write_intervention);
     if (a.dds_wait_s > 0 && !publisher->WaitForSubscriber(a.dds_wait_s)) fmt::print("  DDS: no subscriber after {:.1f} s; publishing anyway\n", a.dds_wait_s);
   } else {
-    if (fcd.is_open()) controller.set_step_callback(write_fcd);
+    if (on_step) controller.set_step_callback(on_step);
     controller.set_event_callback(write_intervention);
   }
   const double begin_s = session.time_s();
@@ -148,6 +178,7 @@ int RunScenario(const RunArgs& a) {
     ThrowIfInterrupted();  // SIGINT/SIGTERM: unwinds through the writers, which remove their temporary files
     controller.Step();
     if (publisher) publisher->Flush();
+    if (gui) gui->AfterStep(session.time_s());
     ++steps;
     arrived += libsumo::Simulation::getArrivedNumber();
     vehicle_steps += libsumo::Vehicle::getIDCount();
@@ -266,6 +297,14 @@ int RunScenario(const RunArgs& a) {
     fmt::print("  -> {}/{{summary.json, headways.csv, contacts.csv{}{}}}\n", a.out, interventions.is_open() ? ", interventions.csv" : "",
                a.fcd ? ", controlled_fcd.csv" : "");
   }
+  if (gui) {
+    // Every output is committed. sumo-gui's in-process close joins its event thread, which sometimes never
+    // returns (measured: a finished 120 s run hung there), so a GUI run ends here without closing it.
+    fmt::print("  gui: {} screenshot(s){}\n", gui->screenshots(), a.screenshot_dir.empty() ? "" : " in " + a.screenshot_dir);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(kExitOk);
+  }
   return kExitOk;
 }
 
@@ -298,6 +337,19 @@ CommandRunner RegisterRun(CLI::App& app) {
   cmd->add_option("--lane-change-mode", a->lane_change_mode, "SUMO lane-change mode of model-driven vehicles (-1: SUMO's default)")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "SUMO seed and the agents' sampling seed")->capture_default_str();
+  cmd->add_flag("--gui", a->gui, "run in sumo-gui, in this process (needs a display: xvfb-run without one)");
+  cmd->add_option("--colour-by", a->colour_by, "GUI: colour model-driven vehicles by model, belief-entropy or action")
+      ->check(CLI::IsMember({"model", "belief-entropy", "action"}))
+      ->capture_default_str();
+  cmd->add_option("--gui-delay", a->gui_delay_ms, "GUI: delay per simulation step, ms")->check(aida::cli_checks::FiniteIn(0, 10000));
+  cmd->add_option("--gui-track", a->gui_track, "GUI: follow this vehicle once it departs");
+  cmd->add_option("--gui-zoom", a->gui_zoom, "GUI: zoom in percent (100: the whole network)")->check(aida::cli_checks::FiniteIn(1, 1e6));
+  cmd->add_option("--screenshot-every", a->screenshot_every_s, "GUI: a screenshot every this many simulated seconds")
+      ->check(aida::cli_checks::FinitePositive());
+  cmd->add_option("--screenshot-dir", a->screenshot_dir, "GUI: folder of the screenshots (t<time>.<format>)");
+  cmd->add_option("--screenshot-format", a->screenshot_format, "GUI: png, or bmp (uncompressed, for tools that read pixels)")
+      ->check(CLI::IsMember({"png", "bmp"}))
+      ->capture_default_str();
   cmd->add_option("--end", a->end_s, "stop at this simulation time (s); default: when no vehicles are left");
   cmd->add_option("--out,-o", a->out, "output directory (summary.json, headways.csv, controlled_fcd.csv)");
   cmd->add_flag("--fcd", a->fcd, "write every model-driven vehicle-step to controlled_fcd.csv");
