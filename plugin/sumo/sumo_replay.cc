@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "sumo/agent_controller.h"
 #include "sumo/straight_network.h"
 #include "sumo/sumo_session.h"
@@ -100,6 +101,7 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
   };
   for (std::size_t k = 0; k < episodes.size(); ++k) record(k, 0);
   for (int t = 0; t + 1 < max_steps; ++t) {
+    ThrowIfInterrupted();
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       if (!running[k]) continue;
       // The lead moves exactly to its next recorded position (SUMO's Euler update: x' = x + v' dt).

@@ -182,14 +182,21 @@ TEST(AidaCli, MissingMapFailsWithItsPath) {
 namespace aida {
 namespace {
 
-TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
-  testing::TempDir dir;
+// The scripted following scene preprocessed (ds.aidads) with a K = 3 discretisation (disc.json) in `dir`.
+void PrepareFollowingDataset(const testing::TempDir& dir) {
   testing::WriteFollowingScene(dir.path());
   const std::string d = dir.path().string();
   RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunAida("discretise --data " + d + "/ds.aidads --k 3 --out " + d + "/disc.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
+  testing::TempDir dir;
+  const std::string d = dir.path().string();
+  ASSERT_NO_FATAL_FAILURE(PrepareFollowingDataset(dir));
+  RunResult r;
   r = RunAida("train -q --model aida --states 4 --horizon 5 --epochs 3 --data " + d + "/ds.aidads --discretisation " + d +
               "/disc.json --out " + d + "/aida.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -261,12 +268,9 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
 // Hostile inputs of issue 18, each refused with its cause before any work and without leaving output.
 TEST(AidaCli, HostileInputsAreRefusedBeforeAnyWork) {
   testing::TempDir dir;
-  testing::WriteFollowingScene(dir.path());
   const std::string d = dir.path().string();
-  RunResult r = RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = RunAida("discretise --data " + d + "/ds.aidads --k 3 --out " + d + "/disc.json");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_NO_FATAL_FAILURE(PrepareFollowingDataset(dir));
+  RunResult r;
   const std::string train = "train -q --data " + d + "/ds.aidads --discretisation " + d + "/disc.json ";
 
   // Option values that parse but make no sense: usage errors (exit 2) that name the option.

@@ -137,10 +137,11 @@ void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, dou
   fs::rename(tmp, png);
 }
 
-// The largest change of a learned state's policy pi(.|b = e_s), of T[a](s, s') and of P~(s) (learned s, s',
-// learned a), and the largest probability a learned state's policy gives the emergency brake.
-nlohmann::json LearnedChanges(const models::AidaLayout& layout, const models::AidaPlan& before, const models::NearCrashEdit& edit,
-                              const models::AidaPlan& after) {
+// How many learned parameters the edit changed (the edit keeps them: 0 unless it is broken), the largest
+// change of a learned state's policy pi(.|b = e_s), of T[a](s, s') and of P~(s) (learned s, s', learned a),
+// and the largest probability a learned state's policy gives the emergency brake.
+nlohmann::json LearnedChanges(const models::AidaLayout& layout, const Eigen::VectorXd& edit_theta_before, const models::AidaPlan& before,
+                              const models::NearCrashEdit& edit, const models::AidaPlan& after) {
   const int S = layout.num_states, A = layout.num_actions, offset = edit.action_offset;
   const auto softmax = [](Eigen::VectorXd q) {
     q = (q.array() - q.maxCoeff()).exp().matrix();
@@ -157,7 +158,12 @@ nlohmann::json LearnedChanges(const models::AidaLayout& layout, const models::Ai
   for (int a = 0; a < A; ++a) {
     transition = std::max(transition, (before.transition[a] - after.transition[a + offset].topLeftCorner(S, S)).cwiseAbs().maxCoeff());
   }
-  return {{"learned_parameters_changed", 0},
+  // Learned parameters at their places in the edited vector (Widen of a vector of ones marks them).
+  const Eigen::VectorXd learned_at = models::Widen(layout, edit_theta_before, edit.layout, offset);
+  const Eigen::VectorXd is_learned = models::Widen(layout, Eigen::VectorXd::Ones(edit_theta_before.size()), edit.layout, offset);
+  long changed = 0;
+  for (Eigen::Index k = 0; k < is_learned.size(); ++k) changed += is_learned[k] != 0 && learned_at[k] != edit.parameters[k] ? 1 : 0;
+  return {{"learned_parameters_changed", changed},
           {"max_abs_change_transition_probability", transition},
           {"max_abs_change_preference", preference},
           {"max_abs_change_prior", initial},
@@ -291,7 +297,7 @@ int RunEdit(EditArgs a) {
       {"emergency_brake_action", edit.action_offset > 0 ? nlohmann::json(0) : nlohmann::json()},
       {"near_crash_state_policy_strongest_brake", danger_policy[0]},
       {"added_parameters", edit.layout.num_parameters() - layout.num_parameters()},
-      {"learned", LearnedChanges(layout, before, edit, after)},
+      {"learned", LearnedChanges(layout, model.parameters, before, edit, after)},
       {"near_crash_grid", {{"points", grid.near_crash_points}, {"harder_braking_points", grid.harder_braking},
                            {"mean_expected_accel_before_mps2", grid.mean_accel_before}, {"mean_expected_accel_after_mps2", grid.mean_accel_after},
                            {"mean_near_crash_belief", grid.mean_danger_belief},
@@ -308,8 +314,9 @@ int RunEdit(EditArgs a) {
   RenderGrid(a.report, grid, a, edit.action_means_mps2.minCoeff());
   model_io::WriteModelFile(a.out, written);
 
-  fmt::print("aida edit: {} -> {} ({} learned states + near-crash state {}; {} parameters added, learned parameters unchanged)\n",
-             a.model, a.out, layout.num_states, edit.danger_state, edit.layout.num_parameters() - layout.num_parameters());
+  fmt::print("aida edit: {} -> {} ({} learned states + near-crash state {}; {} parameters added, {} learned parameters changed)\n",
+             a.model, a.out, layout.num_states, edit.danger_state, edit.layout.num_parameters() - layout.num_parameters(),
+             report["learned"]["learned_parameters_changed"].get<long>());
   fmt::print("  near-crash state: mean observation gap {:.2f} m, rel. speed {:.2f} m/s, 1/TTC {:.3f} 1/s; "
              "P(strongest brake {:.2f} m/s^2) = {:.3f}\n",
              mean_physical[0], mean_physical[1], mean_physical[2], edit.action_means_mps2[0], danger_policy[0]);

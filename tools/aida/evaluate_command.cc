@@ -22,6 +22,7 @@
 #include "command.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "core/progress.h"
 #include "core/random.h"
@@ -216,6 +217,7 @@ int RunOnline(const EvaluateArgs& a) {
       double worst_ade_m = -1, driven_s = 0, overlap_s = 0;
       std::vector<double> contact_closing_mps, first_contact_s;
       for (const auto& replay : replays) {
+        ThrowIfInterrupted();
         trace.Clear();
         if (publisher) {
           vehicle = fmt::format("{}/{}", name, replay.dataset_episode);
