@@ -18,7 +18,9 @@ function(aida_add_test name)
                                         aida::compile_options)
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-    PROPERTIES LABELS "${arg_LABELS}" RUN_SERIAL ${serial}
+    # TIMEOUT: a hang (one was seen once inside libsumo's setSpeed in a DDS test's child run) fails that
+    # test after 10 minutes instead of holding CI to its limit; the longest test takes about 70 s.
+    PROPERTIES LABELS "${arg_LABELS}" RUN_SERIAL ${serial} TIMEOUT 600
                ENVIRONMENT "AIDA_SOURCE_DIR=${PROJECT_SOURCE_DIR};AIDA_SHARED_DIR=${PROJECT_SOURCE_DIR}/../shared"
     DISCOVERY_TIMEOUT 60)
 endfunction()
