@@ -43,8 +43,11 @@ inline void InstallInterruptHandlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+// True once SIGINT or SIGTERM arrived (for loops that must clean up before ThrowIfInterrupted).
+inline bool InterruptRequested() { return detail::PendingSignal().load(std::memory_order_relaxed) != 0; }
+
 inline void ThrowIfInterrupted() {
-  if (const int s = detail::PendingSignal().load(std::memory_order_relaxed); s != 0) throw Interrupted(s);
+  if (InterruptRequested()) throw Interrupted(detail::PendingSignal().load());
 }
 
 }  // namespace aida

@@ -19,12 +19,17 @@ AgentFactory::AgentFactory(ModelFile model, std::string source) : model_(std::mo
   }
 }
 
-std::unique_ptr<models::DriverAgent> AgentFactory::Make() const {
-  const ModelFile& model = model_;
-  const Discretisation& d = model.discretisation;
+models::InputScaling InputScalingOf(const Discretisation& d) {
   models::InputScaling scaling;
   scaling.mean = d.normalisation.mean.head<3>().transpose();
   scaling.sd = d.normalisation.sd.head<3>().transpose();
+  return scaling;
+}
+
+std::unique_ptr<models::DriverAgent> AgentFactory::Make() const {
+  const ModelFile& model = model_;
+  const Discretisation& d = model.discretisation;
+  const models::InputScaling scaling = InputScalingOf(d);
   const int num_actions = static_cast<int>(d.mixture.num_components());
   if (model.model_type == "idm") {
     const Eigen::VectorXd& p = model.parameters;

@@ -29,6 +29,9 @@ class AgentFactory {
   models::AidaLayout aida_layout_;
 };
 
+// The z-scoring of (gap, rel_speed, tau_inv) a model's discretisation records, as its agents apply it.
+models::InputScaling InputScalingOf(const Discretisation& d);
+
 // One agent of `model` (AgentFactory(model, source).Make()).
 std::unique_ptr<models::DriverAgent> MakeAgent(const ModelFile& model, const std::string& source);
 

@@ -8,15 +8,11 @@
 
 #include "features/car_following_features.h"
 #include "models/aida_inspection.h"
+#include "models/efe.h"
 #include "models/gaussian_observation.h"
 
 namespace aida::models {
 namespace {
-
-double LogSumExp(const Eigen::Ref<const Eigen::VectorXd>& v) {
-  const double m = v.maxCoeff();
-  return m + std::log((v.array() - m).exp().sum());
-}
 
 void Require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
@@ -146,7 +142,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   edit.escape_target = escape_target;
   const auto row_logsumexp = [&](int a, int s) {
     const Eigen::Map<const Eigen::MatrixXd> logits(theta.data() + layout.transition_offset() + static_cast<Eigen::Index>(a) * S * S, S, S);
-    return LogSumExp(logits.row(s).transpose());
+    return LogSumExp<double>(logits.row(s).transpose());
   };
   Eigen::Index learned_strongest = 0;
   action_means_mps2.minCoeff(&learned_strongest);
@@ -175,7 +171,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   }
   const Eigen::VectorXd preference_logits = theta.segment(layout.preference_offset(), S);
   out[wide.preference_offset() + S] = preference_logits.minCoeff() - options.preference_gap_nats;
-  out[wide.initial_offset() + S] = LogSumExp(theta.segment(layout.initial_offset(), S)) + entry_logit;
+  out[wide.initial_offset() + S] = LogSumExp<double>(theta.segment(layout.initial_offset(), S)) + entry_logit;
   out.segment(wide.mean_offset() + static_cast<Eigen::Index>(S) * D, D) = edit.base_mean;
   const Eigen::Matrix3d l = edit.base_covariance.llt().matrixL();
   double* block = out.data() + wide.cholesky_offset() + static_cast<Eigen::Index>(wide.cholesky_block_of_state(S)) * wide.cholesky_block_size();
@@ -199,8 +195,7 @@ HeldObservationResponse RespondToHeldObservation(const AidaLayout& layout, const
     r.belief = likelihood.cwiseProduct(prediction);
     r.belief /= r.belief.sum();
     const Eigen::VectorXd q = plan.q1().transpose() * r.belief;
-    r.policy = (q.array() - q.maxCoeff()).exp().matrix();
-    r.policy /= r.policy.sum();
+    SoftmaxInto(q, r.policy);
     Eigen::Index action = 0;
     r.policy.maxCoeff(&action);
     prediction = plan.transition[action].transpose() * r.belief;

@@ -148,15 +148,11 @@ int RunScenario(const RunArgs& a) {
   std::optional<GuiView> gui;
   if (a.gui) gui.emplace(GuiOptions{colour_by, a.gui_track, a.gui_zoom, a.screenshot_every_s, a.screenshot_dir, a.screenshot_format});
   std::function<void(const sumo::ControlledStep&)> on_step;
-  if (fcd.is_open() && gui) {
+  if (fcd.is_open() || gui) {
     on_step = [&](const sumo::ControlledStep& s) {
-      write_fcd(s);
-      gui->OnStep(s);
+      if (fcd.is_open()) write_fcd(s);
+      if (gui) gui->OnStep(s);
     };
-  } else if (fcd.is_open()) {
-    on_step = write_fcd;
-  } else if (gui) {
-    on_step = [&](const sumo::ControlledStep& s) { gui->OnStep(s); };
   }
   if (a.dds) {
     publisher = std::make_unique<dds::StepPublisher>(

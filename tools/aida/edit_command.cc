@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/json_file.h"
 #include "features/car_following_features.h"
+#include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
 #include "models/aida_edit.h"
 #include "models/aida_inspection.h"
@@ -42,13 +43,6 @@ struct EditArgs {
 };
 
 constexpr int kHoldSteps = 10;  // steps the grid's observations are held (1 s): the filter's time to react
-
-models::InputScaling ScalingOf(const model_io::Discretisation& d) {
-  models::InputScaling s;
-  s.mean = d.normalisation.mean.head<3>().transpose();
-  s.sd = d.normalisation.sd.head<3>().transpose();
-  return s;
-}
 
 // Expected acceleration sum_a pi(a) m_a of a policy.
 double ExpectedAcceleration(const Eigen::VectorXd& policy, const Eigen::VectorXd& means) { return policy.dot(means); }
@@ -143,13 +137,11 @@ void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, dou
 nlohmann::json LearnedChanges(const models::AidaLayout& layout, const Eigen::VectorXd& edit_theta_before, const models::AidaPlan& before,
                               const models::NearCrashEdit& edit, const models::AidaPlan& after) {
   const int S = layout.num_states, A = layout.num_actions, offset = edit.action_offset;
-  const auto softmax = [](Eigen::VectorXd q) {
-    q = (q.array() - q.maxCoeff()).exp().matrix();
-    return Eigen::VectorXd(q / q.sum());
-  };
   double policy = 0, emergency = 0, transition = 0, preference = 0, initial = 0;
+  Eigen::VectorXd pb, pa;
   for (int s = 0; s < S; ++s) {
-    const Eigen::VectorXd pb = softmax(before.q1().row(s).transpose()), pa = softmax(after.q1().row(s).transpose());
+    models::SoftmaxInto(before.q1().row(s).transpose(), pb);
+    models::SoftmaxInto(after.q1().row(s).transpose(), pa);
     policy = std::max(policy, (pb - pa.tail(A)).cwiseAbs().maxCoeff());
     if (offset > 0) emergency = std::max(emergency, pa[0]);
     preference = std::max(preference, std::abs(std::exp(before.log_preference[s]) - std::exp(after.log_preference[s])));
@@ -269,7 +261,7 @@ int RunEdit(EditArgs a) {
   }
   const std::optional<preprocess::Dataset> dataset = a.data.empty() ? std::nullopt : std::optional(preprocess::ReadDataset(a.data));
 
-  const models::InputScaling scaling = ScalingOf(d);
+  const models::InputScaling scaling = model_io::InputScalingOf(d);
   const models::NearCrashEdit edit = models::EditForNearCrash(layout, model.parameters, scaling, d.mixture.means, a.edit);
   models::AidaPlan before, after;
   models::ComputePlan(layout, model.parameters.data(), before);

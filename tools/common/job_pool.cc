@@ -45,13 +45,11 @@ std::vector<JobOutcome> RunJobs(const std::vector<Job>& jobs, int parallel, cons
     int wait_status = 0;
     const pid_t pid = ::waitpid(-1, &wait_status, 0);
     if (pid < 0 && errno != EINTR) AIDA_ASSERT(false, "waitpid failed with children running");
-    try {
-      ThrowIfInterrupted();
-    } catch (const Interrupted&) {
+    if (InterruptRequested()) {
       // Stop the children too (they write their outputs atomically and leave no partial file) and wait.
       for (const auto& [child, r] : running) ::kill(child, SIGTERM);
       for (const auto& [child, r] : running) WaitForExit(child);
-      throw;
+      ThrowIfInterrupted();
     }
     if (pid < 0) continue;
     const auto it = running.find(pid);
