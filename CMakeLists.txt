@@ -10,6 +10,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(AIDA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AIDA_TSAN "Build with ThreadSanitizer (the DDS publisher's writer thread; see tools/test.sh)" OFF)
+option(AIDA_FUZZ "Build the libFuzzer targets of every reader of user files (clang; label fuzz)" OFF)
 option(AIDA_WERROR "Treat compiler warnings as errors" ON)
 option(AIDA_BUILD_TESTS "Build unit and integration tests" ON)
 option(AIDA_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)

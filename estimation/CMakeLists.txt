@@ -31,8 +31,13 @@ add_library(aida_ceres_fits SHARED preprocess/merge_classifier.cc training/idm_f
 add_library(aida::ceres_fits ALIAS aida_ceres_fits)
 target_include_directories(aida_ceres_fits PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_ceres_fits PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres aida::warnings aida::baseline_eigen)
-target_link_options(aida_ceres_fits PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined
+target_link_options(aida_ceres_fits PRIVATE -Wl,--exclude-libs,ALL
                     -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/ceres_fits.map)
+# Every symbol resolved at link time, except in clang's sanitizer builds: there the sanitizer runtime is
+# linked into the executables only, so a shared library's references to it stay open until load.
+if(NOT (AIDA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  target_link_options(aida_ceres_fits PRIVATE -Wl,--no-undefined)
+endif()
 set_target_properties(aida_ceres_fits PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ceres_fits.map)
 
 add_library(aida_preprocess preprocess/lane_network.cc preprocess/scenario_config.cc preprocess/dataset.cc

@@ -3,7 +3,8 @@ add_library(aida::test_util ALIAS aida_test_util)
 target_include_directories(aida_test_util INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_test_util INTERFACE aida::interaction GTest::gtest)
 
-aida_add_test(core_test SOURCES estimation/core/atomic_file_test.cc estimation/core/csv_table_test.cc LIBS aida::core)
+aida_add_test(core_test SOURCES estimation/core/atomic_file_test.cc estimation/core/csv_table_test.cc estimation/core/child_process_test.cc
+              LIBS aida::core GTest::gmock)
 aida_add_test(geometry_test SOURCES estimation/geometry/frenet_path_test.cc estimation/geometry/polygon_test.cc estimation/geometry/polyline_test.cc
               LIBS aida::geometry)
 aida_add_test(features_test SOURCES estimation/features/car_following_features_test.cc
@@ -16,7 +17,7 @@ aida_add_test(preprocess_test SOURCES estimation/preprocess/preprocess_test.cc e
               estimation/preprocess/vehicle_split_test.cc estimation/preprocess/trajectory_smoothing_test.cc
               estimation/preprocess/recorded_leads_test.cc
               LIBS aida::preprocess aida::test_util)
-aida_add_test(cli_test SOURCES tools/aida_cli_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
+aida_add_test(cli_test SOURCES tools/aida_cli_test.cc LIBS aida::core aida::model_io aida::test_util fmt::fmt LABELS integration)
 target_compile_definitions(cli_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>")
 add_dependencies(cli_test aida)
 aida_add_test(idm_recovery_test SOURCES tools/idm_recovery_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
@@ -53,6 +54,11 @@ aida_add_test(aida_sumo_cli_test SOURCES tools/aida_sumo_cli_test.cc LIBS aida::
 target_compile_definitions(aida_sumo_cli_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>" AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>"
                            AIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(aida_sumo_cli_test aida aida-sumo)
+aida_add_test(dds_publisher_test SOURCES plugin/dds/dds_publisher_test.cc LIBS aida::dds aida_monitor_core aida::test_util LABELS integration dds)
+aida_add_test(full_disk_test SOURCES tools/full_disk_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration)
+target_compile_definitions(full_disk_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>" AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>"
+                           AIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(full_disk_test aida aida-sumo)
 aida_add_test(sequence_loss_test SOURCES tools/sequence_loss_test.cc LIBS aida::core)
 target_include_directories(sequence_loss_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 aida_add_test(dds_streaming_test SOURCES tools/dds_streaming_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration
@@ -60,3 +66,7 @@ aida_add_test(dds_streaming_test SOURCES tools/dds_streaming_test.cc LIBS aida::
 target_compile_definitions(dds_streaming_test PRIVATE AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>" AIDA_BINARY="$<TARGET_FILE:aida>"
                            AIDA_MONITOR_BINARY="$<TARGET_FILE:aida-monitor>" AIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(dds_streaming_test aida aida-sumo aida-monitor)
+
+if(AIDA_FUZZ)
+  add_subdirectory(fuzz)
+endif()

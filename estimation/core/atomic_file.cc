@@ -1,5 +1,6 @@
 #include "core/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +12,16 @@
 
 namespace aida {
 
+namespace {
+
+// What a failed stream write reports: the system's reason (e.g. "No space left on device") when errno
+// holds one.
+std::string WriteFailure(int error) {
+  return error != 0 ? std::string("write failed: ") + std::strerror(error) : std::string("write failed (disk full?)");
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write,
                          bool binary) {
   namespace fs = std::filesystem;
@@ -21,10 +32,10 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::function<
   try {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
     if (!out) throw InputError({path.string(), 0, ""}, std::string("cannot open for writing: ") + std::strerror(errno));
+    errno = 0;
     write(out);
-    out.flush();
-    if (!out) throw InputError({path.string(), 0, ""}, "write failed (disk full?)");
-    out.close();
+    out.close();  // flushes: a full disk may show only here
+    if (!out) throw InputError({path.string(), 0, ""}, WriteFailure(errno));
     fs::rename(tmp, path, ec);
     if (ec) throw InputError({path.string(), 0, ""}, "cannot rename temporary file: " + ec.message());
   } catch (...) {
@@ -91,10 +102,11 @@ std::ostream& AtomicFileWriter::stream() { return *file_; }
 
 void AtomicFileWriter::Commit() {
   if (!file_) return;
+  errno = 0;
   file_->flush();
   const bool ok = static_cast<bool>(*file_);
   file_->close();
-  if (!ok || !*file_) throw InputError({path_.string(), 0, ""}, "write failed (disk full?)");  // the destructor removes tmp_
+  if (!ok || !*file_) throw InputError({path_.string(), 0, ""}, WriteFailure(errno));  // the destructor removes tmp_
   std::error_code ec;
   std::filesystem::rename(tmp_, path_, ec);
   if (ec) throw InputError({path_.string(), 0, ""}, "cannot rename temporary file: " + ec.message());
@@ -108,6 +120,26 @@ std::string ReadWholeFile(const std::filesystem::path& path) {
   buffer << in.rdbuf();
   if (in.bad()) throw InputError({path.string(), 0, ""}, "read failed");
   return std::move(buffer).str();
+}
+
+std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> removed;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return removed;
+  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const std::string name = it->path().filename().string();
+    const std::size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 == name.size()) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const auto pid = static_cast<pid_t>(std::stol(digits));
+    if (pid <= 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask): kept
+    if (fs::remove(it->path(), ec)) removed.push_back(it->path());
+  }
+  return removed;
 }
 
 }  // namespace aida

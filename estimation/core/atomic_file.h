@@ -6,6 +6,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace aida {
 
@@ -42,6 +43,12 @@ class AtomicFileWriter {
 // existing ancestor is a writable directory. InputError naming `path` and `option` otherwise.
 void RequireWritableFile(const std::filesystem::path& path, const std::string& option);
 void RequireWritableDirectory(const std::filesystem::path& path, const std::string& option);
+
+// Removes, under `dir` (recursively), the temporary files "<name>.tmp.<pid>" of writers whose process no
+// longer exists: what a run killed by SIGKILL (or a power cut) left behind, since only its own handlers
+// remove them and SIGKILL runs none. Files of live processes are kept (a concurrent writer's, or a reused
+// pid's: left alone, which is harmless). Returns the files removed.
+std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesystem::path& dir);
 
 // Reads a whole file into memory; throws InputError naming the path when it cannot be read.
 std::string ReadWholeFile(const std::filesystem::path& path);

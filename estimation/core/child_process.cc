@@ -1,7 +1,8 @@
 #include "core/child_process.h"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,22 +11,59 @@
 
 #include "core/error.h"
 
-extern char** environ;
-
 namespace aida {
 
 pid_t SpawnWithLog(const std::vector<std::string>& argv, const std::filesystem::path& log, bool append) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw InputError({"child process", 0, ""}, "cannot start '" + argv[0] + "': " + std::strerror(rc));
+  // The child reports a failure before exec (errno, and which step) on a close-on-exec pipe: a successful
+  // exec closes it unwritten, so the parent's read returns 0.
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC) != 0) throw InputError({"child process", 0, ""}, std::string("pipe failed: ") + std::strerror(errno));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int e = errno;
+    ::close(report[0]);
+    ::close(report[1]);
+    throw InputError({"child process", 0, ""}, "cannot start '" + argv[0] + "': fork failed: " + std::strerror(e));
+  }
+  if (pid == 0) {
+    // Only async-signal-safe calls from here to exec.
+    struct Failure {
+      int step, error;
+    };
+    const auto fail = [&](int step) {
+      const Failure f{step, errno};
+      [[maybe_unused]] const ssize_t n = ::write(report[1], &f, sizeof f);
+      ::_exit(127);
+    };
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) fail(0);
+    if (::getppid() != parent) ::_exit(128 + SIGTERM);  // the parent died before the death signal was armed
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
+    if (fd < 0) fail(1);
+    if (::dup2(fd, STDOUT_FILENO) < 0 || ::dup2(fd, STDERR_FILENO) < 0) fail(1);
+    ::execvp(args[0], args.data());
+    fail(2);
+  }
+  ::close(report[1]);
+  struct {
+    int step, error;
+  } failure{};
+  ssize_t n;
+  while ((n = ::read(report[0], &failure, sizeof failure)) < 0 && errno == EINTR) {
+  }
+  ::close(report[0]);
+  if (n == static_cast<ssize_t>(sizeof failure)) {
+    int ignored = 0;
+    while (::waitpid(pid, &ignored, 0) < 0 && errno == EINTR) {
+    }
+    static constexpr const char* kSteps[] = {"arming the parent-death signal", "opening its log", "exec"};
+    const std::string where = failure.step == 1 ? " (" + log.string() + ")" : "";
+    throw InputError({"child process", 0, ""},
+                     "cannot start '" + argv[0] + "': " + kSteps[failure.step] + where + " failed: " + std::strerror(failure.error));
+  }
   return pid;
 }
 

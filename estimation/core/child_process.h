@@ -11,7 +11,9 @@
 namespace aida {
 
 // Starts `argv` (argv[0] a path, or a name searched on PATH) with stdout and stderr written to `log`
-// (appended or truncated); returns the pid. Throws InputError naming argv[0] when it cannot start.
+// (appended or truncated); returns the pid. Throws InputError naming argv[0] when it cannot start (not
+// found, or the log cannot be opened). The child gets SIGTERM when this process dies, even by SIGKILL
+// (PR_SET_PDEATHSIG), so no orphan goes on writing into outputs a rerun is about to produce.
 pid_t SpawnWithLog(const std::vector<std::string>& argv, const std::filesystem::path& log, bool append);
 
 // The exit code of a waitpid status, or 128 + signal when a signal ended the child.

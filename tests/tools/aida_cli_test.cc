@@ -1,15 +1,20 @@
 // End-to-end checks of the `aida` program: exit codes, error messages and outputs.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fmt/core.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include "core/atomic_file.h"
 #include "core/csv_table.h"
@@ -457,6 +462,127 @@ TEST(AidaCli, PaperRunsEveryStageResumesAndReports) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_THAT(r.output, HasSubstr("gpt"));
   EXPECT_FALSE(std::filesystem::exists(dir / "paper-bad"));
+}
+
+// Every file under `dir` that a reader would take as a result: not a temporary file of a killed writer.
+std::vector<std::filesystem::path> TemporaryFilesUnder(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> found;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos) found.push_back(entry.path());
+  }
+  return found;
+}
+
+// Every JSON file under `dir` parses: a SIGKILL never leaves a truncated result (writes are atomic).
+void ExpectEveryJsonWhole(const std::filesystem::path& dir) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (entry.path().extension() != ".json") continue;
+    EXPECT_NO_THROW(ReadJsonFile(entry.path())) << entry.path();
+  }
+}
+
+// seeds.csv without its last column, wall_s (the one that differs between runs of the same jobs).
+std::string ResultsOf(const std::string& seeds_csv) {
+  std::string out;
+  std::istringstream in(seeds_csv);
+  for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+  EXPECT_EQ(seeds_csv.substr(seeds_csv.find('\n') - 7, 7), ",wall_s");
+  return out;
+}
+
+long CountDoneRuns(const std::filesystem::path& runs) {
+  long n = 0;
+  if (!std::filesystem::exists(runs)) return 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(runs)) n += entry.path().filename() == "done.json";
+  return n;
+}
+
+// Issue 18: `aida paper` killed by SIGKILL (no handler runs) in the middle of training and in the middle of
+// writing its report; a rerun removes what the killed run left, reuses exactly the finished jobs, and gives
+// the uninterrupted run's results.
+TEST(AidaCli, PaperKilledMidwayResumesWithTheSameResults) {
+  testing::TempDir dir;
+  testing::WriteFollowingScene(dir.path());
+  const std::string d = dir.path().string();
+  ASSERT_EQ(RunAida("preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out " + d + "/ds.aidads").exit_code, 0);
+  const auto paper = [&](const std::string& out) {
+    return "paper -q --quick --seeds 2 --epochs 3 --episodes 4 --samples 5 --jobs 2 --data " + d + "/ds.aidads --out " + d + "/" + out;
+  };
+  RunResult r = RunAida(paper("reference"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::smatch jobs;
+  ASSERT_TRUE(std::regex_search(r.output, jobs, std::regex("([0-9]+) jobs \\(0 reused\\)"))) << r.output;
+  const long total_jobs = std::stol(jobs[1].str());
+  const std::string reference_seeds = ResultsOf(ReadWholeFile(dir / "reference/seeds.csv"));
+
+  // Killed while the models train: after the first run finished, before the last.
+  const pid_t killed = testing::StartProgram(AIDA_BINARY, paper("killed"), d + "/killed.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  while (CountDoneRuns(dir / "killed/runs") < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(killed, SIGKILL);
+  EXPECT_EQ(testing::WaitProgram(killed), -SIGKILL);
+  const long done_when_killed = CountDoneRuns(dir / "killed/runs");
+  ASSERT_GE(done_when_killed, 1);
+  ASSERT_FALSE(std::filesystem::exists(dir / "killed/report.md")) << "the kill came too late to test a resume";
+  ExpectEveryJsonWhole(dir / "killed");
+  std::printf("killed in training with %ld of %ld jobs done, %zu temporary file(s) left\n", done_when_killed, total_jobs,
+              TemporaryFilesUnder(dir / "killed").size());
+  r = RunAida(paper("killed"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(std::regex_search(r.output, jobs, std::regex("([0-9]+) jobs \\(([0-9]+) reused\\)"))) << r.output;
+  EXPECT_EQ(std::stol(jobs[1].str()), total_jobs);
+  // Reused: the finished runs (and the discretisation); the others, killed mid-job, ran again.
+  EXPECT_GE(std::stol(jobs[2].str()), done_when_killed);
+  EXPECT_LT(std::stol(jobs[2].str()), total_jobs);
+  EXPECT_EQ(ResultsOf(ReadWholeFile(dir / "killed/seeds.csv")), reference_seeds);
+  EXPECT_EQ(TemporaryFilesUnder(dir / "killed"), std::vector<std::filesystem::path>{});
+
+  // Killed while it writes the figures and the report: every job is reused, so the run is only the
+  // aggregation. One run is watched for when its first figure appears (F) and when it ends (T); the others
+  // are killed at F + 10 %, 50 % and 90 % of T - F.
+  const auto aggregate = [&] {
+    std::filesystem::remove(dir / "reference/report.md");
+    std::filesystem::remove_all(dir / "reference/figures");
+    std::filesystem::remove(dir / "reference/seeds.csv");
+  };
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  aggregate();
+  auto start = std::chrono::steady_clock::now();
+  const pid_t watched = testing::StartProgram(AIDA_BINARY, paper("reference"), d + "/aggregate.log");
+  while (!std::filesystem::exists(dir / "reference/figures") && seconds_since(start) < 300) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const double figures_s = seconds_since(start);
+  ASSERT_EQ(testing::WaitProgram(watched), 0) << ReadWholeFile(dir / "aggregate.log");
+  const double aggregation_s = seconds_since(start);
+  for (const double fraction : {0.1, 0.5, 0.9}) {
+    aggregate();
+    start = std::chrono::steady_clock::now();
+    const pid_t writer = testing::StartProgram(AIDA_BINARY, paper("reference"), d + "/aggregate.log");
+    std::this_thread::sleep_for(std::chrono::duration<double>(figures_s + fraction * (aggregation_s - figures_s)));
+    ::kill(writer, SIGKILL);
+    testing::WaitProgram(writer);
+    ExpectEveryJsonWhole(dir / "reference");
+    std::printf("killed %.2f s into the %.2f s aggregation (figures from %.2f s): %zu figure(s), report %s, %zu temporary file(s) left\n",
+                seconds_since(start), aggregation_s, figures_s,
+                std::filesystem::exists(dir / "reference/figures")
+                    ? static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(dir / "reference/figures"), {}))
+                    : 0u,
+                std::filesystem::exists(dir / "reference/report.md") ? "written" : "not yet written", TemporaryFilesUnder(dir / "reference").size());
+    if (std::filesystem::exists(dir / "reference/report.md")) {
+      EXPECT_THAT(ReadWholeFile(dir / "reference/report.md"), HasSubstr("## Protocol vs the paper")) << "killed at " << fraction;
+    }
+    r = RunAida(paper("reference"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(fmt::format("{} jobs ({} reused)", total_jobs, total_jobs)));
+    EXPECT_EQ(ResultsOf(ReadWholeFile(dir / "reference/seeds.csv")), reference_seeds) << "killed at " << fraction;
+    EXPECT_THAT(ReadWholeFile(dir / "reference/report.md"), HasSubstr("## Protocol vs the paper"));
+    EXPECT_EQ(TemporaryFilesUnder(dir / "reference"), std::vector<std::filesystem::path>{}) << "killed at " << fraction;
+  }
 }
 
 }  // namespace

@@ -5,63 +5,19 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 
-#include "common/belief_heat_maps.h"
 #include "core/atomic_file.h"
-#include "core/csv_table.h"
 #include "core/error.h"
-#include "core/json_file.h"
+#include "recorded_series.h"
 
 namespace aida::monitor {
 namespace fs = std::filesystem;
 
-namespace {
-
-// The space-separated probabilities of one recorded field; a token that is not a finite number in [0, 1]
-// (nan, inf, garbage) is an InputError naming the file, line and field. Empty is allowed: models without a
-// belief (BC) or an action distribution (IDM) record none.
-std::vector<double> Probabilities(const std::string& joined, const fs::path& file, std::size_t row, const char* field) {
-  std::vector<double> v;
-  std::istringstream in(joined);
-  for (std::string token; in >> token;) {
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size() || !(x >= 0 && x <= 1 + 1e-9)) {
-      throw InputError({file.string(), static_cast<long>(row) + 2, field}, "'" + token + "' is not a probability");
-    }
-    v.push_back(x);
-  }
-  return v;
-}
-
-}  // namespace
-
 int RunPlot(const std::string& record, const std::string& vehicle, const std::string& out) {
-  const fs::path steps_path = fs::path(record) / "steps.csv";
-  const CsvTable steps = CsvTable::Read(steps_path);
-  const nlohmann::json models = ReadJsonFile(fs::path(record) / "models.json");
-  const std::size_t cv = steps.Column("vehicle"), ct = steps.Column("sim_time_ms"), cm = steps.Column("model_id"), cb = steps.Column("belief"),
-                    cp = steps.Column("action_probabilities"), cg = steps.Column("gap_m"), cd = steps.Column("rel_speed_mps"),
-                    ci = steps.Column("tau_inv_per_s"), ca = steps.Column("commanded_accel_mps2");
-  tools::BeliefSeries series;
+  const RecordedSeries recorded = ReadRecordedSeries(record, vehicle);
+  const tools::BeliefSeries& series = recorded.series;
   tools::HeatMapStyle style;
-  for (std::size_t i = 0; i < steps.num_rows(); ++i) {
-    if (steps.Text(i, cv) != vehicle) continue;
-    if (series.t_s.empty()) {
-      for (const auto& m : models) {
-        if (m.at("model_id").get<double>() == steps.Number(i, cm)) style.action_means_mps2 = m.at("action_means_mps2").get<std::vector<double>>();
-      }
-    }
-    series.t_s.push_back(steps.Number(i, ct) / 1000.0);
-    series.gap_m.push_back(steps.Number(i, cg));
-    series.rel_speed_mps.push_back(steps.Number(i, cd));
-    series.tau_inv_per_s.push_back(steps.Number(i, ci));
-    series.accel_mps2.push_back(steps.Number(i, ca));
-    series.belief.push_back(Probabilities(steps.Text(i, cb), steps_path, i, "belief"));
-    series.policy.push_back(Probabilities(steps.Text(i, cp), steps_path, i, "action_probabilities"));
-  }
-  if (series.t_s.empty()) throw InputError({steps_path.string(), 0, "vehicle"}, "no samples of vehicle '" + vehicle + "'");
+  style.action_means_mps2 = recorded.action_means_mps2;
   style.title = fmt::format("vehicle {} ({} steps)", vehicle, series.t_s.size());
   const std::string base = fs::path(out).replace_extension("").string();
   const std::string plot = tools::WriteBeliefHeatMaps(series, style, base);

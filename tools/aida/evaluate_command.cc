@@ -288,7 +288,8 @@ int RunOnline(const EvaluateArgs& a) {
   WriteFileAtomically(fs::path(a.out) / "online_episodes.csv", [&](std::ostream& os) { os << episodes_csv.str(); });
   WriteFileAtomically(fs::path(a.out) / "online_ade_over_time.csv", [&](std::ostream& os) { os << over_time_csv.str(); });
   for (const auto& [name, csv] : beliefs_csv_by_model) {
-    WriteFileAtomically(fs::path(a.out) / ("online_beliefs_" + name + ".csv"), [&](std::ostream& os) { os << csv; });
+    const std::string& text = csv;  // a structured binding cannot be captured in C++17
+    WriteFileAtomically(fs::path(a.out) / ("online_beliefs_" + name + ".csv"), [&](std::ostream& os) { os << text; });
   }
   WriteJsonFile(fs::path(a.out) / "online.json",
                 {{"data", a.data}, {"data_hash", dataset.content_hash}, {"episodes_per_group", a.episodes}, {"seed", a.seed},

@@ -307,6 +307,10 @@ int RunPaper(const PaperArgs& a) {
                                                                        std::min(a.extra_seeds, a.seeds))
                                                          : "",
              total_runs, parallel, a.quick ? ", quick" : "", a.data, dataset.episodes.size());
+  // A run killed by SIGKILL leaves its writers' temporary files (no handler runs); the finished files
+  // beside them are whole (written atomically) and the unfinished jobs have no done.json, so they rerun.
+  const std::vector<fs::path> stale = RemoveStaleTemporaryFiles(out);
+  if (!stale.empty()) fmt::print("  removed {} temporary file(s) of an interrupted run, e.g. {}\n", stale.size(), stale.front().string());
   std::fflush(stdout);  // before the children's progress on stderr
   Execution execution;
 

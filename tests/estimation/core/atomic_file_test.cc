@@ -1,6 +1,8 @@
 #include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -85,6 +87,26 @@ TEST_F(AtomicFile, MissingFileNamesThePath) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("missing.csv"), std::string::npos);
   }
+}
+
+// What a SIGKILLed writer leaves (its pid is gone) is removed; a live writer's and other files are not.
+TEST_F(AtomicFile, StaleTemporaryFilesOfDeadWritersAreRemoved) {
+  const pid_t dead = ::fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+  const auto touch = [](const fs::path& p) {
+    fs::create_directories(p.parent_path());
+    std::ofstream(p) << "partial";
+  };
+  const fs::path stale = dir_ / "runs" / "a" / ("model.json.tmp." + std::to_string(dead));
+  const fs::path live = dir_ / ("report.md.tmp." + std::to_string(::getpid()));
+  const fs::path other = dir_ / "notes.tmp.draft", whole = dir_ / "runs" / "a" / "model.json";
+  for (const fs::path& p : {stale, live, other, whole}) touch(p);
+  EXPECT_EQ(RemoveStaleTemporaryFiles(dir_), std::vector<fs::path>{stale});
+  EXPECT_FALSE(fs::exists(stale));
+  for (const fs::path& p : {live, other, whole}) EXPECT_TRUE(fs::exists(p)) << p;
+  EXPECT_TRUE(RemoveStaleTemporaryFiles(dir_ / "missing").empty());
 }
 
 // Published FNV-1a 64 test vectors.
