@@ -46,7 +46,9 @@ aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc
 
 aida_add_test(sumo_safety_test SOURCES plugin/sumo/safety_test.cc LIBS aida::sumo_safety aida::core)
 aida_add_test(sumo_controller_test SOURCES plugin/sumo/agent_controller_test.cc LIBS aida::sumo_controller aida::test_util fmt::fmt
-              LABELS integration)
+              ${SUMOCPP_LIBRARY} LABELS integration)
+# SUMO itself is this test's oracle: it drives the leads and reads positions through libsumo directly.
+target_include_directories(sumo_controller_test SYSTEM PRIVATE ${SUMOCPP_INCLUDE_DIR})
 aida_add_test(sumo_replay_test SOURCES plugin/sumo/sumo_replay_test.cc LIBS aida::sumo_controller aida::test_util LABELS integration)
 aida_add_test(sumo_network_test SOURCES plugin/sumo/lanelet_to_sumo_test.cc
               LIBS aida::sumo_network aida::recorder LABELS integration)

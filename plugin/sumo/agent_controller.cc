@@ -1,7 +1,6 @@
 #include "sumo/agent_controller.h"
 
 #include <fmt/core.h>
-#include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,19 +26,19 @@ std::uint64_t VehicleSeed(std::uint64_t seed, const std::string& id) {
 
 }  // namespace
 
-AgentController::AgentController(ControllerOptions options) : options_(std::move(options)) {
+AgentController::AgentController(Traffic& traffic, ControllerOptions options) : traffic_(traffic), options_(std::move(options)) {
   if (!(options_.share >= 0 && options_.share <= 1)) {
     throw InputError({"controller", 0, "share"}, "share of model-driven vehicles must be in [0, 1], got " + std::to_string(options_.share));
   }
   if (options_.share > 0 && options_.share_model.empty()) throw InputError({"controller", 0, "share_model"}, "a share needs a model");
-  step_s_ = libsumo::Simulation::getDeltaT();
+  step_s_ = traffic_.step_length_s();
   if (options_.envelope_margin_m >= 0) envelope_.emplace(options_.envelope_margin_m, step_s_);
   for (const auto& [type, path] : options_.model_by_type) ModelIndex(path, "vType '" + type + "'");
   if (!options_.share_model.empty()) ModelIndex(options_.share_model, "the share model");
   // Fail at start for every vType of the loaded scenario that names a model.
-  for (const std::string& type : libsumo::VehicleType::getIDList()) ModelForType(type);
+  for (const std::string& type : traffic_.TypeIds()) ModelForType(type);
   // Vehicles already driving when an embedding program creates the controller.
-  for (const std::string& id : libsumo::Vehicle::getIDList()) Attach(id);
+  for (const std::string& id : traffic_.VehicleIds()) Attach(id);
 }
 
 int AgentController::ModelIndex(const std::string& path, const std::string& context) {
@@ -66,7 +65,7 @@ int AgentController::ModelForType(const std::string& type_id) {
   if (mapped != options_.model_by_type.end()) {
     index = ModelIndex(mapped->second, "vType '" + type_id + "'");
   } else {
-    const std::string path = libsumo::VehicleType::getParameter(type_id, kModelParameter);
+    const std::string path = traffic_.TypeParameter(type_id, kModelParameter);
     if (!path.empty()) index = ModelIndex(path, "vType '" + type_id + "'");
   }
   model_of_type_[type_id] = index;
@@ -75,10 +74,9 @@ int AgentController::ModelForType(const std::string& type_id) {
 
 void AgentController::Attach(const std::string& id) {
   if (index_.count(id)) return;
-  const std::string type = libsumo::Vehicle::getTypeID(id);
-  int model = ModelForType(type);
-  if (model < 0 && options_.share > 0 &&
-      (options_.share_vclass.empty() || libsumo::VehicleType::getVehicleClass(type) == options_.share_vclass)) {
+  const VehicleLimits limits = traffic_.Limits(id);
+  int model = ModelForType(limits.type_id);
+  if (model < 0 && options_.share > 0 && (options_.share_vclass.empty() || limits.vehicle_class == options_.share_vclass)) {
     std::mt19937_64 draw(VehicleSeed(options_.seed ^ 0x5A17ULL, id));
     if (Uniform01(draw) < options_.share) model = ModelIndex(options_.share_model, "the share model");
   }
@@ -89,13 +87,12 @@ void AgentController::Attach(const std::string& id) {
   v.agent = models_[model].factory->Make();
   v.agent->Reset();
   v.rng = std::make_unique<std::mt19937_64>(VehicleSeed(options_.seed, id));
-  v.min_gap_m = libsumo::Vehicle::getMinGap(id);
-  v.max_accel_mps2 = libsumo::Vehicle::getAccel(id);
-  v.decel_mps2 = libsumo::Vehicle::getDecel(id);
-  v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, libsumo::Vehicle::getEmergencyDecel(id));
+  v.min_gap_m = limits.min_gap_m;
+  v.max_accel_mps2 = limits.accel_mps2;
+  v.decel_mps2 = limits.decel_mps2;
+  v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, limits.emergency_decel_mps2);
   v.limits.decel_mps2 = options_.envelope_assumes_emergency ? v.limits.emergency_decel_mps2 : v.decel_mps2;
-  libsumo::Vehicle::setSpeedMode(id, options_.speed_mode);
-  if (options_.lane_change_mode >= 0) libsumo::Vehicle::setLaneChangeMode(id, options_.lane_change_mode);
+  traffic_.SetModes(id, options_.speed_mode, options_.lane_change_mode);
   index_[id] = vehicles_.size();
   vehicles_.push_back(std::move(v));
   ++summary_.vehicles_by_model[models_[model].path];
@@ -120,7 +117,7 @@ void AgentController::Notify(ControllerEvent::Kind kind, const std::string& vehi
   if (!event_callback_) return;
   ControllerEvent e;
   e.kind = kind;
-  e.time_s = libsumo::Simulation::getTime();
+  e.time_s = traffic_.time_s();
   e.vehicle = vehicle;
   e.other = other;
   e.detail = detail;
@@ -166,6 +163,13 @@ void AgentController::Report(Vehicle& v, double speed_after_mps) {
   callback_(s);
 }
 
+double AgentController::LeaderSpeed(const std::string& leader) const {
+  const std::optional<double> speed = traffic_.Speed(leader);
+  // The traffic just named it as the leader, so it exists; a simulator that says otherwise is broken.
+  if (!speed) throw InputError({"traffic", 0, "leader"}, "leader '" + leader + "' has no speed");
+  return *speed;
+}
+
 const AgentController::Vehicle* AgentController::ControlledLeader(Vehicle& v) const {
   // The slot remembered from the last step is checked first (it moves only on a release).
   if (v.leader_slot < vehicles_.size() && vehicles_[v.leader_slot].id == v.leader) return &vehicles_[v.leader_slot];
@@ -209,21 +213,23 @@ ContactParty AgentController::Party(const std::string& id) const {
     p.decel_mps2 = v.decel_mps2;
     p.history = &v.history;
   }
-  try {
-    if (!p.controlled) {
-      p.model = "sumo:" + libsumo::Vehicle::getTypeID(id);
-      p.decel_mps2 = libsumo::Vehicle::getDecel(id);
-    }
-    p.speed_mps = libsumo::Vehicle::getSpeed(id);
-  } catch (const libsumo::TraCIException&) {
+  const std::optional<double> speed = traffic_.Speed(id);
+  if (!speed) {
     p.speed_mps = std::nan("");  // already removed by SUMO (collision.action remove/teleport)
+    if (!p.controlled) p.model = "sumo:?";
+    return p;
+  }
+  p.speed_mps = *speed;
+  if (!p.controlled) {
+    p.model = "sumo:" + traffic_.TypeOf(id);
+    p.decel_mps2 = traffic_.Decel(id);
   }
   return p;
 }
 
 void AgentController::RecordContact(const std::string& collider, const std::string& victim, const std::string& type) {
   Contact c;
-  c.time_s = libsumo::Simulation::getTime();
+  c.time_s = traffic_.time_s();
   c.type = type;
   c.striker = Party(collider);
   c.struck = Party(victim);
@@ -236,39 +242,39 @@ void AgentController::RecordContact(const std::string& collider, const std::stri
 }
 
 void AgentController::BeforeStep() {
-  const double time_s = libsumo::Simulation::getTime();
+  const double time_s = traffic_.time_s();
   // Phase 1: read every vehicle's speed from SUMO and report the outcome of the previous step; then the
   // leaders (a controlled leader's speed comes from this table: one libsumo lookup less per vehicle).
   std::vector<std::string> vanished;
   for (Vehicle& v : vehicles_) {
-    try {
-      const double speed = libsumo::Vehicle::getSpeed(v.id);
-      if (v.commanded) Report(v, speed);
-      v.speed_mps = speed;
-    } catch (const libsumo::TraCIException&) {
+    const std::optional<double> speed = traffic_.Speed(v.id);
+    if (!speed) {
       vanished.push_back(v.id);  // removed behind our back (e.g. by the embedding program)
+      continue;
     }
+    if (v.commanded) Report(v, *speed);
+    v.speed_mps = *speed;
   }
   for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished, "vanished");
   for (Vehicle& v : vehicles_) {
     // The envelope needs the leader as far as the follower's stopping distance, which may exceed 60 m.
     const double lookahead_m =
         envelope_ ? std::max(features::kNoLeadGap_m, envelope_->LookaheadDistance(v.limits, v.speed_mps, v.max_accel_mps2)) : features::kNoLeadGap_m;
-    const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(v.id, lookahead_m);
-    const double gap_m = leader.second + v.min_gap_m;  // getLeader excludes the ego's minGap
-    if (leader.first.empty() || gap_m > lookahead_m) {
+    const LeaderReading leader = traffic_.Leader(v.id, lookahead_m);
+    const double gap_m = leader.gap_m;
+    if (leader.id.empty() || gap_m > lookahead_m) {
       v.leader.clear();
       v.observation = features::ObserveNoLead(v.speed_mps);
       continue;
     }
-    if (leader.first != v.leader) {
-      v.leader = leader.first;
-      v.leader_width_m = libsumo::Vehicle::getWidth(v.leader);
-      v.leader_decel_mps2 = libsumo::Vehicle::getDecel(v.leader);
+    if (leader.id != v.leader) {
+      v.leader = leader.id;
+      v.leader_width_m = traffic_.Width(v.leader);
+      v.leader_decel_mps2 = traffic_.Decel(v.leader);
     }
     const Vehicle* controlled_leader = ControlledLeader(v);
     v.leader_gap_m = gap_m;
-    v.leader_speed_mps = controlled_leader ? controlled_leader->speed_mps : libsumo::Vehicle::getSpeed(v.leader);
+    v.leader_speed_mps = controlled_leader ? controlled_leader->speed_mps : LeaderSpeed(v.leader);
     v.observation = gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
                                                    : features::ObserveGap(gap_m, v.speed_mps, v.leader_speed_mps, v.leader_width_m);
   }
@@ -284,15 +290,16 @@ void AgentController::BeforeStep() {
   for (Model& m : models_) m.fleet->Observe(m.members.data(), m.observations.data(), m.members.size());
   for (Vehicle& v : vehicles_) Command(v, v.agent->SampleAcceleration(*v.rng), time_s);
   // Phase 3: command.
-  for (const Vehicle& v : vehicles_) libsumo::Vehicle::setSpeed(v.id, v.commanded_mps);
+  for (const Vehicle& v : vehicles_) traffic_.SetSpeed(v.id, v.commanded_mps);
 }
 
 void AgentController::AfterStep() {
-  for (const std::string& id : libsumo::Simulation::getArrivedIDList()) Release(id, &ControllerSummary::released_arrived, "arrived");
-  for (const std::string& id : libsumo::Simulation::getStartingTeleportIDList()) Release(id, &ControllerSummary::released_teleported, "teleported");
+  traffic_.ReadChanges(changes_);
+  for (const std::string& id : changes_.arrived) Release(id, &ControllerSummary::released_arrived, "arrived");
+  for (const std::string& id : changes_.starting_teleport) Release(id, &ControllerSummary::released_teleported, "teleported");
   // Contacts are counted once, when they start (with --collision.action warn they last while overlapping).
   std::vector<std::pair<std::string, std::string>> now;
-  for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions()) {
+  for (const CollisionReading& c : changes_.collisions) {
     now.emplace_back(c.collider, c.victim);
     if (std::find(colliding_.begin(), colliding_.end(), now.back()) != colliding_.end()) continue;
     ++summary_.collisions;
@@ -301,20 +308,20 @@ void AgentController::AfterStep() {
   }
   colliding_ = std::move(now);
   if (options_.attach_from_id_list) {
-    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+    for (const std::string& id : traffic_.VehicleIds()) {
       if (index_.count(id) || not_driven_.count(id)) continue;
       Attach(id);
       if (!index_.count(id)) not_driven_.insert(id);
     }
     return;
   }
-  for (const std::string& id : libsumo::Simulation::getDepartedIDList()) Attach(id);
-  for (const std::string& id : libsumo::Simulation::getEndingTeleportIDList()) Attach(id);
+  for (const std::string& id : changes_.departed) Attach(id);
+  for (const std::string& id : changes_.ending_teleport) Attach(id);
 }
 
 void AgentController::Step() {
   BeforeStep();
-  libsumo::Simulation::step();
+  traffic_.Advance();
   AfterStep();
 }
 

@@ -2,18 +2,21 @@
 // embedding it in your own libsumo program (DESIGN.md sec. 6).
 //
 //   libsumo::Simulation::load({... aida::sumo::PinnedSumoOptions(seed) ...});
-//   aida::sumo::AgentController controller(options);   // loads and validates every model (InputError)
+//   aida::sumo::LibsumoTraffic traffic;                 // sumo_session.h: the running simulation
+//   aida::sumo::AgentController controller(traffic, options);  // loads and validates every model (InputError)
 //   while (libsumo::Simulation::getMinExpectedNumber() > 0) controller.Step();  // or BeforeStep(); step; AfterStep()
 //   controller.summary();
+//
+// The controller sees the simulation only through Traffic (traffic.h): it includes no libsumo and is unit
+// tested on a scripted road (controller_core_test.cc).
 //
 // Which vehicles: a vehicle whose vType carries <param key="aida.model" value="model.json"/>, or whose type
 // is mapped by ControllerOptions::model_by_type, or (when neither) a seeded share of the others. One agent
 // per vehicle, created when it departs, released when it arrives, is removed, starts a teleport or vanishes
 // (a teleported vehicle gets a fresh agent when it reappears); beliefs and GRU state live with the vehicle.
 //
-// Each step, per controlled vehicle: speed v and leader from SUMO (getLeader's gap excludes the ego's minGap;
-// the bridge adds it back once, giving the bumper gap preprocessing computes; no leader within 60 m is the
-// no-lead observation), the agent's acceleration a clipped to the vType's [-emergencyDecel, accel] (the
+// Each step, per controlled vehicle: speed v and leader from the traffic (the bumper gap preprocessing
+// computes; no leader within 60 m is the no-lead observation), the agent's acceleration a clipped to the vType's [-emergencyDecel, accel] (the
 // physical bounds), and setSpeed(max(0, v + a dt)) under the configured speed mode; with the envelope on,
 // that speed is first filtered by it (safety_envelope.h; the leader is then looked for as far ahead as the
 // follower's stopping distance, beyond the 60 m of the observation). The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
@@ -37,6 +40,7 @@
 #include "model_io/agent_factory.h"
 #include "sumo/contacts.h"
 #include "sumo/safety_envelope.h"
+#include "sumo/traffic.h"
 
 namespace aida::sumo {
 
@@ -106,15 +110,15 @@ struct ControllerSummary {
 
 class AgentController {
  public:
-  // Loads every model named by the options and by the vTypes of the running simulation; InputError naming
-  // the vType and the file when a model is missing, malformed or for other features.
-  explicit AgentController(ControllerOptions options);
+  // Loads every model named by the options and by the vTypes of `traffic`; InputError naming the vType and
+  // the file when a model is missing, malformed or for other features. `traffic` outlives the controller.
+  AgentController(Traffic& traffic, ControllerOptions options);
 
-  // Before libsumo's step: agents for vehicles that departed, releases, observe, act, command.
+  // Before the simulation's step: agents for vehicles that departed, releases, observe, act, command.
   void BeforeStep();
-  // After libsumo's step: collisions, arrivals, teleports and departures.
+  // After the simulation's step: collisions, arrivals, teleports and departures.
   void AfterStep();
-  // BeforeStep, libsumo::Simulation::step, AfterStep.
+  // BeforeStep, Traffic::Advance, AfterStep.
   void Step();
 
   void set_step_callback(std::function<void(const ControlledStep&)> callback) { callback_ = std::move(callback); }
@@ -170,11 +174,13 @@ class AgentController {
   void Report(Vehicle& v, double speed_after_mps);
   // v's leader when it is controlled too (its speed is then in the table), else nullptr.
   const Vehicle* ControlledLeader(Vehicle& v) const;
+  double LeaderSpeed(const std::string& leader) const;  // an uncontrolled leader's, from the traffic
   // The model's acceleration bounded by the vType, then through the envelope: the speed to command.
   void Command(Vehicle& v, double accel_mps2, double time_s);
   ContactParty Party(const std::string& vehicle) const;
   void RecordContact(const std::string& collider, const std::string& victim, const std::string& type);
 
+  Traffic& traffic_;
   ControllerOptions options_;
   double step_s_ = 0.1;
   std::vector<Model> models_;
@@ -183,6 +189,7 @@ class AgentController {
   std::unordered_map<std::string, std::size_t> index_;  // id -> position in vehicles_
   std::unordered_set<std::string> not_driven_;  // attach_from_id_list: vehicles Attach declined (no model)
   std::vector<std::pair<std::string, std::string>> colliding_;  // contacts of the previous step
+  StepChanges changes_;                                         // of the last step (capacity kept)
   std::function<void(const ControlledStep&)> callback_;
   std::function<void(const ControllerEvent&)> event_callback_;
   std::function<void(const Contact&)> contact_callback_;

@@ -1,7 +1,6 @@
 #include "sumo/sumo_replay.h"
 
 #include <fmt/core.h>
-#include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,8 +73,9 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
   args.insert(args.end(), {"-n", net.string(), "-r", route_file.string()});
   SumoSession session(args);
   session.Step();  // insertion: every vehicle now stands at its recorded step-0 state
-  AgentController controller(controller_options);
+  AgentController controller(session.traffic(), controller_options);
   std::vector<bool> running(episodes.size(), true);
+  StepChanges changes;
   std::vector<std::string> lead_ids(episodes.size()), ego_ids(episodes.size());
   int max_steps = 0;
   for (std::size_t k = 0; k < episodes.size(); ++k) {
@@ -90,8 +90,8 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
     const auto& e = episodes[k];
     SumoReplayResult& r = results[k];
     const double shift = ShiftOf(e);
-    const double ego_front_m = libsumo::Vehicle::getLanePosition(ego_ids[k]);
-    const double lead_front_m = libsumo::Vehicle::getLanePosition(lead_ids[k]);
+    const double ego_front_m = session.LanePosition(ego_ids[k]);
+    const double lead_front_m = session.LanePosition(lead_ids[k]);
     const double ego_s_m = ego_front_m - 0.5 * e.ego_length_m - shift, lead_s_m = lead_front_m - 0.5 * e.lead_length_m - shift;
     r.deviation_m.push_back(std::abs(ego_s_m - e.ego[t].s_m));
     r.lead_max_error_m = std::max(r.lead_max_error_m, std::abs(lead_s_m - e.lead[t].s_m));
@@ -106,11 +106,12 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
       if (!running[k]) continue;
       // The lead moves exactly to its next recorded position (SUMO's Euler update: x' = x + v' dt).
       const auto& lead = episodes[k].lead;
-      libsumo::Vehicle::setSpeedMode(lead_ids[k], 0);
-      libsumo::Vehicle::setSpeed(lead_ids[k], std::max(0.0, (lead[t + 1].s_m - lead[t].s_m) / dt));
+      session.traffic().SetModes(lead_ids[k], 0, -1);
+      session.traffic().SetSpeed(lead_ids[k], std::max(0.0, (lead[t + 1].s_m - lead[t].s_m) / dt));
     }
     controller.Step();
-    for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions()) {
+    session.traffic().ReadChanges(changes);
+    for (const CollisionReading& c : changes.collisions) {
       for (std::size_t k = 0; k < episodes.size(); ++k) {
         if (running[k] && !results[k].collision && (c.collider == ego_ids[k] || c.victim == ego_ids[k])) {
           results[k].collision = true;
@@ -122,8 +123,8 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
       if (!running[k]) continue;
       if (!record(k, t + 1)) {
         running[k] = false;
-        libsumo::Vehicle::remove(ego_ids[k]);
-        libsumo::Vehicle::remove(lead_ids[k]);
+        session.Remove(ego_ids[k]);
+        session.Remove(lead_ids[k]);
       }
     }
   }

@@ -1,5 +1,10 @@
 #include "sumo/sumo_session.h"
 
+// libsumo declares its GUI functions only for builds with the GUI; Debian's libsumocpp is one (it links FOX
+// and exports libsumo::GUI::screenshot and trackVehicle).
+#ifndef HAVE_LIBSUMOGUI
+#define HAVE_LIBSUMOGUI 1
+#endif
 #include <libsumo/libsumo.h>
 
 #include <cmath>
@@ -10,7 +15,8 @@
 namespace aida::sumo {
 namespace {
 
-// libsumo reports every problem as an exception; turn them into our error type at this edge.
+// libsumo reports every problem as an exception; turn them into our error type at this edge, naming the
+// call (the field) and, for a vehicle's call, the vehicle.
 template <typename F>
 auto Guard(const char* what, F&& f) -> decltype(f()) {
   try {
@@ -19,6 +25,17 @@ auto Guard(const char* what, F&& f) -> decltype(f()) {
     throw InputError({"sumo", 0, what}, e.what());
   } catch (const std::exception& e) {
     throw InputError({"sumo", 0, what}, e.what());
+  }
+}
+
+template <typename F>
+auto GuardVehicle(const char* call, const std::string& vehicle, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const libsumo::TraCIException& e) {
+    throw InputError({"sumo", 0, call}, "vehicle '" + vehicle + "': " + e.what());
+  } catch (const std::exception& e) {
+    throw InputError({"sumo", 0, call}, "vehicle '" + vehicle + "': " + e.what());
   }
 }
 
@@ -78,13 +95,7 @@ SumoSession::~SumoSession() {
   }
 }
 
-void SumoSession::Step() {
-  Guard("step", [&] {
-    libsumo::Simulation::step();
-    collisions_ += libsumo::Simulation::getCollidingVehiclesNumber();
-    return 0;
-  });
-}
+void SumoSession::Step() { traffic_.Advance(); }
 
 double SumoSession::time_s() const { return libsumo::Simulation::getTime(); }
 
@@ -134,6 +145,161 @@ LaneGeometry SumoSession::Lane(const std::string& id) const {
       g.successors.push_back(link.approachedInternal.empty() ? link.approachedLane : link.approachedInternal);
     }
     return g;
+  });
+}
+
+long SumoSession::ArrivedCount() const { return libsumo::Simulation::getArrivedNumber(); }
+
+double SumoSession::LanePosition(const std::string& vehicle) const {
+  return GuardVehicle("Vehicle::getLanePosition", vehicle, [&] { return libsumo::Vehicle::getLanePosition(vehicle); });
+}
+
+geometry::Point SumoSession::FrontPosition(const std::string& vehicle) const {
+  return GuardVehicle("Vehicle::getPosition", vehicle, [&] {
+    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(vehicle);
+    return geometry::Point(p.x, p.y);
+  });
+}
+
+void SumoSession::Remove(const std::string& vehicle) {
+  GuardVehicle("Vehicle::remove", vehicle, [&] {
+    libsumo::Vehicle::remove(vehicle);
+    return 0;
+  });
+}
+
+void SumoSession::SetColor(const std::string& vehicle, int r, int g, int b) {
+  GuardVehicle("Vehicle::setColor", vehicle, [&] {
+    libsumo::Vehicle::setColor(vehicle, libsumo::TraCIColor(r, g, b, 255));
+    return 0;
+  });
+}
+
+void SumoSession::SetParameter(const std::string& vehicle, const std::string& key, const std::string& value) {
+  GuardVehicle("Vehicle::setParameter", vehicle, [&] {
+    libsumo::Vehicle::setParameter(vehicle, key, value);
+    return 0;
+  });
+}
+
+namespace {
+constexpr const char* kGuiView = "View #0";  // sumo-gui's first (only) view
+}  // namespace
+
+void SumoSession::SetGuiZoom(double percent) {
+  Guard("GUI::setZoom", [&] {
+    libsumo::GUI::setZoom(kGuiView, percent);
+    return 0;
+  });
+}
+
+void SumoSession::TrackInGui(const std::string& vehicle) {
+  GuardVehicle("GUI::trackVehicle", vehicle, [&] {
+    libsumo::GUI::trackVehicle(kGuiView, vehicle);
+    return 0;
+  });
+}
+
+void SumoSession::Screenshot(const std::string& file) {
+  Guard("GUI::screenshot", [&] {
+    libsumo::GUI::screenshot(kGuiView, file);
+    return 0;
+  });
+}
+
+double LibsumoTraffic::time_s() const { return libsumo::Simulation::getTime(); }
+
+double LibsumoTraffic::step_length_s() const { return libsumo::Simulation::getDeltaT(); }
+
+std::vector<std::string> LibsumoTraffic::TypeIds() const {
+  return Guard("VehicleType::getIDList", [] { return libsumo::VehicleType::getIDList(); });
+}
+
+std::string LibsumoTraffic::TypeParameter(const std::string& type_id, const std::string& key) const {
+  return Guard("VehicleType::getParameter", [&] { return libsumo::VehicleType::getParameter(type_id, key); });
+}
+
+std::string LibsumoTraffic::TypeClass(const std::string& type_id) const {
+  return Guard("VehicleType::getVehicleClass", [&] { return libsumo::VehicleType::getVehicleClass(type_id); });
+}
+
+std::vector<std::string> LibsumoTraffic::VehicleIds() const {
+  return Guard("Vehicle::getIDList", [] { return libsumo::Vehicle::getIDList(); });
+}
+
+std::string LibsumoTraffic::TypeOf(const std::string& vehicle) const {
+  return GuardVehicle("Vehicle::getTypeID", vehicle, [&] { return libsumo::Vehicle::getTypeID(vehicle); });
+}
+
+VehicleLimits LibsumoTraffic::Limits(const std::string& vehicle) const {
+  return GuardVehicle("vehicle limits", vehicle, [&] {
+    VehicleLimits l;
+    l.type_id = libsumo::Vehicle::getTypeID(vehicle);
+    l.vehicle_class = libsumo::Vehicle::getVehicleClass(vehicle);
+    l.min_gap_m = libsumo::Vehicle::getMinGap(vehicle);
+    l.accel_mps2 = libsumo::Vehicle::getAccel(vehicle);
+    l.decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
+    l.emergency_decel_mps2 = libsumo::Vehicle::getEmergencyDecel(vehicle);
+    return l;
+  });
+}
+
+std::optional<double> LibsumoTraffic::Speed(const std::string& vehicle) const {
+  try {
+    return libsumo::Vehicle::getSpeed(vehicle);
+  } catch (const libsumo::TraCIException&) {
+    return std::nullopt;  // not known to SUMO (any more)
+  }
+}
+
+LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m) const {
+  return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
+    const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(vehicle, range_m);
+    if (leader.first.empty()) return LeaderReading{};
+    return LeaderReading{leader.first, leader.second + libsumo::Vehicle::getMinGap(vehicle)};
+  });
+}
+
+double LibsumoTraffic::Width(const std::string& vehicle) const {
+  return GuardVehicle("Vehicle::getWidth", vehicle, [&] { return libsumo::Vehicle::getWidth(vehicle); });
+}
+
+double LibsumoTraffic::Decel(const std::string& vehicle) const {
+  return GuardVehicle("Vehicle::getDecel", vehicle, [&] { return libsumo::Vehicle::getDecel(vehicle); });
+}
+
+void LibsumoTraffic::SetModes(const std::string& vehicle, int speed_mode, int lane_change_mode) {
+  GuardVehicle("Vehicle::setSpeedMode", vehicle, [&] {
+    libsumo::Vehicle::setSpeedMode(vehicle, speed_mode);
+    if (lane_change_mode >= 0) libsumo::Vehicle::setLaneChangeMode(vehicle, lane_change_mode);
+    return 0;
+  });
+}
+
+void LibsumoTraffic::SetSpeed(const std::string& vehicle, double speed_mps) {
+  GuardVehicle("Vehicle::setSpeed", vehicle, [&] {
+    libsumo::Vehicle::setSpeed(vehicle, speed_mps);
+    return 0;
+  });
+}
+
+void LibsumoTraffic::Advance() {
+  Guard("Simulation::step", [&] {
+    libsumo::Simulation::step();
+    colliding_vehicle_steps_ += libsumo::Simulation::getCollidingVehiclesNumber();
+    return 0;
+  });
+}
+
+void LibsumoTraffic::ReadChanges(StepChanges& out) const {
+  out.clear();
+  Guard("step changes", [&] {
+    out.arrived = libsumo::Simulation::getArrivedIDList();
+    out.starting_teleport = libsumo::Simulation::getStartingTeleportIDList();
+    out.ending_teleport = libsumo::Simulation::getEndingTeleportIDList();
+    out.departed = libsumo::Simulation::getDepartedIDList();
+    for (const libsumo::TraCICollision& c : libsumo::Simulation::getCollisions()) out.collisions.push_back({c.collider, c.victim, c.type});
+    return 0;
   });
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "geometry/polygon.h"
+#include "sumo/traffic.h"
 
 namespace aida::sumo {
 
@@ -37,6 +38,35 @@ struct LaneGeometry {
   double length_m = 0;  // SUMO's lane length, the range of positions (may differ from the shape's length)
 };
 
+// The controller's Traffic on the in-process SUMO simulation that is running (started by SumoSession or by
+// an embedding program's own libsumo::Simulation::load). Every libsumo::TraCIException becomes an
+// InputError naming the call and the vehicle (field "sumo"); a vanished vehicle's Speed is nothing.
+class LibsumoTraffic final : public Traffic {
+ public:
+  double time_s() const override;
+  double step_length_s() const override;
+  std::vector<std::string> TypeIds() const override;
+  std::string TypeParameter(const std::string& type_id, const std::string& key) const override;
+  std::string TypeClass(const std::string& type_id) const override;
+  std::vector<std::string> VehicleIds() const override;
+  std::string TypeOf(const std::string& vehicle) const override;
+  VehicleLimits Limits(const std::string& vehicle) const override;
+  std::optional<double> Speed(const std::string& vehicle) const override;
+  LeaderReading Leader(const std::string& vehicle, double range_m) const override;
+  double Width(const std::string& vehicle) const override;
+  double Decel(const std::string& vehicle) const override;
+  void SetModes(const std::string& vehicle, int speed_mode, int lane_change_mode) override;
+  void SetSpeed(const std::string& vehicle, double speed_mps) override;
+  void Advance() override;
+  void ReadChanges(StepChanges& out) const override;
+
+  // Vehicles in collision summed over the steps this object advanced.
+  long colliding_vehicle_steps() const { return colliding_vehicle_steps_; }
+
+ private:
+  long colliding_vehicle_steps_ = 0;
+};
+
 // An in-process SUMO simulation; destroying it closes the simulation. Throws InputError (field "sumo")
 // when SUMO refuses to start (bad config, missing file); libsumo errors never escape unconverted.
 // With `gui`, sumo-gui opens in this process (Debian's libsumo links the GUI; no TraCI socket), started
@@ -48,7 +78,7 @@ class SumoSession {
   SumoSession(const SumoSession&) = delete;
   SumoSession& operator=(const SumoSession&) = delete;
 
-  void Step();                 // advances by one step length
+  void Step();                 // advances by one step length (traffic().Advance())
   double time_s() const;
   int min_expected_vehicles() const;
 
@@ -60,10 +90,26 @@ class SumoSession {
   std::vector<std::string> LaneIds() const;
   LaneGeometry Lane(const std::string& id) const;
 
-  long num_collisions() const { return collisions_; }
+  // Vehicles in collision summed over the steps (Step or traffic().Advance).
+  long num_collisions() const { return traffic_.colliding_vehicle_steps(); }
+
+  // The running simulation as the controller's Traffic.
+  Traffic& traffic() { return traffic_; }
+
+  // Closed-loop and replay helpers (each an InputError naming the call and vehicle on failure).
+  long ArrivedCount() const;                                    // vehicles that arrived in the last step
+  double LanePosition(const std::string& vehicle) const;        // front bumper along its lane, m
+  geometry::Point FrontPosition(const std::string& vehicle) const;  // front bumper centre, m
+  void Remove(const std::string& vehicle);
+  // sumo-gui only: colour, generic parameter, and the view (zoom %, tracked vehicle, screenshot file).
+  void SetColor(const std::string& vehicle, int r, int g, int b);
+  void SetParameter(const std::string& vehicle, const std::string& key, const std::string& value);
+  void SetGuiZoom(double percent);
+  void TrackInGui(const std::string& vehicle);
+  void Screenshot(const std::string& file);
 
  private:
-  long collisions_ = 0;
+  LibsumoTraffic traffic_;
 };
 
 }  // namespace aida::sumo

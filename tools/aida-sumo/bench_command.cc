@@ -6,7 +6,6 @@
 // vehicle; repetitions interleaved, each variant's fastest run reported as us per vehicle-step and as the
 // ratio to the built-in run's fastest. Targets (issue): IDM agent <= 1.3x, AIDA <= 1.5x, BC-RNN <= 2x.
 #include <fmt/core.h>
-#include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <chrono>
@@ -83,14 +82,14 @@ RunTime TimeRun(const fs::path& net, const fs::path& routes, bool controlled, in
   sumo::SumoSession session(args);
   session.Step();
   std::unique_ptr<sumo::AgentController> controller;
-  if (controlled) controller = std::make_unique<sumo::AgentController>(sumo::ControllerOptions{});
+  if (controlled) controller = std::make_unique<sumo::AgentController>(session.traffic(), sumo::ControllerOptions{});
   if (controller && publisher) StreamController(*controller, *publisher);
   using Clock = std::chrono::steady_clock;
   long vehicle_steps = 0;
   Clock::duration in_step{};
   const auto start = Clock::now();
   for (int s = 0; s < steps; ++s) {
-    vehicle_steps += libsumo::Vehicle::getIDCount();
+    vehicle_steps += session.VehicleCount();
     if (controller) controller->BeforeStep();
     const auto step_start = Clock::now();
     session.Step();

@@ -1,12 +1,6 @@
 #include "gui_view.h"
 
 #include <fmt/core.h>
-// libsumo declares its GUI functions only for builds with the GUI; Debian's libsumocpp is one (it links FOX
-// and exports libsumo::GUI::screenshot and trackVehicle).
-#ifndef HAVE_LIBSUMOGUI
-#define HAVE_LIBSUMOGUI 1
-#endif
-#include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +11,6 @@
 namespace aida::sumo_cli {
 namespace {
 
-constexpr const char* kView = "View #0";  // sumo-gui's first view
 
 Rgb Mix(const Rgb& a, const Rgb& b, double t) {
   t = std::clamp(t, 0.0, 1.0);
@@ -54,7 +47,7 @@ Rgb ActionColour(double accel_mps2) {
   return accel_mps2 < 0 ? Mix(white, {200, 0, 0}, -accel_mps2 / 3.0) : Mix(white, {0, 160, 0}, accel_mps2 / 1.5);
 }
 
-GuiView::GuiView(GuiOptions options) : options_(std::move(options)) {
+GuiView::GuiView(sumo::SumoSession& session, GuiOptions options) : session_(session), options_(std::move(options)) {
   if (options_.screenshot_every_s > 0) std::filesystem::create_directories(options_.screenshot_dir);
 }
 
@@ -73,32 +66,32 @@ void GuiView::OnStep(const sumo::ControlledStep& s) {
     case ColourBy::kAction: c = ActionColour(s.sampled_accel_mps2); break;
   }
   const std::string& id = *s.vehicle;
-  libsumo::Vehicle::setColor(id, libsumo::TraCIColor(c.r, c.g, c.b, 255));
-  libsumo::Vehicle::setParameter(id, "aida.model", std::filesystem::path(*s.model).stem().string());
-  libsumo::Vehicle::setParameter(id, "aida.action_mps2", fmt::format("{:.3f}", s.sampled_accel_mps2));
+  session_.SetColor(id, c.r, c.g, c.b);
+  session_.SetParameter(id, "aida.model", std::filesystem::path(*s.model).stem().string());
+  session_.SetParameter(id, "aida.action_mps2", fmt::format("{:.3f}", s.sampled_accel_mps2));
   if (belief.size() > 0) {
     Eigen::Index map_state = 0;
     belief.maxCoeff(&map_state);
-    libsumo::Vehicle::setParameter(id, "aida.belief_entropy", fmt::format("{:.3f}", entropy));
-    libsumo::Vehicle::setParameter(id, "aida.map_state", std::to_string(map_state));
+    session_.SetParameter(id, "aida.belief_entropy", fmt::format("{:.3f}", entropy));
+    session_.SetParameter(id, "aida.map_state", std::to_string(map_state));
   }
 }
 
 void GuiView::AfterStep(double time_s) {
   if (!zoomed_ && options_.zoom_percent > 0) {
-    libsumo::GUI::setZoom(kView, options_.zoom_percent);
+    session_.SetGuiZoom(options_.zoom_percent);
     zoomed_ = true;
   }
   if (!tracking_ && !options_.track_vehicle.empty()) {
-    const std::vector<std::string> ids = libsumo::Vehicle::getIDList();
+    const std::vector<std::string> ids = session_.VehicleIds();
     if (std::find(ids.begin(), ids.end(), options_.track_vehicle) != ids.end()) {
-      libsumo::GUI::trackVehicle(kView, options_.track_vehicle);
+      session_.TrackInGui(options_.track_vehicle);
       tracking_ = true;
     }
   }
   if (options_.screenshot_every_s > 0 && time_s + 1e-9 >= next_screenshot_s_) {
     const std::string file = (std::filesystem::path(options_.screenshot_dir) / fmt::format("t{:08.1f}.{}", time_s, options_.screenshot_format)).string();
-    libsumo::GUI::screenshot(kView, file);
+    session_.Screenshot(file);
     ++screenshots_;
     next_screenshot_s_ = time_s + options_.screenshot_every_s;
   }

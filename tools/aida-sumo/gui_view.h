@@ -8,6 +8,7 @@
 #include <string>
 
 #include "sumo/agent_controller.h"
+#include "sumo/sumo_session.h"
 
 namespace aida::sumo_cli {
 
@@ -38,7 +39,8 @@ Rgb ActionColour(double accel_mps2);
 
 class GuiView {
  public:
-  explicit GuiView(GuiOptions options);
+  // `session` is a GUI session (SumoSession(args, true)) that outlives the view.
+  GuiView(sumo::SumoSession& session, GuiOptions options);
   // Per controlled vehicle and step: its colour and the parameters aida.model, aida.action_mps2,
   // aida.belief_entropy and aida.map_state in sumo-gui's parameter dialog.
   void OnStep(const sumo::ControlledStep& s);
@@ -47,6 +49,7 @@ class GuiView {
   int screenshots() const { return screenshots_; }
 
  private:
+  sumo::SumoSession& session_;
   GuiOptions options_;
   std::map<std::string, int> model_index_;  // model file -> colour index, as first seen
   double next_screenshot_s_ = 0;

@@ -7,7 +7,6 @@
 // in which the envelope replaced a command) and, with --fcd, controlled_fcd.csv (every controlled
 // vehicle-step).
 #include <fmt/core.h>
-#include <libsumo/libsumo.h>
 
 #include <algorithm>
 #include <chrono>
@@ -106,7 +105,7 @@ int RunScenario(const RunArgs& a) {
 
   sumo::SumoSession session(args, a.gui);
   // A --model for a vType the scenario does not define would drive nothing: refused, with the known ones.
-  const std::vector<std::string> types = libsumo::VehicleType::getIDList();
+  const std::vector<std::string> types = session.traffic().TypeIds();
   for (const auto& [type, path] : options.model_by_type) {
     if (std::find(types.begin(), types.end(), type) == types.end()) {
       std::string known;
@@ -114,7 +113,7 @@ int RunScenario(const RunArgs& a) {
       throw InputError({"--model", 0, type + "=" + path}, "the scenario has no vType '" + type + "' (it has: " + known + ")");
     }
   }
-  sumo::AgentController controller(options);  // fails here for a bad model
+  sumo::AgentController controller(session.traffic(), options);  // fails here for a bad model
   AtomicFileWriter fcd, headways, contacts, interventions;
   if (!a.out.empty()) {
     fs::create_directories(a.out);
@@ -132,10 +131,10 @@ int RunScenario(const RunArgs& a) {
       fcd.stream() << "time_s,vehicle,model,x_m,y_m,speed_mps,gap_m,rel_speed_mps,tau_inv_per_s,commanded_accel_mps2,realised_accel_mps2,leader\n";
     }
   }
-  const auto write_fcd = [&fcd](const sumo::ControlledStep& s) {
-    const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(*s.vehicle);
+  const auto write_fcd = [&fcd, &session](const sumo::ControlledStep& s) {
+    const geometry::Point p = session.FrontPosition(*s.vehicle);
     fcd.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f},{:.5f},{:.4f},{:.4f},{}\n", s.time_s, *s.vehicle,
-                                fs::path(*s.model).stem().string(), p.x, p.y, s.speed_mps, s.observation.gap_m, s.observation.rel_speed_mps,
+                                fs::path(*s.model).stem().string(), p.x(), p.y(), s.speed_mps, s.observation.gap_m, s.observation.rel_speed_mps,
                                 s.observation.tau_inv_per_s, s.commanded_accel_mps2, s.realised_accel_mps2, *s.leader);
   };
   const auto write_intervention = [&interventions](const sumo::ControllerEvent& e) {
@@ -146,7 +145,7 @@ int RunScenario(const RunArgs& a) {
   std::unique_ptr<dds::StepPublisher> publisher;
   // The GUI's view (colours, parameters, tracking, screenshots): only in GUI runs, and it only looks.
   std::optional<GuiView> gui;
-  if (a.gui) gui.emplace(GuiOptions{colour_by, a.gui_track, a.gui_zoom, a.screenshot_every_s, a.screenshot_dir, a.screenshot_format});
+  if (a.gui) gui.emplace(session, GuiOptions{colour_by, a.gui_track, a.gui_zoom, a.screenshot_every_s, a.screenshot_dir, a.screenshot_format});
   std::function<void(const sumo::ControlledStep&)> on_step;
   if (fcd.is_open() || gui) {
     on_step = [&](const sumo::ControlledStep& s) {
@@ -176,27 +175,28 @@ int RunScenario(const RunArgs& a) {
     if (publisher) publisher->Flush();
     if (gui) gui->AfterStep(session.time_s());
     ++steps;
-    arrived += libsumo::Simulation::getArrivedNumber();
-    vehicle_steps += libsumo::Vehicle::getIDCount();
+    arrived += session.ArrivedCount();
+    vehicle_steps += session.VehicleCount();
     if (steps % kSampleEverySteps != 0) continue;
     // 1 Hz traffic sample: speeds and time headways of every vehicle.
     const double t = session.time_s();
-    for (const std::string& id : libsumo::Vehicle::getIDList()) {
-      const double v = libsumo::Vehicle::getSpeed(id);
+    sumo::Traffic& traffic = session.traffic();
+    for (const std::string& id : traffic.VehicleIds()) {
+      const double v = traffic.Speed(id).value_or(0.0);
       const bool controlled = controller.controls(id);
       speeds_all.push_back(v);
       sampled_vehicle_m += v * kSampleEverySteps * controller.step_s();
       if (controlled) speeds_controlled.push_back(v);
-      const auto leader = libsumo::Vehicle::getLeader(id, 100.0);
-      if (leader.first.empty()) continue;
-      const double gap_m = leader.second + libsumo::Vehicle::getMinGap(id);
+      const sumo::LeaderReading leader = traffic.Leader(id, 100.0);
+      if (leader.id.empty()) continue;
+      const double gap_m = leader.gap_m;
       const double headway_s = v > 1.0 ? gap_m / v : std::nan("");
       if (v > 1.0) (controlled ? headway_controlled : headway_sumo).push_back(headway_s);
       if (headways.is_open()) {
         headways.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.3f}\n", t, id, controlled ? 1 : 0, v, gap_m, headway_s);
       }
     }
-    if (total_s > 0) progress.Update(std::min(total_s, static_cast<long>(t - begin_s)), fmt::format("{} vehicles", libsumo::Vehicle::getIDCount()));
+    if (total_s > 0) progress.Update(std::min(total_s, static_cast<long>(t - begin_s)), fmt::format("{} vehicles", session.VehicleCount()));
   }
   progress.Finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

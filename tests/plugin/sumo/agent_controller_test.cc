@@ -78,7 +78,7 @@ TEST_F(SumoController, IdmAgentReproducesSumosBuiltInIdm) {
   WriteRoutes(dir_ / "r.rou.xml", (dir_ / "idm.json").string(), {"sumo_idm", "agent"});
   SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
   session.Step();  // departures
-  AgentController controller({});  // attaches the vehicles already driving
+  AgentController controller(session.traffic(), {});  // attaches the vehicles already driving
   ASSERT_TRUE(controller.controls("f1"));
   ASSERT_FALSE(controller.controls("f0"));
   double max_diff_m = 0, min_gap_m = 1e9;
@@ -106,7 +106,7 @@ void SetOption(std::vector<std::string>& args, const std::string& option, const 
 TEST_F(SumoController, AgentsAreReleasedOnArrivalAndRemoval) {
   WriteRoutes(dir_ / "r.rou.xml", (dir_ / "idm.json").string(), {"agent", "agent"});
   SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
-  AgentController controller({});
+  AgentController controller(session.traffic(), {});
   for (int step = 0; step < 2000; ++step) {
     if (step == 20) libsumo::Vehicle::remove("f1");  // behind the controller's back
     DriveLeads(session.time_s(), [](double) { return 25.0; });
@@ -134,7 +134,7 @@ TEST_F(BlindFollower, TeleportedVehicleReleasesItsAgent) {
   std::vector<std::string> args = Arguments(net_, dir_ / "r.rou.xml");
   SetOption(args, "--collision.action", "teleport");
   SumoSession session(args);
-  AgentController controller({});
+  AgentController controller(session.traffic(), {});
   for (int step = 0; step < 300; ++step) {
     StopLeadAfter1s(session.time_s());
     controller.Step();
@@ -148,7 +148,7 @@ TEST_F(SumoController, BadModelFailsAtStartNamingTypeAndFile) {
   {
     SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
     try {
-      AgentController controller({});
+      AgentController controller(session.traffic(), {});
       FAIL() << "a missing model was accepted";
     } catch (const InputError& e) {
       EXPECT_THAT(e.what(), HasSubstr("vType 'agent'"));
@@ -164,7 +164,7 @@ TEST_F(SumoController, BadModelFailsAtStartNamingTypeAndFile) {
   EXPECT_THROW(
       {
         try {
-          AgentController controller({});
+          AgentController controller(session.traffic(), {});
         } catch (const InputError& e) {
           EXPECT_THAT(e.what(), HasSubstr("features differ"));
           throw;
@@ -176,7 +176,7 @@ TEST_F(SumoController, BadModelFailsAtStartNamingTypeAndFile) {
 // One contact, counted once although the boxes overlap for many steps (--collision.action warn).
 TEST_F(BlindFollower, ScriptedCollisionIsCountedOnce) {
   SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
-  AgentController controller({});
+  AgentController controller(session.traffic(), {});
   int overlapping_steps = 0;
   for (int step = 0; step < 200; ++step) {
     StopLeadAfter1s(session.time_s());
@@ -194,7 +194,7 @@ TEST_F(BlindFollower, EnvelopeAvoidsTheContactWithTheLeastIntervention) {
   SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
   ControllerOptions o;
   o.envelope_margin_m = 0.5;
-  AgentController controller(o);
+  AgentController controller(session.traffic(), o);
   long interventions = 0;
   controller.set_event_callback([&](const ControllerEvent& e) { interventions += e.kind == ControllerEvent::Kind::kIntervention; });
   std::vector<ControlledStep> steps;
@@ -235,7 +235,7 @@ TEST_F(SumoController, HardBrakingModelCarCausesASecondaryContact) {
     << "</routes>\n";
   f.close();
   SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
-  AgentController controller({});
+  AgentController controller(session.traffic(), {});
   std::vector<Contact> contacts;
   double struck_min_realised_mps2 = 0;  // the history is the live one: read it in the callback
   controller.set_contact_callback([&](const Contact& c) {
@@ -259,7 +259,7 @@ TEST_F(SumoController, HardBrakingModelCarCausesASecondaryContact) {
 // The blind follower's contact is its own: primary, with its last commands in the record.
 TEST_F(BlindFollower, RunningIntoTheLeadIsAPrimaryContact) {
   SumoSession session(Arguments(net_, dir_ / "r.rou.xml"));
-  AgentController controller({});
+  AgentController controller(session.traffic(), {});
   std::vector<Contact> contacts;
   std::string row;
   controller.set_contact_callback([&](const Contact& c) {
@@ -283,7 +283,7 @@ std::vector<double> RunStochastic(const fs::path& net, const fs::path& routes, s
   SumoSession session(Arguments(net, routes));
   ControllerOptions o;
   o.seed = seed;
-  AgentController controller(o);
+  AgentController controller(session.traffic(), o);
   std::vector<double> positions;
   for (int step = 0; step < 300; ++step) {
     for (const std::string& id : libsumo::Vehicle::getIDList()) {

@@ -1,0 +1,84 @@
+// What the agent controller needs from a running microscopic traffic simulation, and nothing more: this
+// step's readings of a vehicle (speed, leader and bumper gap, vType limits), speed commands, and what the
+// last step changed (departures, arrivals, teleports, collisions). The controller is written against this
+// interface only, so it is tested without SUMO (tests/plugin/sumo/controller_core_test.cc drives it on a
+// scripted road); LibsumoTraffic (sumo_session.h) is the implementation on an in-process SUMO, and the one
+// place that converts SUMO's errors.
+//
+// Contract of every implementation: a call about a vehicle that does not exist throws InputError naming the
+// vehicle and the call, except Speed, which reports it (the controller releases vanished vehicles).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aida::sumo {
+
+// A vehicle's type and the limits its vType gives, read once when the controller attaches it.
+struct VehicleLimits {
+  std::string type_id, vehicle_class;
+  double min_gap_m = 0;             // SUMO's minGap: the standstill gap its own models keep
+  double accel_mps2 = 0;            // vType accel
+  double decel_mps2 = 0;            // vType decel (comfortable braking)
+  double emergency_decel_mps2 = 0;  // vType emergencyDecel (the physical limit)
+};
+
+struct LeaderReading {
+  std::string id;    // empty when there is none within the range asked for
+  double gap_m = 0;  // bumper to bumper (for SUMO: getLeader's gap plus the ego's minGap, which it excludes)
+};
+
+struct CollisionReading {
+  std::string collider, victim, type;
+};
+
+// What one simulation step changed, in the simulator's order.
+struct StepChanges {
+  std::vector<std::string> arrived, starting_teleport, ending_teleport, departed;
+  std::vector<CollisionReading> collisions;  // every contact present after the step
+  void clear() {
+    arrived.clear();
+    starting_teleport.clear();
+    ending_teleport.clear();
+    departed.clear();
+    collisions.clear();
+  }
+};
+
+class Traffic {
+ public:
+  virtual ~Traffic() = default;
+
+  virtual double time_s() const = 0;
+  virtual double step_length_s() const = 0;
+
+  // vTypes: ids, a generic parameter (empty when not set) and the vClass.
+  virtual std::vector<std::string> TypeIds() const = 0;
+  virtual std::string TypeParameter(const std::string& type_id, const std::string& key) const = 0;
+  virtual std::string TypeClass(const std::string& type_id) const = 0;
+
+  // Vehicles in the network now.
+  virtual std::vector<std::string> VehicleIds() const = 0;
+  virtual std::string TypeOf(const std::string& vehicle) const = 0;
+  virtual VehicleLimits Limits(const std::string& vehicle) const = 0;
+  // The speed, or nothing when the vehicle no longer exists (removed behind the controller's back).
+  virtual std::optional<double> Speed(const std::string& vehicle) const = 0;
+  // The nearest vehicle ahead on the route within `range_m` (bumper gap), or none.
+  virtual LeaderReading Leader(const std::string& vehicle, double range_m) const = 0;
+  virtual double Width(const std::string& vehicle) const = 0;
+  virtual double Decel(const std::string& vehicle) const = 0;
+
+  // SUMO's speed mode (0: the command alone; 31: SUMO's safe speed kept) and lane-change mode (< 0:
+  // the simulator's default).
+  virtual void SetModes(const std::string& vehicle, int speed_mode, int lane_change_mode) = 0;
+  // The speed the vehicle reaches at the end of the next step (SUMO's setSpeed with Euler integration).
+  virtual void SetSpeed(const std::string& vehicle, double speed_mps) = 0;
+
+  // Advances one step.
+  virtual void Advance() = 0;
+  // What the last step changed, into `out` (cleared first; capacity reused).
+  virtual void ReadChanges(StepChanges& out) const = 0;
+};
+
+}  // namespace aida::sumo
