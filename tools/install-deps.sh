@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core
   xvfb xauth
+  clang libclang-rt-14-dev stress-ng
 )
 
 missing=()

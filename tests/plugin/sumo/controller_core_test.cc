@@ -1,0 +1,292 @@
+// The controller core without SUMO: AgentController on a scripted one-lane road (FakeTraffic) checks
+// attach, release on arrival and on vanishing, a model-driven leader read from the controller's own table,
+// the physical bounds, contacts counted once, and the fleet path (all agents of a model observed together)
+// against one agent at a time.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "model_io/agent_factory.h"
+#include "model_io/model_file.h"
+#include "sumo/agent_controller.h"
+#include "sumo/traffic.h"
+#include "test_util/model_files.h"
+#include "test_util/synthetic_road.h"
+
+namespace aida::sumo {
+namespace {
+
+// A one-lane road of `length_m`: vehicles keep their speed unless commanded (SetSpeed: the speed at the end
+// of the next step), move by x' = x + v' dt (SUMO's Euler update), arrive past the end, and collide when a
+// follower's front passes its leader's rear; a striker never passes through (it stays 0.1 m behind the
+// struck vehicle's front at no more than its speed), so a contact lasts until the two part.
+class FakeTraffic final : public Traffic {
+ public:
+  struct Type {
+    std::string model, vehicle_class = "passenger";
+    VehicleLimits limits;
+  };
+  struct Car {
+    std::string id, type;
+    double front_m = 0, speed_mps = 0, length_m = 4.5, width_m = 1.8;
+    double commanded_mps = -1;  // < 0: none for the next step
+    int speed_mode = -1;
+  };
+
+  explicit FakeTraffic(double length_m) : length_m_(length_m) {}
+
+  void AddType(const std::string& id, const std::string& model, double accel = 2.6, double decel = 4.5, double emergency = 9.0) {
+    Type t;
+    t.model = model;
+    t.limits = {id, "passenger", 2.5, accel, decel, emergency};
+    types_[id] = t;
+  }
+  // Departs in the next step.
+  void Depart(const std::string& id, const std::string& type, double front_m, double speed_mps) {
+    pending_.push_back({id, type, front_m, speed_mps});
+  }
+  void Vanish(const std::string& id) { cars_.erase(Find(id)); }
+  Car& car(const std::string& id) { return *Find(id); }
+  int speed_reads(const std::string& id) const { return speed_reads_.count(id) ? speed_reads_.at(id) : 0; }
+
+  double time_s() const override { return time_s_; }
+  double step_length_s() const override { return 0.1; }
+  std::vector<std::string> TypeIds() const override {
+    std::vector<std::string> ids;
+    for (const auto& [id, t] : types_) ids.push_back(id);
+    return ids;
+  }
+  std::string TypeParameter(const std::string& type_id, const std::string& key) const override {
+    return key == kModelParameter ? types_.at(type_id).model : "";
+  }
+  std::string TypeClass(const std::string& type_id) const override { return types_.at(type_id).vehicle_class; }
+  std::vector<std::string> VehicleIds() const override {
+    std::vector<std::string> ids;
+    for (const Car& c : cars_) ids.push_back(c.id);
+    return ids;
+  }
+  std::string TypeOf(const std::string& vehicle) const override { return Find(vehicle)->type; }
+  VehicleLimits Limits(const std::string& vehicle) const override { return types_.at(Find(vehicle)->type).limits; }
+  std::optional<double> Speed(const std::string& vehicle) const override {
+    ++speed_reads_[vehicle];
+    const auto it = std::find_if(cars_.begin(), cars_.end(), [&](const Car& c) { return c.id == vehicle; });
+    if (it == cars_.end()) return std::nullopt;
+    return it->speed_mps;
+  }
+  LeaderReading Leader(const std::string& vehicle, double range_m) const override {
+    const Car& ego = *Find(vehicle);
+    LeaderReading best;
+    double best_gap = range_m;
+    for (const Car& c : cars_) {
+      const double gap = c.front_m - c.length_m - ego.front_m;
+      if (c.id == vehicle || c.front_m <= ego.front_m || gap > best_gap) continue;
+      best = {c.id, gap};
+      best_gap = gap;
+    }
+    return best;
+  }
+  double Width(const std::string& vehicle) const override { return Find(vehicle)->width_m; }
+  double Decel(const std::string& vehicle) const override { return types_.at(Find(vehicle)->type).limits.decel_mps2; }
+  void SetModes(const std::string& vehicle, int speed_mode, int) override { Find(vehicle)->speed_mode = speed_mode; }
+  void SetSpeed(const std::string& vehicle, double speed_mps) override { Find(vehicle)->commanded_mps = speed_mps; }
+
+  void Advance() override {
+    changes_.clear();
+    time_s_ += 0.1;
+    std::sort(cars_.begin(), cars_.end(), [](const Car& a, const Car& b) { return a.front_m > b.front_m; });  // front first
+    for (std::size_t i = 0; i < cars_.size(); ++i) {
+      Car& c = cars_[i];
+      if (c.commanded_mps >= 0) c.speed_mps = c.commanded_mps;
+      c.commanded_mps = -1;
+      c.front_m += c.speed_mps * 0.1;
+      if (i > 0 && c.front_m > cars_[i - 1].front_m - 0.1) {
+        c.front_m = cars_[i - 1].front_m - 0.1;
+        c.speed_mps = std::min(c.speed_mps, cars_[i - 1].speed_mps);
+      }
+    }
+    for (auto it = cars_.begin(); it != cars_.end();) {
+      if (it->front_m - it->length_m > length_m_) {
+        changes_.arrived.push_back(it->id);
+        it = cars_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    for (const Car& p : pending_) {
+      cars_.push_back(p);
+      changes_.departed.push_back(p.id);
+    }
+    pending_.clear();
+    for (const Car& follower : cars_) {
+      const LeaderReading leader = Leader(follower.id, 1e9);
+      if (!leader.id.empty() && leader.gap_m < 0) changes_.collisions.push_back({follower.id, leader.id, "collision"});
+    }
+  }
+  void ReadChanges(StepChanges& out) const override { out = changes_; }
+
+ private:
+  std::vector<Car>::iterator Find(const std::string& id) {
+    const auto it = std::find_if(cars_.begin(), cars_.end(), [&](const Car& c) { return c.id == id; });
+    if (it == cars_.end()) throw InputError({"fake traffic", 0, "vehicle"}, "no vehicle '" + id + "'");
+    return it;
+  }
+  std::vector<Car>::const_iterator Find(const std::string& id) const { return const_cast<FakeTraffic*>(this)->Find(id); }
+
+  double length_m_, time_s_ = 0;
+  std::map<std::string, Type> types_;
+  std::vector<Car> cars_, pending_;
+  StepChanges changes_;
+  mutable std::map<std::string, int> speed_reads_;
+};
+
+class ControllerCore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::WriteIdmModel(dir_ / "idm.json", {20.0, 1.2, 2.0, 1.0, 1.5});
+    testing::WriteRandomMlpModel(dir_ / "mlp.json", 5);
+  }
+  std::string Model(const char* name) const { return (dir_ / name).string(); }
+  testing::TempDir dir_;
+};
+
+TEST_F(ControllerCore, AttachesModelTypesOnlyAndReleasesThemOnArrival) {
+  FakeTraffic traffic(200);
+  traffic.AddType("agent", Model("idm.json"));
+  traffic.AddType("human", "");
+  AgentController controller(traffic, {});
+  std::vector<std::string> events;
+  controller.set_event_callback([&](const ControllerEvent& e) {
+    if (e.kind == ControllerEvent::Kind::kAttach) events.push_back(e.vehicle + " attach " + e.detail);
+    if (e.kind == ControllerEvent::Kind::kDetach) events.push_back(e.vehicle + " detach " + e.detail);
+  });
+  traffic.Depart("a", "agent", 10, 15);
+  traffic.Depart("h", "human", 40, 15);
+  controller.Step();  // departures
+  EXPECT_TRUE(controller.controls("a"));
+  EXPECT_FALSE(controller.controls("h"));
+  EXPECT_EQ(traffic.car("a").speed_mode, 0);  // the model alone (ControllerOptions' default)
+  for (int step = 0; step < 300 && controller.num_controlled() > 0; ++step) controller.Step();
+  EXPECT_EQ(controller.num_controlled(), 0u);
+  const ControllerSummary& s = controller.summary();
+  EXPECT_EQ(s.released_arrived, 1);
+  EXPECT_EQ(s.vehicles_by_model.at(Model("idm.json")), 1);
+  EXPECT_GT(s.agent_steps, 100);
+  EXPECT_EQ(events, (std::vector<std::string>{"a attach " + Model("idm.json"), "a detach arrived"}));
+}
+
+TEST_F(ControllerCore, AVehicleThatVanishesIsReleasedAndTheOthersDriveOn) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"));
+  AgentController controller(traffic, {});
+  traffic.Depart("a", "agent", 10, 15);
+  traffic.Depart("b", "agent", 100, 15);
+  controller.Step();
+  ASSERT_EQ(controller.num_controlled(), 2u);
+  for (int step = 0; step < 10; ++step) controller.Step();
+  traffic.Vanish("a");  // removed behind the controller's back
+  for (int step = 0; step < 10; ++step) EXPECT_NO_THROW(controller.Step());
+  EXPECT_FALSE(controller.controls("a"));
+  EXPECT_TRUE(controller.controls("b"));
+  EXPECT_EQ(controller.summary().released_vanished, 1);
+}
+
+// A model-driven leader's speed comes from the controller's own reading of this step: each controlled
+// vehicle's speed is asked once per step, never again as somebody's leader.
+TEST_F(ControllerCore, AControlledLeaderIsReadFromTheTable) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"));
+  AgentController controller(traffic, {});
+  traffic.Depart("lead", "agent", 60, 12);
+  traffic.Depart("follower", "agent", 30, 14);
+  controller.Step();
+  std::map<std::string, features::CarFollowingObservation> seen;
+  controller.set_step_callback([&](const ControlledStep& s) { seen[*s.vehicle] = s.observation; });
+  constexpr int kSteps = 20;
+  const int reads_before = traffic.speed_reads("lead");
+  std::vector<double> gaps, rel_speeds;  // the state at the start of each step
+  for (int step = 0; step < kSteps; ++step) {
+    gaps.push_back(traffic.car("lead").front_m - traffic.car("lead").length_m - traffic.car("follower").front_m);
+    rel_speeds.push_back(traffic.car("lead").speed_mps - traffic.car("follower").speed_mps);
+    controller.Step();
+    // Reported now: the previous step (its outcome is known), observed at that step's start.
+    if (step > 0) {
+      EXPECT_NEAR(seen["follower"].gap_m, gaps[step - 1], 1e-9);
+      EXPECT_NEAR(seen["follower"].rel_speed_mps, rel_speeds[step - 1], 1e-9);
+    }
+  }
+  EXPECT_EQ(traffic.speed_reads("lead") - reads_before, kSteps);
+}
+
+// Commands stay within the vType's [-emergencyDecel, accel]; the clip is counted.
+TEST_F(ControllerCore, CommandsAreBoundedByTheVehicleType) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"), /*accel=*/0.5, /*decel=*/2.0, /*emergency=*/3.0);
+  traffic.AddType("wall", "");
+  AgentController controller(traffic, {});
+  traffic.Depart("wall", "wall", 40, 0);
+  traffic.Depart("a", "agent", 20, 20);  // 15.5 m behind a standstill at 20 m/s: the IDM wants far more than 3 m/s^2
+  controller.Step();
+  std::vector<double> commanded;
+  controller.set_step_callback([&](const ControlledStep& s) { commanded.push_back(s.commanded_accel_mps2); });
+  for (int step = 0; step < 30; ++step) controller.Step();
+  ASSERT_FALSE(commanded.empty());
+  for (double a : commanded) {
+    EXPECT_GE(a, -3.0 - 1e-9);
+    EXPECT_LE(a, 0.5 + 1e-9);
+  }
+  EXPECT_NEAR(*std::min_element(commanded.begin(), commanded.end()), -3.0, 1e-9);
+  EXPECT_GT(controller.summary().bounded_steps, 0);
+}
+
+// A contact lasts several steps and is counted once, as one involving a controlled vehicle.
+TEST_F(ControllerCore, AContactIsCountedOnceWhileItLasts) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"), 2.6, 4.5, /*emergency=*/1.0);  // cannot stop in time
+  traffic.AddType("wall", "");
+  AgentController controller(traffic, {});
+  traffic.Depart("wall", "wall", 40, 0);
+  traffic.Depart("a", "agent", 20, 15);
+  controller.Step();
+  int contacts = 0;
+  controller.set_contact_callback([&](const Contact& c) {
+    ++contacts;
+    EXPECT_EQ(c.striker.vehicle, "a");
+    EXPECT_TRUE(c.striker.controlled);
+    EXPECT_EQ(c.struck.model, "sumo:wall");
+  });
+  for (int step = 0; step < 60; ++step) controller.Step();
+  EXPECT_EQ(contacts, 1);
+  EXPECT_EQ(controller.summary().collisions, 1);
+  EXPECT_EQ(controller.summary().controlled_collisions, 1);
+}
+
+// All agents of a model are observed together (models::FleetObserver: one matrix product per layer); each
+// vehicle's action distribution equals that of its own agent stepped alone on the same observations.
+TEST_F(ControllerCore, TheFleetPathEqualsOneAgentAtATime) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("mlp.json"));
+  AgentController controller(traffic, {});
+  for (int k = 0; k < 6; ++k) traffic.Depart("v" + std::to_string(k), "agent", 30.0 * k, 10.0 + k);
+  controller.Step();
+  const model_io::AgentFactory factory(model_io::ReadModelFile(Model("mlp.json")), "mlp.json");
+  std::map<std::string, std::unique_ptr<models::DriverAgent>> alone;
+  long compared = 0;
+  controller.set_step_callback([&](const ControlledStep& s) {
+    auto& agent = alone[*s.vehicle];
+    if (!agent) agent = factory.Make();
+    agent->Observe(s.observation);
+    const Eigen::VectorXd& fleet = s.agent->ActionProbabilities();
+    const Eigen::VectorXd& single = agent->ActionProbabilities();
+    ASSERT_EQ(fleet.size(), single.size());
+    EXPECT_LT((fleet - single).cwiseAbs().maxCoeff(), 1e-12) << *s.vehicle << " at " << s.time_s;
+    ++compared;
+  });
+  for (int step = 0; step < 50; ++step) controller.Step();
+  EXPECT_EQ(compared, 6 * 49);
+}
+
+}  // namespace
+}  // namespace aida::sumo
