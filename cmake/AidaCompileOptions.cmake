@@ -5,7 +5,7 @@
 #                          build machine runs it); every target except aida::ceres_fits
 add_library(aida_warnings INTERFACE)
 add_library(aida::warnings ALIAS aida_warnings)
-target_compile_options(aida_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+target_compile_options(aida_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor>)
 # GCC 12 reports -Warray-bounds false positives inside Eigen's AVX packet loads of small fixed-size vectors
 # (GCC bug 106247 and relatives); the check is kept for other compilers.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12 AND

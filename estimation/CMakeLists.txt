@@ -40,11 +40,18 @@ if(NOT (AIDA_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
 endif()
 set_target_properties(aida_ceres_fits PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ceres_fits.map)
 
-add_library(aida_preprocess preprocess/lane_network.cc preprocess/scenario_config.cc preprocess/dataset.cc
+# The data layer below training and the closed loop: the dataset file (DATASET_FORMAT.md), the seeded
+# choice of test episodes and the summary statistics (IQM, Welch's t-test; Boost.Math's Student t). No
+# Ceres, no training: aida-sumo and the Frenet simulator link this, not aida::preprocess or aida::training.
+add_library(aida_dataset preprocess/dataset.cc evaluation/test_episodes.cc evaluation/statistics.cc)
+add_library(aida::dataset ALIAS aida_dataset)
+target_link_libraries(aida_dataset PUBLIC aida::core aida::geometry nlohmann_json::nlohmann_json PRIVATE Boost::headers aida::compile_options)
+
+add_library(aida_preprocess preprocess/lane_network.cc preprocess/scenario_config.cc
                             preprocess/preprocess.cc preprocess/vehicle_split.cc
                             preprocess/trajectory_smoothing.cc preprocess/recorded_leads.cc)
 add_library(aida::preprocess ALIAS aida_preprocess)
-target_link_libraries(aida_preprocess PUBLIC aida::interaction aida::features aida::ceres_fits nlohmann_json::nlohmann_json
+target_link_libraries(aida_preprocess PUBLIC aida::dataset aida::interaction aida::features aida::ceres_fits nlohmann_json::nlohmann_json
                                       PRIVATE fmt::fmt aida::compile_options)
 
 # Model maths (Eigen only): shared with the closed loop.
@@ -66,7 +73,7 @@ add_library(aida_training training/training_data.cc training/bc_mlp_trainer.cc
 add_library(aida::training ALIAS aida_training)
 target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess aida::ceres_fits PRIVATE fmt::fmt aida::compile_options)
 
-# Evaluation: offline prediction, IQM and Welch's t-test (Boost.Math for the Student t distribution).
-add_library(aida_evaluation evaluation/statistics.cc evaluation/offline.cc evaluation/test_episodes.cc)
+# Evaluation: offline prediction of trained models (the statistics and test episodes are in aida::dataset).
+add_library(aida_evaluation evaluation/offline.cc)
 add_library(aida::evaluation ALIAS aida_evaluation)
-target_link_libraries(aida_evaluation PUBLIC aida::core aida::models aida::training PRIVATE Boost::headers aida::compile_options)
+target_link_libraries(aida_evaluation PUBLIC aida::dataset aida::core aida::models aida::training PRIVATE aida::compile_options)

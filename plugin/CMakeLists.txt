@@ -28,7 +28,7 @@ target_link_libraries(aida_recorder PUBLIC aida::interaction aida::sumo_bridge n
 add_library(aida_frenet_sim frenet_sim/frenet_simulator.cc)
 add_library(aida::frenet_sim ALIAS aida_frenet_sim)
 target_include_directories(aida_frenet_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aida_frenet_sim PUBLIC aida::models aida::preprocess PRIVATE aida::geometry aida::compile_options)
+target_link_libraries(aida_frenet_sim PUBLIC aida::models aida::dataset PRIVATE aida::geometry aida::compile_options)
 
 # Safety in mixed traffic without libsumo: the minimal-intervention envelope and the contact classification.
 add_library(aida_sumo_safety sumo/safety_envelope.cc sumo/contacts.cc)

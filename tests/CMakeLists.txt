@@ -42,7 +42,7 @@ aida_add_test(aida_model_test SOURCES estimation/models/aida_model_test.cc LIBS 
 aida_add_test(aida_edit_test SOURCES estimation/models/aida_edit_test.cc LIBS aida::models)
 aida_add_test(evaluation_test SOURCES estimation/evaluation/statistics_test.cc estimation/evaluation/offline_test.cc
               LIBS aida::evaluation)
-aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc LIBS aida::frenet_sim aida::test_util)
+aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc LIBS aida::frenet_sim aida::preprocess aida::test_util)
 
 aida_add_test(sumo_safety_test SOURCES plugin/sumo/safety_test.cc LIBS aida::sumo_safety aida::core)
 aida_add_test(sumo_core_test SOURCES plugin/sumo/controller_core_test.cc LIBS aida::sumo_core aida::test_util GTest::gmock)

@@ -87,7 +87,6 @@ void AgentController::Attach(const std::string& id) {
   v.agent = models_[model].factory->Make();
   v.agent->Reset();
   v.rng = std::make_unique<std::mt19937_64>(VehicleSeed(options_.seed, id));
-  v.min_gap_m = limits.min_gap_m;
   v.max_accel_mps2 = limits.accel_mps2;
   v.decel_mps2 = limits.decel_mps2;
   v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, limits.emergency_decel_mps2);
@@ -244,7 +243,7 @@ void AgentController::RecordContact(const std::string& collider, const std::stri
 void AgentController::BeforeStep() {
   const double time_s = traffic_.time_s();
   // Phase 1: read every vehicle's speed from SUMO and report the outcome of the previous step; then the
-  // leaders (a controlled leader's speed comes from this table: one libsumo lookup less per vehicle).
+  // leaders (a controlled leader's speed comes from this table: one simulator lookup less per vehicle).
   std::vector<std::string> vanished;
   for (Vehicle& v : vehicles_) {
     const std::optional<double> speed = traffic_.Speed(v.id);

@@ -148,7 +148,6 @@ class AgentController {
     int model = -1;
     std::unique_ptr<models::DriverAgent> agent;
     std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
-    double min_gap_m = 0;
     double max_accel_mps2 = 0;             // the vType's accel
     double decel_mps2 = 0;                 // the vType's decel
     EnvelopeVehicle limits;                // the envelope's braking assumption and the vType's emergencyDecel

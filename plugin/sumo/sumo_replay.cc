@@ -71,7 +71,8 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
 
   std::vector<std::string> args = PinnedSumoOptions(static_cast<int>(options.seed));
   args.insert(args.end(), {"-n", net.string(), "-r", route_file.string()});
-  SumoSession session(args);
+  if (options.gui && options.gui_delay_ms > 0) args.insert(args.end(), {"--delay", std::to_string(options.gui_delay_ms)});
+  SumoSession session(args, options.gui);
   session.Step();  // insertion: every vehicle now stands at its recorded step-0 state
   AgentController controller(session.traffic(), controller_options);
   std::vector<bool> running(episodes.size(), true);

@@ -18,6 +18,10 @@ struct SumoReplayOptions {
   std::filesystem::path work_dir;  // network, routes and SUMO logs are written here
   std::uint64_t seed = 0;
   int speed_mode = 0;  // of the ego (see ControllerOptions)
+  // In sumo-gui, in this process (SumoSession's gui; needs a display): the same run, watched; gui_delay_ms
+  // slows each step for the eye.
+  bool gui = false;
+  int gui_delay_ms = 0;
 };
 
 struct SumoReplayResult {

@@ -240,6 +240,7 @@ VehicleLimits LibsumoTraffic::Limits(const std::string& vehicle) const {
     l.accel_mps2 = libsumo::Vehicle::getAccel(vehicle);
     l.decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
     l.emergency_decel_mps2 = libsumo::Vehicle::getEmergencyDecel(vehicle);
+    min_gap_m_[vehicle] = l.min_gap_m;
     return l;
   });
 }
@@ -256,7 +257,9 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
     const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(vehicle, range_m);
     if (leader.first.empty()) return LeaderReading{};
-    return LeaderReading{leader.first, leader.second + libsumo::Vehicle::getMinGap(vehicle)};
+    const auto cached = min_gap_m_.find(vehicle);
+    const double min_gap_m = cached != min_gap_m_.end() ? cached->second : libsumo::Vehicle::getMinGap(vehicle);
+    return LeaderReading{leader.first, leader.second + min_gap_m};
   });
 }
 
@@ -295,6 +298,7 @@ void LibsumoTraffic::ReadChanges(StepChanges& out) const {
   out.clear();
   Guard("step changes", [&] {
     out.arrived = libsumo::Simulation::getArrivedIDList();
+    for (const std::string& id : out.arrived) min_gap_m_.erase(id);
     out.starting_teleport = libsumo::Simulation::getStartingTeleportIDList();
     out.ending_teleport = libsumo::Simulation::getEndingTeleportIDList();
     out.departed = libsumo::Simulation::getDepartedIDList();

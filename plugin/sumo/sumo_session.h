@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "geometry/polygon.h"
@@ -65,6 +66,10 @@ class LibsumoTraffic final : public Traffic {
 
  private:
   long colliding_vehicle_steps_ = 0;
+  // minGap of the vehicles whose Limits were read (the controller's), so Leader adds it back without one
+  // more libsumo lookup per vehicle-step (a minGap an embedding program changes after attach is not seen);
+  // arrivals are dropped in ReadChanges.
+  mutable std::unordered_map<std::string, double> min_gap_m_;
 };
 
 // An in-process SUMO simulation; destroying it closes the simulation. Throws InputError (field "sumo")

@@ -226,6 +226,19 @@ TEST(AidaSumoCli, ReplaysRecordedLeadsInSumo) {
     EXPECT_LT(g["lead_max_error_m"].get<double>(), 0.01) << group;  // the lead replays its recording within 1 cm
     EXPECT_TRUE(std::isfinite(g["ade_iqm_m"].get<double>()));
   }
+  // The same replay watched in sumo-gui (one GUI simulation for every group): each group gets its episodes,
+  // the leads replay as exactly, and the deterministic parts agree with the headless run.
+  r = testing::RunProgram("xvfb-run", "-a -s '-screen 0 1280x1024x24' " + std::string(AIDA_SUMO_BINARY) + " replay --gui --data " + d +
+                                          "/ds.aidads --model " + d + "/idm.json --episodes 4 --out " + d + "/replay-gui");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json gui = ReadJsonFile(dir / "replay-gui/replay.json");
+  for (const auto& [group, g] : replay["results"]["idm"].items()) {
+    EXPECT_EQ(gui["results"]["idm"][group]["episodes"], g["episodes"]) << group;
+    EXPECT_LT(gui["results"]["idm"][group]["lead_max_error_m"].get<double>(), 0.01) << group;
+  }
+  r = RunAidaSumo("replay --gui --data " + d + "/ds.aidads --model " + d + "/idm.json --model " + d + "/idm.json --out " + d + "/two");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("--gui shows one model"));
 }
 
 }  // namespace

@@ -27,11 +27,15 @@ struct ReplayArgs {
   std::vector<std::string> models;
   int episodes = 100;
   std::uint64_t seed = 0;
+  bool gui = false;
+  int gui_delay_ms = 0;
 };
 
 int RunReplay(const ReplayArgs& a) {
   if (!a.out.empty()) RequireWritableDirectory(a.out, "--out");
   const int speed_mode = ParseSpeedMode(a.speed_mode);
+  if (a.gui && a.models.size() != 1) throw InputError({"command line", 0, "--gui"}, "--gui shows one model: give one --model");
+  if (!a.gui && a.gui_delay_ms > 0) throw InputError({"command line", 0, "--gui-delay"}, "--gui-delay needs --gui");
   for (const std::string& m : a.models) model_io::ReadModelFile(m);  // every model valid before any run
   const preprocess::Dataset dataset = preprocess::ReadDataset(a.data);
   std::map<std::string, std::vector<frenet_sim::ReplayEpisode>> chosen;
@@ -47,9 +51,26 @@ int RunReplay(const ReplayArgs& a) {
              "lead error m");
   for (const std::string& model : a.models) {
     const std::string name = fs::path(model).stem().string();
-    for (const auto& [group, replays] : chosen) {
+    std::map<std::string, std::vector<sumo::SumoReplayResult>> by_group;
+    if (a.gui) {
+      // sumo-gui starts once per process, so every group's episodes share one GUI simulation (each on its
+      // own road, as always) and are split back afterwards. The egos' ids, and so the streams a stochastic
+      // model samples from, differ from the headless run's one simulation per group.
+      std::vector<frenet_sim::ReplayEpisode> all;
+      std::vector<std::string> group_of;
+      for (const auto& [group, replays] : chosen) {
+        all.insert(all.end(), replays.begin(), replays.end());
+        group_of.insert(group_of.end(), replays.size(), group);
+      }
       const std::vector<sumo::SumoReplayResult> r =
-          sumo::ReplayInSumo(replays, model, {fs::path(a.out) / "sumo" / (name + "-" + group), a.seed, speed_mode});
+          sumo::ReplayInSumo(all, model, {fs::path(a.out) / "sumo" / (name + "-gui"), a.seed, speed_mode, true, a.gui_delay_ms});
+      for (std::size_t i = 0; i < r.size(); ++i) by_group[group_of[i]].push_back(r[i]);
+    } else {
+      for (const auto& [group, replays] : chosen) {
+        by_group[group] = sumo::ReplayInSumo(replays, model, {fs::path(a.out) / "sumo" / (name + "-" + group), a.seed, speed_mode});
+      }
+    }
+    for (const auto& [group, r] : by_group) {
       std::vector<double> ades;
       double lead_error_m = 0, min_gap_m = 1e9;
       int collisions = 0;
@@ -90,7 +111,10 @@ CommandRunner RegisterReplay(CLI::App& app) {
   cmd->add_option("--episodes", a->episodes, "random test episodes per lane group")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the episode choice (as aida evaluate online) and the agents")->capture_default_str();
   cmd->add_option("--speed-mode", a->speed_mode, "model, safe or a SUMO speed mode")->capture_default_str();
+  cmd->add_flag("--gui", a->gui, "watch the replay in sumo-gui, in this process (needs a display: xvfb-run -a without one)");
+  cmd->add_option("--gui-delay", a->gui_delay_ms, "with --gui: milliseconds of delay per step")->capture_default_str();
   cmd->get_option("--episodes")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--gui-delay")->check(aida::cli_checks::IntegerIn(0, 10000));
   cmd->get_option("--seed")->check(aida::cli_checks::Seed());
   return [a] { return RunReplay(*a); };
 }
