@@ -5,7 +5,8 @@
 #                         and libFuzzer instrumentation: the unit and integration tests again, then a bounded
 #                         fuzz pass of every reader of user files (label fuzz, AIDA_FUZZ_SECONDS per target).
 #   tsan     build-tsan/  clang, ThreadSanitizer: the DDS publisher's writer-thread test (label dds).
-# AIDA_TEST_STAGES picks stages (default "release san tsan"); the exit status is the first failing stage's.
+# AIDA_TEST_STAGES picks stages (default "release san tsan"); the first failing stage stops the script with
+# its exit status (later stages do not run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install-deps.sh

@@ -28,7 +28,7 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::function<
   std::error_code ec;
   if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
   if (ec) throw InputError({path.string(), 0, ""}, "cannot create directory: " + ec.message());
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
+  const fs::path tmp = TemporaryPathFor(path);
   try {
     std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
     if (!out) throw InputError({path.string(), 0, ""}, std::string("cannot open for writing: ") + std::strerror(errno));
@@ -85,7 +85,7 @@ AtomicFileWriter::~AtomicFileWriter() {
 void AtomicFileWriter::Open(const std::filesystem::path& path) {
   namespace fs = std::filesystem;
   path_ = path;
-  tmp_ = path.string() + ".tmp." + std::to_string(::getpid());
+  tmp_ = TemporaryPathFor(path);
   std::error_code ec;
   if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
   if (ec) throw InputError({path.string(), 0, ""}, "cannot create directory: " + ec.message());
@@ -121,6 +121,8 @@ std::string ReadWholeFile(const std::filesystem::path& path) {
   if (in.bad()) throw InputError({path.string(), 0, ""}, "read failed");
   return std::move(buffer).str();
 }
+
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) { return path.string() + ".tmp." + std::to_string(::getpid()); }
 
 std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;

@@ -44,9 +44,14 @@ class AtomicFileWriter {
 void RequireWritableFile(const std::filesystem::path& path, const std::string& option);
 void RequireWritableDirectory(const std::filesystem::path& path, const std::string& option);
 
+// The temporary name this process writes `path` under before renaming it: "<path>.tmp.<pid>". Also for
+// outputs a child program writes for us (gnuplot's PNGs), so a killed run's leftovers carry a dead pid.
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
+
 // Removes, under `dir` (recursively), the temporary files "<name>.tmp.<pid>" of writers whose process no
-// longer exists: what a run killed by SIGKILL (or a power cut) left behind, since only its own handlers
-// remove them and SIGKILL runs none. Files of live processes are kept (a concurrent writer's, or a reused
+// longer exists: what a run killed by SIGKILL (or a power cut) left behind; otherwise the writers remove
+// them themselves as an error or a SIGINT/SIGTERM unwinds the stack, which SIGKILL never does. Pids are
+// this machine's (and PID namespace's): not for an output folder shared with writers on other hosts. Files of live processes are kept (a concurrent writer's, or a reused
 // pid's: left alone, which is harmless). Returns the files removed.
 std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesystem::path& dir);
 

@@ -39,8 +39,17 @@ pid_t SpawnWithLog(const std::vector<std::string>& argv, const std::filesystem::
       [[maybe_unused]] const ssize_t n = ::write(report[1], &f, sizeof f);
       ::_exit(127);
     };
-    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) fail(0);
-    if (::getppid() != parent) ::_exit(128 + SIGTERM);  // the parent died before the death signal was armed
+    // The parent's SIGTERM handler (which only records the signal) and its signal mask are inherited until
+    // exec: reset both, so the death signal below kills at once even before exec.
+    struct sigaction default_action {};
+    default_action.sa_handler = SIG_DFL;
+    ::sigaction(SIGTERM, &default_action, nullptr);
+    ::sigaction(SIGINT, &default_action, nullptr);
+    sigset_t none;
+    ::sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0) fail(0);
+    if (::getppid() != parent) ::_exit(128 + SIGKILL);  // the parent died before the death signal was armed
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
     if (fd < 0) fail(1);
     if (::dup2(fd, STDOUT_FILENO) < 0 || ::dup2(fd, STDERR_FILENO) < 0) fail(1);

@@ -294,9 +294,9 @@ void AgentController::BeforeStep() {
 
 void AgentController::AfterStep() {
   traffic_.ReadChanges(changes_);
-  for (const std::string& id : changes_.arrived) Release(id, &ControllerSummary::released_arrived, "arrived");
-  for (const std::string& id : changes_.starting_teleport) Release(id, &ControllerSummary::released_teleported, "teleported");
-  // Contacts are counted once, when they start (with --collision.action warn they last while overlapping).
+  // Contacts first, while their parties are still attached: with a collision action that removes or
+  // teleports them, SUMO lists them as arrived or teleporting in the same step. Counted once, when they
+  // start (with --collision.action warn they last while overlapping).
   std::vector<std::pair<std::string, std::string>> now;
   for (const CollisionReading& c : changes_.collisions) {
     now.emplace_back(c.collider, c.victim);
@@ -306,6 +306,8 @@ void AgentController::AfterStep() {
     RecordContact(c.collider, c.victim, c.type);
   }
   colliding_ = std::move(now);
+  for (const std::string& id : changes_.arrived) Release(id, &ControllerSummary::released_arrived, "arrived");
+  for (const std::string& id : changes_.starting_teleport) Release(id, &ControllerSummary::released_teleported, "teleported");
   if (options_.attach_from_id_list) {
     for (const std::string& id : traffic_.VehicleIds()) {
       if (index_.count(id) || not_driven_.count(id)) continue;

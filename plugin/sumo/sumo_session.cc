@@ -219,10 +219,6 @@ std::string LibsumoTraffic::TypeParameter(const std::string& type_id, const std:
   return Guard("VehicleType::getParameter", [&] { return libsumo::VehicleType::getParameter(type_id, key); });
 }
 
-std::string LibsumoTraffic::TypeClass(const std::string& type_id) const {
-  return Guard("VehicleType::getVehicleClass", [&] { return libsumo::VehicleType::getVehicleClass(type_id); });
-}
-
 std::vector<std::string> LibsumoTraffic::VehicleIds() const {
   return Guard("Vehicle::getIDList", [] { return libsumo::Vehicle::getIDList(); });
 }

@@ -48,7 +48,6 @@ class LibsumoTraffic final : public Traffic {
   double step_length_s() const override;
   std::vector<std::string> TypeIds() const override;
   std::string TypeParameter(const std::string& type_id, const std::string& key) const override;
-  std::string TypeClass(const std::string& type_id) const override;
   std::vector<std::string> VehicleIds() const override;
   std::string TypeOf(const std::string& vehicle) const override;
   VehicleLimits Limits(const std::string& vehicle) const override;

@@ -53,10 +53,9 @@ class Traffic {
   virtual double time_s() const = 0;
   virtual double step_length_s() const = 0;
 
-  // vTypes: ids, a generic parameter (empty when not set) and the vClass.
+  // vTypes: ids and a generic parameter (empty when not set).
   virtual std::vector<std::string> TypeIds() const = 0;
   virtual std::string TypeParameter(const std::string& type_id, const std::string& key) const = 0;
-  virtual std::string TypeClass(const std::string& type_id) const = 0;
 
   // Vehicles in the network now.
   virtual std::vector<std::string> VehicleIds() const = 0;

@@ -10,7 +10,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -41,20 +40,29 @@ inline std::vector<std::string_view> SplitParts(std::string_view text, std::size
   return out;
 }
 
-// A folder of this process's own in /dev/shm (memory: no disk traffic per execution), removed at exit;
-// the targets overwrite the same few files every execution.
-inline const std::filesystem::path& ScratchDir() {
-  static const std::filesystem::path dir = [] {
+// A folder of this process's own in /dev/shm (memory: no disk traffic per execution), removed when the
+// program exits (libFuzzer ends a campaign with exit()); the targets overwrite the same few files every
+// execution.
+class Scratch {
+ public:
+  Scratch() {
     const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
-    std::filesystem::path d = base / ("aida-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    std::atexit([] {
-      std::error_code ignored;
-      std::filesystem::remove_all(ScratchDir(), ignored);
-    });
-    return d;
-  }();
-  return dir;
+    dir_ = base / ("aida-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+  }
+  ~Scratch() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+inline const std::filesystem::path& ScratchDir() {
+  static const Scratch scratch;
+  return scratch.dir();
 }
 
 inline std::filesystem::path WriteScratch(const std::string& name, std::string_view bytes) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 extern char** environ;
@@ -32,12 +33,16 @@ inline RunResult RunProgram(const std::string& binary, const std::string& args) 
   return r;
 }
 
-// Starts `binary args` in the background with its output in `log`; returns the pid.
+// Starts `binary args` in the background with its output in `log`; returns the pid (> 0). Aborts the test
+// program when /bin/sh cannot start: a pid of -1 handed to kill() would signal every process.
 inline pid_t StartProgram(const std::string& binary, const std::string& args, const std::string& log) {
   const std::string command = "exec " + binary + " " + args + " > '" + log + "' 2>&1";
   const char* argv[] = {"/bin/sh", "-c", command.c_str(), nullptr};
   pid_t pid = 0;
-  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0) return -1;
+  if (posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char* const*>(argv), environ) != 0 || pid <= 0) {
+    std::fprintf(stderr, "StartProgram: cannot start /bin/sh for %s\n", binary.c_str());
+    std::abort();
+  }
   return pid;
 }
 

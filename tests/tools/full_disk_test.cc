@@ -34,7 +34,11 @@ class FullDisk : public ::testing::Test {
   // Mounts a tmpfs of `bytes` (whole pages) at disk_; with `full`, fills it first.
   void Mount(long bytes, bool full) {
     const std::string options = "size=" + std::to_string(bytes);
-    ASSERT_EQ(::mount("tmpfs", disk_.c_str(), "tmpfs", 0, options.c_str()), 0) << std::strerror(errno);
+    if (::mount("tmpfs", disk_.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      // Root without CAP_SYS_ADMIN (an unprivileged container) cannot mount: nothing to test here.
+      if (errno == EPERM) GTEST_SKIP() << "mounting a tmpfs is not permitted here: " << std::strerror(errno);
+      FAIL() << "mount tmpfs: " << std::strerror(errno);
+    }
     mounted_ = true;
     if (full) {
       std::ofstream filler(disk_ / "filler", std::ios::binary);
@@ -62,6 +66,7 @@ TEST_F(FullDisk, PreprocessAndTrainNameTheFileAndLeaveNothing) {
   const std::string preprocess = "preprocess -q --map " + d + "/road.osm --tracks " + d + "/vehicle_tracks_000.csv --out ";
   ASSERT_EQ(testing::RunProgram(AIDA_BINARY, preprocess + d + "/ds.aidads").exit_code, 0);
   Mount(16 * 1024, /*full=*/false);  // the dataset is far larger
+  if (IsSkipped() || HasFatalFailure()) return;
   testing::RunResult r = testing::RunProgram(AIDA_BINARY, preprocess + disk_.string() + "/ds.aidads");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr(disk_.string() + "/ds.aidads"));
@@ -70,6 +75,7 @@ TEST_F(FullDisk, PreprocessAndTrainNameTheFileAndLeaveNothing) {
 
   ::umount2(disk_.c_str(), 0);
   Mount(16 * 1024, /*full=*/true);
+  if (IsSkipped() || HasFatalFailure()) return;
   r = testing::RunProgram(AIDA_BINARY, "train -q --model idm --data " + d + "/ds.aidads --k 3 --out " + disk_.string() + "/idm.json");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr(disk_.string() + "/idm.json"));
@@ -85,6 +91,7 @@ TEST_F(FullDisk, SumoRunKeepsOnlyWholeOutputs) {
                            (dir_ / "mlp.json").string() + " --seed 2 --end 120 --fcd --out ";
   ASSERT_EQ(testing::RunProgram(AIDA_SUMO_BINARY, args + (dir_ / "roomy").string()).exit_code, 0);
   Mount(64 * 1024, /*full=*/false);
+  if (IsSkipped() || HasFatalFailure()) return;
   const testing::RunResult r = testing::RunProgram(AIDA_SUMO_BINARY, args + (disk_ / "run").string());
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr(disk_.string() + "/run/"));

@@ -22,11 +22,12 @@ int RunPlot(const std::string& record, const std::string& vehicle, const std::st
   const std::string base = fs::path(out).replace_extension("").string();
   const std::string plot = tools::WriteBeliefHeatMaps(series, style, base);
   WriteFileAtomically(base + ".gp", [&](std::ostream& os) {
-    os << "set terminal pngcairo size 1300,900 font 'DejaVu Sans,10'\n" << fmt::format("set output '{}.tmp'\n", out) << plot << "unset output\n";
+    os << "set terminal pngcairo size 1300,900 font 'DejaVu Sans,10'\n" << fmt::format("set output '{}'\n", TemporaryPathFor(out).string()) << plot
+       << "unset output\n";
   });
   const std::string command = "gnuplot '" + base + ".gp' > '" + base + ".gnuplot.log' 2>&1";
   if (std::system(command.c_str()) != 0) throw InputError({base + ".gp", 0, ""}, "gnuplot failed, see " + base + ".gnuplot.log");
-  fs::rename(out + ".tmp", out);
+  fs::rename(TemporaryPathFor(out), out);
   fmt::print("aida-monitor plot: {} steps of {} -> {}\n", series.t_s.size(), vehicle, out);
   return kExitOk;
 }

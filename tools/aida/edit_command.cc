@@ -102,7 +102,7 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
 // Renders the two heat maps with gnuplot (script and data kept in the report folder).
 void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, double strongest_brake) {
   const fs::path before = dir / "policy_grid_before.dat", after = dir / "policy_grid_after.dat", script = dir / "policy_grid.gp";
-  const fs::path png = dir / "policy_grid.png", tmp = dir / "policy_grid.png.tmp";
+  const fs::path png = dir / "policy_grid.png", tmp = TemporaryPathFor(png);
   WriteFileAtomically(before, [&](std::ostream& os) { os << g.image_before; });
   WriteFileAtomically(after, [&](std::ostream& os) { os << g.image_after; });
   // The region's boundary d = TTC_max * closing, inside the plotted range.

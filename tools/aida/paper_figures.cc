@@ -40,7 +40,7 @@ class FigureWriter {
       : dir_(figures_dir), name_(std::move(name)) {
     script_ << fmt::format(kTerminal, width_px, height_px);
     // Rendered to a temporary name; MakeFigures renames it once gnuplot succeeded.
-    script_ << fmt::format("set output '{}'\n", (dir_ / (name_ + ".png.tmp")).string());
+    script_ << fmt::format("set output '{}'\n", TemporaryPathFor(dir_ / (name_ + ".png")).string());
   }
   // Writes `text` as src/<name>_<suffix>.dat and returns its quoted path for the script.
   std::string Data(const std::string& suffix, const std::string& text) {
@@ -392,7 +392,7 @@ std::vector<Figure> MakeFigures(const PaperResults& r, const FigureInputs& in, c
     const std::string name = fs::path(fig.file).stem().string();
     const fs::path script = dir / "src" / (name + ".gp"), png = dir / fig.file;
     jobs.push_back({name, {{"/usr/bin/gnuplot", script.string()}}, dir / "src" / (name + ".log"),
-                    [png](double) { fs::rename(png.string() + ".tmp", png); }});
+                    [png](double) { fs::rename(TemporaryPathFor(png), png); }});
   }
   if (!fs::exists("/usr/bin/gnuplot")) {
     throw InputError({"/usr/bin/gnuplot", 0, ""}, "gnuplot is not installed (bash tools/install-deps.sh installs gnuplot-nox)");

@@ -63,22 +63,25 @@ TEST_F(ChildProcess, AMissingProgramOrAnUnwritableLogIsAnErrorNamingIt) {
   }
 }
 
-// A killed parent takes its children with it (SIGTERM), so no orphan keeps writing a rerun's outputs.
+// A killed parent takes its children with it (SIGKILL), so no orphan keeps writing a rerun's outputs.
 TEST_F(ChildProcess, ChildrenEndWhenTheirParentIsKilled) {
   int pipe_fds[2];
   ASSERT_EQ(::pipe(pipe_fds), 0);
   const pid_t parent = ::fork();
   ASSERT_GE(parent, 0);
   if (parent == 0) {
+    ::close(pipe_fds[0]);
     const pid_t child = SpawnWithLog({"sleep", "60"}, dir_ / "sleep.log", false);
     [[maybe_unused]] const ssize_t n = ::write(pipe_fds[1], &child, sizeof child);
     ::pause();
     ::_exit(0);
   }
+  ::close(pipe_fds[1]);  // so the read below ends if the intermediate dies before it writes
   pid_t child = 0;
-  ASSERT_EQ(::read(pipe_fds[0], &child, sizeof child), static_cast<ssize_t>(sizeof child));
+  const ssize_t got = ::read(pipe_fds[0], &child, sizeof child);
   ::close(pipe_fds[0]);
-  ::close(pipe_fds[1]);
+  if (got != static_cast<ssize_t>(sizeof child)) ::kill(parent, SIGKILL);
+  ASSERT_EQ(got, static_cast<ssize_t>(sizeof child));
   ASSERT_NE(ProcessState(child), 0);
   ::kill(parent, SIGKILL);
   EXPECT_EQ(WaitForExit(parent), 128 + SIGKILL);

@@ -48,6 +48,10 @@ TEST(DdsPublisher, StepsModelsAndEventsArriveInOrderAndUnchanged) {
     StepPublisher publisher({Domain(), "publisher-test", "synthetic", 7, 0.1});
     const std::uint32_t id = publisher.AddModel("mlp.json", model);
     ASSERT_TRUE(publisher.WaitForSubscriber(10.0));
+    // The step writer matched; the model info (reliable, transient-local) arriving shows the metadata
+    // writers matched too, so the (volatile) events published next reach the subscriber.
+    for (int i = 0; i < 100 && models.empty(); ++i) subscriber.Poll(100);
+    ASSERT_EQ(models.size(), 1u);
     std::vector<std::unique_ptr<models::DriverAgent>> agents;
     for (int v = 0; v < kVehicles; ++v) {
       agents.push_back(factory.Make());

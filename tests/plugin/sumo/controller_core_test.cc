@@ -26,7 +26,7 @@ namespace {
 class FakeTraffic final : public Traffic {
  public:
   struct Type {
-    std::string model, vehicle_class = "passenger";
+    std::string model;
     VehicleLimits limits;
   };
   struct Car {
@@ -62,7 +62,6 @@ class FakeTraffic final : public Traffic {
   std::string TypeParameter(const std::string& type_id, const std::string& key) const override {
     return key == kModelParameter ? types_.at(type_id).model : "";
   }
-  std::string TypeClass(const std::string& type_id) const override { return types_.at(type_id).vehicle_class; }
   std::vector<std::string> VehicleIds() const override {
     std::vector<std::string> ids;
     for (const Car& c : cars_) ids.push_back(c.id);
@@ -228,6 +227,7 @@ TEST_F(ControllerCore, CommandsAreBoundedByTheVehicleType) {
   AgentController controller(traffic, {});
   traffic.Depart("wall", "wall", 40, 0);
   traffic.Depart("a", "agent", 20, 20);  // 15.5 m behind a standstill at 20 m/s: the IDM wants far more than 3 m/s^2
+  traffic.Depart("free", "agent", 3000, 5);  // an open road at 5 m/s: the IDM wants about 1 m/s^2, more than 0.5
   controller.Step();
   std::vector<double> commanded;
   controller.set_step_callback([&](const ControlledStep& s) { commanded.push_back(s.commanded_accel_mps2); });
@@ -238,13 +238,16 @@ TEST_F(ControllerCore, CommandsAreBoundedByTheVehicleType) {
     EXPECT_LE(a, 0.5 + 1e-9);
   }
   EXPECT_NEAR(*std::min_element(commanded.begin(), commanded.end()), -3.0, 1e-9);
+  EXPECT_NEAR(*std::max_element(commanded.begin(), commanded.end()), 0.5, 1e-9);
   EXPECT_GT(controller.summary().bounded_steps, 0);
 }
 
 // A contact lasts several steps and is counted once, as one involving a controlled vehicle.
 TEST_F(ControllerCore, AContactIsCountedOnceWhileItLasts) {
   FakeTraffic traffic(5000);
-  traffic.AddType("agent", Model("idm.json"), 2.6, 4.5, /*emergency=*/1.0);  // cannot stop in time
+  // Braking at most 1 m/s^2 (the controller's bound is max(decel, emergencyDecel)), it needs 112 m to stop
+  // from 15 m/s: it strikes the standing vehicle 15.5 m ahead.
+  traffic.AddType("agent", Model("idm.json"), 2.6, /*decel=*/1.0, /*emergency=*/1.0);
   traffic.AddType("wall", "");
   AgentController controller(traffic, {});
   traffic.Depart("wall", "wall", 40, 0);
