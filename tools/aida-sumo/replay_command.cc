@@ -97,6 +97,13 @@ int RunReplay(const ReplayArgs& a) {
                  {"results", results}},
                 1);
   fmt::print("  -> {}/{{replay.json, replay_episodes.csv}}\n", a.out);
+  if (a.gui) {
+    // Every output is committed. As `run --gui` does, a GUI replay ends here: the GUI libraries' exit-time
+    // teardown is skipped (sumo-gui's close can hang, and fontconfig keeps allocations to the end).
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(kExitOk);
+  }
   return kExitOk;
 }
 
