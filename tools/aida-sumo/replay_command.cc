@@ -4,6 +4,8 @@
 // mean, collision rate, minimum gap, replay accuracy per model and group) and replay_episodes.csv.
 #include <fmt/core.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
