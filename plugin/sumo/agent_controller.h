@@ -132,6 +132,8 @@ class AgentController {
   // True when `vehicle` is driven by an agent now.
   bool controls(const std::string& vehicle) const { return index_.count(vehicle) > 0; }
   double step_s() const { return step_s_; }
+  // What the last step changed, as AfterStep read it from the traffic (callers need not read it again).
+  const StepChanges& last_changes() const { return changes_; }
 
  private:
   struct Model {

@@ -76,7 +76,6 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
   session.Step();  // insertion: every vehicle now stands at its recorded step-0 state
   AgentController controller(session.traffic(), controller_options);
   std::vector<bool> running(episodes.size(), true);
-  StepChanges changes;
   std::vector<std::string> lead_ids(episodes.size()), ego_ids(episodes.size());
   int max_steps = 0;
   for (std::size_t k = 0; k < episodes.size(); ++k) {
@@ -111,8 +110,7 @@ std::vector<SumoReplayResult> ReplayInSumo(const std::vector<frenet_sim::ReplayE
       session.traffic().SetSpeed(lead_ids[k], std::max(0.0, (lead[t + 1].s_m - lead[t].s_m) / dt));
     }
     controller.Step();
-    session.traffic().ReadChanges(changes);
-    for (const CollisionReading& c : changes.collisions) {
+    for (const CollisionReading& c : controller.last_changes().collisions) {
       for (std::size_t k = 0; k < episodes.size(); ++k) {
         if (running[k] && !results[k].collision && (c.collider == ego_ids[k] || c.victim == ego_ids[k])) {
           results[k].collision = true;
