@@ -18,5 +18,6 @@ CommandRunner RegisterInspect(CLI::App& app);
 CommandRunner RegisterEdit(CLI::App& app);
 CommandRunner RegisterEvaluate(CLI::App& app);
 CommandRunner RegisterPaper(CLI::App& app);
+CommandRunner RegisterPaperTask(CLI::App& app);
 
 }  // namespace aida::cli

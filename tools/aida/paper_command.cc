@@ -17,7 +17,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
-#include "common/job_pool.h"
+#include "common/job_plan.h"
+#include "common/slurm.h"
+#include "core/hash.h"
 #include "model_io/discretisation.h"
 #include "model_io/model_file.h"
 #include "paper_figures.h"
@@ -40,6 +42,9 @@ struct PaperArgs {
   double validation_fraction = 0;
   std::vector<std::string> models = paper::kProtocolModels;
   bool quick = false, quiet = false, ablation = false, lambda_sweep = false;
+  std::string executor = "local";
+  SlurmOptions slurm;
+  bool no_wait = false;
   std::string command_line;
 };
 
@@ -95,84 +100,6 @@ RunPlan PlanRuns(const PaperArgs& a) {
     }
   }
   return plan;
-}
-
-// A job together with what makes it reusable: its commands without the program path, and the dataset.
-struct PlannedJob {
-  Job job;
-  fs::path marker;  // done.json
-  nlohmann::json signature;
-};
-
-nlohmann::json SignatureOf(const Job& job, const std::string& data_hash) {
-  nlohmann::json commands = nlohmann::json::array();
-  for (const auto& argv : job.commands) commands.push_back(std::vector<std::string>(argv.begin() + 1, argv.end()));
-  return {{"commands", commands}, {"data_hash", data_hash}, {"code_version", AIDA_CODE_VERSION}};
-}
-
-// True when `marker` records exactly `signature` (the job ran to the end with the same inputs).
-bool AlreadyDone(const fs::path& marker, const nlohmann::json& signature, double* wall_s) {
-  if (!fs::exists(marker)) return false;
-  try {
-    const nlohmann::json done = ReadJsonFile(marker);
-    if (done.value("signature", nlohmann::json()) != signature) return false;
-    *wall_s = done.value("wall_s", 0.0);
-    return true;
-  } catch (const InputError&) {
-    return false;  // unreadable marker: run again
-  }
-}
-
-PlannedJob Plan(std::string name, std::vector<std::vector<std::string>> commands, const fs::path& dir, const std::string& data_hash) {
-  PlannedJob p;
-  p.job.name = std::move(name);
-  p.job.commands = std::move(commands);
-  p.job.log = dir / "log.txt";
-  p.marker = dir / "done.json";
-  p.signature = SignatureOf(p.job, data_hash);
-  p.job.on_success = [marker = p.marker, signature = p.signature](double wall_s) {
-    WriteJsonFile(marker, {{"signature", signature}, {"wall_s", wall_s}}, 1);
-  };
-  return p;
-}
-
-struct Execution {
-  int reused = 0, run = 0;
-  double compute_s = 0;  // reused jobs' recorded times plus this run's
-  std::map<std::string, double> wall_s;  // by job name
-};
-
-// Runs the jobs that are not already done; InputError listing the failed ones with their logs.
-void Execute(const std::vector<PlannedJob>& planned, int parallel, const std::string& label, bool progress, Execution& e) {
-  std::vector<Job> todo;
-  for (const PlannedJob& p : planned) {
-    double wall_s = 0;
-    if (AlreadyDone(p.marker, p.signature, &wall_s)) {
-      ++e.reused;
-      e.compute_s += wall_s;
-      e.wall_s[p.job.name] = wall_s;
-      continue;
-    }
-    fs::remove(p.marker);
-    fs::create_directories(p.job.log.parent_path());
-    fs::remove(p.job.log);
-    todo.push_back(p.job);
-  }
-  if (todo.empty()) return;
-  const std::vector<JobOutcome> outcomes = RunJobs(todo, parallel, label, progress);
-  std::string failures;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    ++e.run;
-    e.compute_s += outcomes[i].wall_s;
-    e.wall_s[outcomes[i].name] = outcomes[i].wall_s;
-    if (!outcomes[i].ok) {
-      failures += fmt::format("\n  {}: command {} exited with {}; log: {}", outcomes[i].name, outcomes[i].failed_command + 1,
-                              outcomes[i].exit_status, todo[i].log.string());
-    }
-  }
-  if (!failures.empty()) {
-    throw InputError({label, 0, ""}, "jobs failed (finished jobs are kept; rerun to resume):" + failures);
-  }
 }
 
 // The report's "Protocol vs the paper" table, from the run's actual configuration: the dataset's metadata, the
@@ -287,8 +214,75 @@ std::string UtcNow() {
   return buffer;
 }
 
+// The command line of this run with the local executor: what the Slurm aggregation job runs (it finds
+// every job done and writes the statistics, figures and report).
+std::vector<std::string> LocalArgv(const PaperArgs& a, const std::string& aida, int jobs) {
+  std::vector<std::string> argv = {aida, "paper", "--data", fs::absolute(a.data).string(), "--out", fs::absolute(a.out).string(),
+                                   "--seeds", std::to_string(a.seeds), "--extra-seeds", std::to_string(a.extra_seeds),
+                                   "--episodes", std::to_string(a.episodes), "--samples", std::to_string(a.samples),
+                                   "--jobs", std::to_string(jobs), "--executor", "local", "-q"};
+  std::string models;
+  for (const std::string& m : a.models) models += (models.empty() ? "" : ",") + m;
+  argv.insert(argv.end(), {"--models", models});
+  if (a.epochs > 0) argv.insert(argv.end(), {"--epochs", std::to_string(a.epochs)});
+  if (a.validation_fraction > 0) argv.insert(argv.end(), {"--validation-fraction", fmt::format("{}", a.validation_fraction)});
+  if (!a.discretisation.empty()) argv.insert(argv.end(), {"--discretisation", fs::absolute(a.discretisation).string()});
+  if (!a.sumo_study.empty()) argv.insert(argv.end(), {"--sumo-study", fs::absolute(a.sumo_study).string()});
+  for (const auto& [flag, on] : {std::pair{"--quick", a.quick}, {"--ablation", a.ablation}, {"--lambda-sweep", a.lambda_sweep}}) {
+    if (on) argv.push_back(flag);
+  }
+  return argv;
+}
+
+// --executor slurm: the jobs not yet done as two job arrays (the discretisation, then every model and seed
+// after it) and the aggregation as a final job after both; then follows them unless --no-wait. Returns false
+// when every job is already done: the caller then aggregates here.
+bool SubmittedToSlurm(const PaperArgs& a, const fs::path& out, const std::string& aida, const std::vector<PlannedJob>& fits,
+                      const std::vector<PlannedJob>& jobs) {
+  Execution done;
+  const std::vector<const PlannedJob*> fits_todo = PendingJobs(fits, done), jobs_todo = PendingJobs(jobs, done);
+  if (fits_todo.empty() && jobs_todo.empty()) {
+    fmt::print("  every job is done ({} reused); aggregating here\n", done.reused);
+    return false;
+  }
+  Fnv1a64 hash;
+  hash.Update(out.string());
+  SlurmSubmission slurm("aida-paper-" + hash.hex().substr(0, 8), out / "slurm", a.slurm, aida);
+  // Two submissions into one --out would clear each other's jobs.
+  for (const auto& [task, state] : QueryTasks(slurm.name(), out / "slurm")) {
+    if (IsActive(state.state)) {
+      throw InputError({"--out", 0, ""}, fmt::format("{}: an earlier Slurm submission into it is still running (job {} {}); wait for it "
+                                                     "(squeue -n {}) or cancel it (scancel -n {})",
+                                                     out.string(), task, state.state, slurm.name(), slurm.name()));
+    }
+  }
+  const SlurmArray fit_array = slurm.SubmitArray("discretisation", fits_todo, {});
+  const SlurmArray model_array = slurm.SubmitArray("models", jobs_todo, {fit_array.job_id});
+  fs::path aggregate_output;
+  const std::string aggregate = slurm.SubmitFinal("aggregate", LocalArgv(a, aida, a.slurm.cpus), {fit_array.job_id, model_array.job_id}, &aggregate_output);
+  fmt::print("  submitted to Slurm as '{}': {} discretisation task(s){}, {} model task(s){}, aggregation job {} ({} job(s) already done)\n",
+             slurm.name(), fits_todo.size(), fit_array.job_id.empty() ? "" : " (array " + fit_array.job_id + ")", jobs_todo.size(),
+             model_array.job_id.empty() ? "" : " (array " + model_array.job_id + ")", aggregate, done.reused);
+  if (a.no_wait) {
+    fmt::print("  --no-wait: follow with `squeue -n {}`; the aggregation job writes {}/report.md, and `aida paper` with the same\n"
+               "  arguments in this --out aggregates whatever is done by then\n",
+               slurm.name(), out.string());
+    return true;
+  }
+  std::fflush(stdout);
+  slurm.Follow({fit_array, model_array}, aggregate, !a.quiet);
+  fmt::print("{}", ReadWholeFile(aggregate_output));
+  fmt::print("  Slurm output of the aggregation: {}\n", aggregate_output.string());
+  return true;
+}
+
 int RunPaper(const PaperArgs& a) {
   RequireWritableDirectory(a.out, "--out");
+  if (a.executor == "slurm") {
+    RequireSlurm();
+  } else if (a.no_wait) {
+    throw InputError({"--no-wait", 0, ""}, "only with --executor slurm (the local executor runs the jobs itself)");
+  }
   const auto start = std::chrono::steady_clock::now();
   if (a.seeds < 1) throw InputError({"--seeds", 0, ""}, "needs at least one seed");
   if (a.extra_seeds < 1) throw InputError({"--extra-seeds", 0, ""}, "needs at least one seed");
@@ -317,20 +311,16 @@ int RunPaper(const PaperArgs& a) {
   // 1. The action discretisation, shared by every model and seed (K by BIC), and K = 15 for its ablation.
   std::string discretisation = a.discretisation.empty() ? "" : fs::absolute(a.discretisation).string();
   const std::string discretisation_k15 = (out / "discretisation-k15" / "discretisation.json").string();
-  {
-    std::vector<PlannedJob> fits;
-    if (discretisation.empty()) {
-      discretisation = (out / "discretisation" / "discretisation.json").string();
-      fits.push_back(Plan("discretisation", {{aida, "discretise", "--data", data, "--out", discretisation, "--seed", "0"}},
-                          out / "discretisation", dataset.content_hash));
-    }
-    if (plan.needs_k15) {
-      fits.push_back(Plan("discretisation K=15", {{aida, "discretise", "--data", data, "--out", discretisation_k15, "--seed", "0", "--k", "15"}},
-                          out / "discretisation-k15", dataset.content_hash));
-    }
-    Execute(fits, parallel, "discretisation", !a.quiet, execution);
+  std::vector<PlannedJob> fits;
+  if (discretisation.empty()) {
+    discretisation = (out / "discretisation" / "discretisation.json").string();
+    fits.push_back(Plan("discretisation", {{aida, "discretise", "--data", data, "--out", discretisation, "--seed", "0"}},
+                        out / "discretisation", dataset.content_hash, AIDA_CODE_VERSION));
   }
-  const model_io::Discretisation disc = model_io::DiscretisationFromJson(ReadJsonFile(discretisation), discretisation);
+  if (plan.needs_k15) {
+    fits.push_back(Plan("discretisation K=15", {{aida, "discretise", "--data", data, "--out", discretisation_k15, "--seed", "0", "--k", "15"}},
+                        out / "discretisation-k15", dataset.content_hash, AIDA_CODE_VERSION));
+  }
 
   // 2. Every model and seed: train, evaluate offline (traced episodes shared by all seeds), evaluate online.
   std::vector<PlannedJob> jobs;
@@ -360,10 +350,13 @@ int RunPaper(const PaperArgs& a) {
                                                 std::to_string(a.samples)};
       const std::vector<std::string> online = {aida, "evaluate", "online", "--data", data, "--model", file.string(), "--out", dir.string(),
                                                "--seed", std::to_string(seed), "--episodes", std::to_string(a.episodes)};
-      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), {train, offline, online}, dir, dataset.content_hash));
+      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), {train, offline, online}, dir, dataset.content_hash, AIDA_CODE_VERSION));
     }
   }
-  Execute(jobs, parallel, "paper: train + evaluate", !a.quiet, execution);
+  if (a.executor == "slurm" && SubmittedToSlurm(a, out, aida, fits, jobs)) return kExitOk;
+  ExecuteLocally(fits, parallel, "discretisation", !a.quiet, execution);
+  const model_io::Discretisation disc = model_io::DiscretisationFromJson(ReadJsonFile(discretisation), discretisation);
+  ExecuteLocally(jobs, parallel, "paper: train + evaluate", !a.quiet, execution);
 
   std::vector<paper::SeedRun> loaded, protocol_runs;
   std::vector<std::string> order;
@@ -391,9 +384,9 @@ int RunPaper(const PaperArgs& a) {
       const fs::path dir = runs / paper::kAida / fmt::format("seed{}", seed) / "inspect";
       inspect.push_back(Plan(fmt::format("inspect aida seed {}", seed),
                              {{aida, "inspect", "--model", model_files[{paper::kAida, seed}].string(), "--data", data, "--out", dir.string()}},
-                             dir, dataset.content_hash));
+                             dir, dataset.content_hash, AIDA_CODE_VERSION));
     }
-    Execute(inspect, parallel, "inspect", false, execution);
+    ExecuteLocally(inspect, parallel, "inspect", false, execution);
     inputs.aida_inspect_dir = runs / paper::kAida / fmt::format("seed{}", inputs.aida_seed) / "inspect";
     inputs.online_inspect_dir = runs / paper::kAida / fmt::format("seed{}", inputs.online_episode.seed) / "inspect";
   }
@@ -476,6 +469,16 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--epochs", a->epochs, "training epochs of BC and AIDA (default: 500; --quick: 15)");
   cmd->add_option("--discretisation", a->discretisation, "use this discretisation instead of fitting one");
   cmd->add_option("--sumo-study", a->sumo_study, "an `aida-sumo study` folder whose table the report shows (its study.md)");
+  cmd->add_option("--executor", a->executor, "where the jobs run: local (child processes, --jobs at a time) or slurm (job arrays)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"local", "slurm"}));
+  cmd->add_option("--slurm-partition", a->slurm.partition, "sbatch --partition (default: the cluster's)");
+  cmd->add_option("--slurm-time", a->slurm.time, "sbatch --time per task, e.g. 00:30:00 (default: the partition's)");
+  cmd->add_option("--slurm-cpus", a->slurm.cpus, "sbatch --cpus-per-task (a task is single-threaded; the aggregation uses them)")
+      ->capture_default_str()
+      ->check(aida::cli_checks::IntegerIn(1, 256));
+  cmd->add_option("--slurm-extra", a->slurm.extra, "further sbatch arguments, e.g. \"--account=A --qos=Q\"");
+  cmd->add_flag("--no-wait", a->no_wait, "with --executor slurm: submit and return; a later run in the same --out aggregates");
   cmd->add_flag("--quick", a->quick, "a CI-sized run of every stage (numbers are not the paper's protocol)");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   cmd->get_option("--seeds")->check(aida::cli_checks::IntegerIn(1, 1000));
@@ -488,7 +491,8 @@ CommandRunner RegisterPaper(CLI::App& app) {
   return [a, cmd] {
     ApplyQuick(*a, *cmd);
     a->command_line = "aida paper --data " + a->data + " --out " + a->out + " --seeds " + std::to_string(a->seeds) +
-                      (a->quick ? " --quick" : "") + (a->ablation ? " --ablation" : "") + (a->lambda_sweep ? " --lambda-sweep" : "");
+                      (a->quick ? " --quick" : "") + (a->ablation ? " --ablation" : "") + (a->lambda_sweep ? " --lambda-sweep" : "") +
+                      (a->executor == "local" ? "" : " --executor " + a->executor);
     return RunPaper(*a);
   };
 }

@@ -1,0 +1,224 @@
+#include "common/slurm.h"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/child_process.h"
+#include "core/error.h"
+#include "core/interrupt.h"
+#include "core/json_file.h"
+#include "core/progress.h"
+
+namespace aida::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Captured {
+  int status = 0;
+  std::string output;  // stdout and stderr
+};
+
+// Runs a Slurm client program to its end and returns what it printed.
+Captured RunCapturing(const std::vector<std::string>& argv, const fs::path& scratch) {
+  fs::create_directories(scratch);
+  const fs::path capture = scratch / fmt::format(".{}.out.{}", fs::path(argv.front()).filename().string(), ::getpid());
+  Captured c;
+  c.status = WaitForExit(SpawnWithLog(argv, capture, /*append=*/false));
+  c.output = ReadWholeFile(capture);
+  fs::remove(capture);
+  return c;
+}
+
+bool OnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+// A word for sh, in single quotes.
+std::string ShellQuoted(const std::string& word) {
+  std::string q = "'";
+  for (char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string Trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n"), last = s.find_last_not_of(" \t\r\n");
+  return first == std::string::npos ? "" : s.substr(first, last - first + 1);
+}
+
+// A batch script that execs one command.
+void WriteScript(const fs::path& file, const std::vector<std::string>& argv, const std::string& tail) {
+  std::string line = "exec";
+  for (const std::string& word : argv) line += " " + ShellQuoted(word);
+  WriteFileAtomically(file, [&](std::ostream& os) { os << "#!/bin/sh\n" << line << tail << "\n"; });
+  fs::permissions(file, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec, fs::perm_options::replace);
+}
+
+std::string Dependency(const std::vector<std::string>& after) {
+  std::string ids;
+  for (const std::string& id : after) {
+    if (!id.empty()) ids += (ids.empty() ? "" : ":") + id;
+  }
+  return ids.empty() ? "" : "--dependency=afterok:" + ids;
+}
+
+}  // namespace
+
+void RequireSlurm() {
+  for (const char* program : {"sbatch", "squeue"}) {
+    if (!OnPath(program)) {
+      throw InputError({"--executor", 0, "slurm"}, fmt::format("'{}' is not on PATH (install Slurm's client, e.g. Debian's slurm-client)", program));
+    }
+  }
+}
+
+bool IsActive(const std::string& state) {
+  static const std::set<std::string> kActive = {"PENDING", "RUNNING", "COMPLETING", "CONFIGURING", "SUSPENDED", "REQUEUED", "RESIZING", "SIGNALING", "STAGE_OUT"};
+  return kActive.count(state) > 0;
+}
+
+std::vector<std::pair<std::string, SlurmTaskState>> QueryTasks(const std::string& name, const fs::path& scratch) {
+  // By name, with every state: a job id squeue has already forgotten is simply absent (by id it would fail).
+  const Captured c = RunCapturing({"squeue", "-h", "-r", "-t", "all", "-n", name, "-o", "%i|%T|%r"}, scratch);
+  if (c.status != 0) throw InputError({"squeue", 0, ""}, fmt::format("exited with {}: {}", c.status, Trimmed(c.output)));
+  std::vector<std::pair<std::string, SlurmTaskState>> tasks;
+  std::stringstream lines(c.output);
+  for (std::string line; std::getline(lines, line);) {
+    const auto a = line.find('|'), b = line.find('|', a == std::string::npos ? a : a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    tasks.push_back({Trimmed(line.substr(0, a)), {Trimmed(line.substr(a + 1, b - a - 1)), Trimmed(line.substr(b + 1))}});
+  }
+  return tasks;
+}
+
+SlurmSubmission::SlurmSubmission(std::string name, fs::path dir, SlurmOptions options, std::string aida_program)
+    : name_(std::move(name)), dir_(std::move(dir)), options_(std::move(options)), aida_(std::move(aida_program)) {
+  fs::create_directories(dir_ / "logs");
+}
+
+std::vector<std::string> SlurmSubmission::CommonArguments(const std::string& stage) const {
+  std::vector<std::string> args = {"sbatch", "--parsable", "--job-name=" + name_, fmt::format("--cpus-per-task={}", options_.cpus),
+                                   "--comment=aida " + stage};
+  if (!options_.partition.empty()) args.push_back("--partition=" + options_.partition);
+  if (!options_.time.empty()) args.push_back("--time=" + options_.time);
+  std::stringstream extra(options_.extra);
+  for (std::string word; extra >> word;) args.push_back(word);
+  return args;
+}
+
+std::string SlurmSubmission::Sbatch(const std::vector<std::string>& arguments) const {
+  const Captured c = RunCapturing(arguments, dir_);
+  const std::string out = Trimmed(c.output);
+  const std::string id = out.substr(0, out.find(';'));  // --parsable: "id" or "id;cluster"
+  if (c.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
+    throw InputError({"sbatch", 0, ""}, fmt::format("submission failed (exit {}): {}", c.status, out));
+  }
+  return id;
+}
+
+SlurmArray SlurmSubmission::SubmitArray(const std::string& stage, const std::vector<const PlannedJob*>& jobs,
+                                        const std::vector<std::string>& after) {
+  SlurmArray array;
+  array.stage = stage;
+  array.jobs = jobs;
+  if (jobs.empty()) return array;
+  const fs::path jobs_file = dir_ / (stage + ".jobs.json"), script = dir_ / (stage + ".sh");
+  WriteJsonFile(jobs_file, JobsToJson(jobs), 1);
+  WriteScript(script, {aida_, "paper-task", "--jobs", jobs_file.string(), "--index"}, " \"$SLURM_ARRAY_TASK_ID\"");
+  for (const PlannedJob* p : jobs) ClearForRun(*p);
+  array.output_pattern = dir_ / "logs" / (stage + "-%A_%a.out");
+  std::vector<std::string> args = CommonArguments(stage);
+  args.push_back(fmt::format("--array=0-{}", jobs.size() - 1));
+  args.push_back("--output=" + array.output_pattern.string());
+  if (const std::string d = Dependency(after); !d.empty()) args.insert(args.end(), {d, "--kill-on-invalid-dep=yes"});
+  args.push_back(script.string());
+  array.job_id = Sbatch(args);
+  return array;
+}
+
+std::string SlurmSubmission::SubmitFinal(const std::string& stage, const std::vector<std::string>& argv, const std::vector<std::string>& after,
+                                         fs::path* output) {
+  const fs::path script = dir_ / (stage + ".sh");
+  WriteScript(script, argv, "");
+  *output = dir_ / "logs" / (stage + ".out");
+  fs::remove(*output);
+  std::vector<std::string> args = CommonArguments(stage);
+  args.push_back("--output=" + output->string());
+  if (const std::string d = Dependency(after); !d.empty()) args.insert(args.end(), {d, "--kill-on-invalid-dep=yes"});
+  args.push_back(script.string());
+  return Sbatch(args);
+}
+
+void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, bool progress) const {
+  std::set<std::string> ours = {final_job};
+  long total = 0;
+  for (const SlurmArray& a : arrays) {
+    ours.insert(a.job_id);
+    total += static_cast<long>(a.jobs.size());
+  }
+  const auto job_of = [](const std::string& task) { return task.substr(0, task.find('_')); };
+  Progress bar("slurm " + name_, total, "tasks", progress);
+  std::map<std::string, SlurmTaskState> last;  // by task id
+  for (;;) {
+    last.clear();
+    int running = 0, pending = 0;
+    for (const auto& [task, s] : QueryTasks(name_, dir_)) {
+      if (!ours.count(job_of(task))) continue;
+      last[task] = s;
+      if (!IsActive(s.state)) continue;
+      ++(s.state == "PENDING" ? pending : running);
+    }
+    long done = 0;
+    for (const SlurmArray& a : arrays) {
+      for (const PlannedJob* p : a.jobs) {
+        double wall_s = 0;
+        done += AlreadyDone(*p, &wall_s) ? 1 : 0;
+      }
+    }
+    bar.Update(done, fmt::format("{} running, {} pending", running, pending));
+    if (running + pending == 0) break;
+    for (int i = 0; i < 20; ++i) {
+      if (InterruptRequested()) {
+        throw InputError({"slurm", 0, ""}, fmt::format("stopped following; the jobs named '{}' go on running (squeue -n {}; rerun to follow)", name_, name_));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+  bar.Finish();
+  std::string failures;
+  for (const SlurmArray& a : arrays) {
+    for (std::size_t i = 0; i < a.jobs.size(); ++i) {
+      double wall_s = 0;
+      if (AlreadyDone(*a.jobs[i], &wall_s)) continue;
+      const std::string task = fmt::format("{}_{}", a.job_id, i);
+      const auto it = last.find(task);
+      std::string output = a.output_pattern.string();
+      output.replace(output.find("%A_%a"), 5, task);
+      failures += fmt::format("\n  {}: Slurm job {} {}; log: {}; Slurm output: {}", a.jobs[i]->job.name, task,
+                              it == last.end() ? "ended without its done.json (no longer known to squeue)"
+                                               : it->second.state + (it->second.reason == "None" ? "" : " (" + it->second.reason + ")"),
+                              a.jobs[i]->job.log.string(), output);
+    }
+  }
+  if (!failures.empty()) throw InputError({"slurm", 0, ""}, "tasks failed (finished ones are kept; rerun to resume):" + failures);
+  const auto f = last.find(final_job);
+  if (!final_job.empty() && (f == last.end() || f->second.state != "COMPLETED")) {
+    throw InputError({"slurm", 0, ""}, fmt::format("the final job {} {}", final_job,
+                                                   f == last.end() ? "is no longer known to squeue" : "ended " + f->second.state + " (" + f->second.reason + ")"));
+  }
+}
+
+}  // namespace aida::cli

@@ -1,0 +1,77 @@
+// Slurm as an executor of planned jobs (job_plan.h): every job not yet done becomes one task of a job
+// array (sbatch --array), whose task runs `aida paper-task --jobs FILE --index $SLURM_ARRAY_TASK_ID` and
+// writes the job's done.json itself. Arrays chain with --dependency=afterok. Jobs are followed by name with
+// squeue (no accounting database needed) and by their markers, which stay the ground truth: a task is done
+// when its marker records its signature, whatever squeue still knows about it.
+// Assumes what a cluster's users assume: `--out`, the data and the aida program are on a file system every
+// node sees at the same paths.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/job_plan.h"
+
+namespace aida::cli {
+
+struct SlurmOptions {
+  std::string partition;  // --partition (empty: the cluster's default)
+  std::string time;       // --time per task (empty: the partition's default)
+  int cpus = 1;           // --cpus-per-task
+  std::string extra;      // further sbatch arguments, split at white space
+};
+
+// Throws InputError naming the program when sbatch or squeue is not on PATH.
+void RequireSlurm();
+
+// One submitted array (or single job, for the aggregation) and the jobs of its tasks, in index order.
+struct SlurmArray {
+  std::string job_id;  // the array's job id
+  std::string stage;   // e.g. "discretisation", "models"
+  std::vector<const PlannedJob*> jobs;
+  std::filesystem::path output_pattern;  // Slurm's own output, %A_%a
+};
+
+class SlurmSubmission {
+ public:
+  // Every job of this submission gets the job name `name` (squeue -n follows them); its files go to `dir`.
+  SlurmSubmission(std::string name, std::filesystem::path dir, SlurmOptions options, std::string aida_program);
+
+  // Submits `jobs` (cleared for their run) as one array that starts after every array in `after` ended well.
+  // Returns the array (empty job id when `jobs` is empty: nothing to run).
+  SlurmArray SubmitArray(const std::string& stage, const std::vector<const PlannedJob*>& jobs, const std::vector<std::string>& after);
+
+  // Submits one command that runs after `after` ended well and is cancelled by Slurm if they did not
+  // (--kill-on-invalid-dep=yes). Returns its job id; its output goes to output().
+  std::string SubmitFinal(const std::string& stage, const std::vector<std::string>& argv, const std::vector<std::string>& after,
+                          std::filesystem::path* output);
+
+  // Follows the arrays and then `final_job` until none is pending or running, showing done / running /
+  // pending tasks with rate and ETA. Throws InputError listing every task that did not finish (its job id,
+  // Slurm's state and reason, the job's log and Slurm's output), and when the final job failed.
+  void Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, bool progress) const;
+
+  const std::string& name() const { return name_; }
+
+ private:
+  std::vector<std::string> CommonArguments(const std::string& stage) const;
+  std::string Sbatch(const std::vector<std::string>& arguments) const;
+
+  std::string name_;
+  std::filesystem::path dir_;
+  SlurmOptions options_;
+  std::string aida_;
+};
+
+// The state of every task of the jobs named `name` that squeue still knows: "ID_INDEX" or "ID" -> state
+// and reason, e.g. {"41_3", {"FAILED", "NonZeroExitCode"}}.
+struct SlurmTaskState {
+  std::string state, reason;
+};
+std::vector<std::pair<std::string, SlurmTaskState>> QueryTasks(const std::string& name, const std::filesystem::path& scratch);
+
+// True for the states in which a job may still run (pending, running, completing, configuring, suspended...).
+bool IsActive(const std::string& state);
+
+}  // namespace aida::cli
