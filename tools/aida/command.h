@@ -19,5 +19,6 @@ CommandRunner RegisterEdit(CLI::App& app);
 CommandRunner RegisterEvaluate(CLI::App& app);
 CommandRunner RegisterPaper(CLI::App& app);
 CommandRunner RegisterPaperTask(CLI::App& app);
+CommandRunner RegisterSweep(CLI::App& app);
 
 }  // namespace aida::cli

@@ -10,6 +10,6 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", AIDA_CODE_VERSION);
   using namespace aida::cli;
   return aida::cli_main::RunSubcommands(
-      app, "aida", {RegisterGenerate, RegisterConvert, RegisterPreprocess, RegisterDiscretise, RegisterTrain, RegisterInspect, RegisterEdit, RegisterEvaluate, RegisterPaper, RegisterPaperTask}, argc,
+      app, "aida", {RegisterGenerate, RegisterConvert, RegisterPreprocess, RegisterDiscretise, RegisterTrain, RegisterInspect, RegisterEdit, RegisterEvaluate, RegisterPaper, RegisterPaperTask, RegisterSweep}, argc,
       argv);
 }

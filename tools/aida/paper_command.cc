@@ -19,7 +19,6 @@
 #include "core/json_file.h"
 #include "common/job_plan.h"
 #include "common/slurm.h"
-#include "core/hash.h"
 #include "model_io/discretisation.h"
 #include "model_io/model_file.h"
 #include "paper_figures.h"
@@ -234,48 +233,6 @@ std::vector<std::string> LocalArgv(const PaperArgs& a, const std::string& aida, 
   return argv;
 }
 
-// --executor slurm: the jobs not yet done as two job arrays (the discretisation, then every model and seed
-// after it) and the aggregation as a final job after both; then follows them unless --no-wait. Returns false
-// when every job is already done: the caller then aggregates here.
-bool SubmittedToSlurm(const PaperArgs& a, const fs::path& out, const std::string& aida, const std::vector<PlannedJob>& fits,
-                      const std::vector<PlannedJob>& jobs) {
-  Execution done;
-  const std::vector<const PlannedJob*> fits_todo = PendingJobs(fits, done), jobs_todo = PendingJobs(jobs, done);
-  if (fits_todo.empty() && jobs_todo.empty()) {
-    fmt::print("  every job is done ({} reused); aggregating here\n", done.reused);
-    return false;
-  }
-  Fnv1a64 hash;
-  hash.Update(out.string());
-  SlurmSubmission slurm("aida-paper-" + hash.hex().substr(0, 8), out / "slurm", a.slurm, aida);
-  // Two submissions into one --out would clear each other's jobs.
-  for (const auto& [task, state] : QueryTasks(slurm.name(), out / "slurm")) {
-    if (IsActive(state.state)) {
-      throw InputError({"--out", 0, ""}, fmt::format("{}: an earlier Slurm submission into it is still running (job {} {}); wait for it "
-                                                     "(squeue -n {}) or cancel it (scancel -n {})",
-                                                     out.string(), task, state.state, slurm.name(), slurm.name()));
-    }
-  }
-  const SlurmArray fit_array = slurm.SubmitArray("discretisation", fits_todo, {});
-  const SlurmArray model_array = slurm.SubmitArray("models", jobs_todo, {fit_array.job_id});
-  fs::path aggregate_output;
-  const std::string aggregate = slurm.SubmitFinal("aggregate", LocalArgv(a, aida, a.slurm.cpus), {fit_array.job_id, model_array.job_id}, &aggregate_output);
-  fmt::print("  submitted to Slurm as '{}': {} discretisation task(s){}, {} model task(s){}, aggregation job {} ({} job(s) already done)\n",
-             slurm.name(), fits_todo.size(), fit_array.job_id.empty() ? "" : " (array " + fit_array.job_id + ")", jobs_todo.size(),
-             model_array.job_id.empty() ? "" : " (array " + model_array.job_id + ")", aggregate, done.reused);
-  if (a.no_wait) {
-    fmt::print("  --no-wait: follow with `squeue -n {}`; the aggregation job writes {}/report.md, and `aida paper` with the same\n"
-               "  arguments in this --out aggregates whatever is done by then\n",
-               slurm.name(), out.string());
-    return true;
-  }
-  std::fflush(stdout);
-  slurm.Follow({fit_array, model_array}, aggregate, !a.quiet);
-  fmt::print("{}", ReadWholeFile(aggregate_output));
-  fmt::print("  Slurm output of the aggregation: {}\n", aggregate_output.string());
-  return true;
-}
-
 int RunPaper(const PaperArgs& a) {
   RequireWritableDirectory(a.out, "--out");
   if (a.executor == "slurm") {
@@ -353,7 +310,11 @@ int RunPaper(const PaperArgs& a) {
       jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), {train, offline, online}, dir, dataset.content_hash, AIDA_CODE_VERSION));
     }
   }
-  if (a.executor == "slurm" && SubmittedToSlurm(a, out, aida, fits, jobs)) return kExitOk;
+  // With Slurm: the discretisation's array, every model and seed's array after it, the aggregation after both.
+  if (a.executor == "slurm" && RunStagesOnSlurm("aida-paper", out, aida, {{"discretisation", &fits}, {"models", &jobs}},
+                                                LocalArgv(a, aida, a.slurm.cpus), a.slurm, a.no_wait, !a.quiet)) {
+    return kExitOk;
+  }
   ExecuteLocally(fits, parallel, "discretisation", !a.quiet, execution);
   const model_io::Discretisation disc = model_io::DiscretisationFromJson(ReadJsonFile(discretisation), discretisation);
   ExecuteLocally(jobs, parallel, "paper: train + evaluate", !a.quiet, execution);

@@ -386,7 +386,33 @@ std::vector<Figure> MakeFigures(const PaperResults& r, const FigureInputs& in, c
     }
   }
   if (in.all != nullptr && in.lambda_models.size() >= 2) figures.push_back(LambdaTradeOff(*in.all, in.lambda_models, dir));
-  // Render all scripts in parallel; PNGs replace earlier ones only when gnuplot succeeded.
+  RenderFigures(figures, dir, parallel);
+  return figures;
+}
+
+Figure LineChart(const fs::path& dir, const std::string& name, const std::string& title, const std::string& x_label, const std::string& y_label,
+                 const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& x_tics, std::string caption) {
+  FigureWriter f(dir, name, 720, 480);
+  auto& gp = f.script();
+  gp << fmt::format("set title '{}' noenhanced\nset xlabel '{}' noenhanced\nset ylabel '{}' noenhanced\nset key outside right noenhanced\nset grid\n",
+                    title, x_label, y_label);
+  if (!x_tics.empty()) {
+    gp << "set xtics (";
+    for (std::size_t i = 0; i < x_tics.size(); ++i) gp << fmt::format("{}'{}' {}", i ? ", " : "", x_tics[i].second, x_tics[i].first);
+    gp << ")\n";
+  }
+  gp << "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\nplot ";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    std::string data;
+    for (const auto& [x, y] : series[k].points) data += fmt::format("{} {}\n", x, y);
+    gp << fmt::format("{}{} using 1:2 with linespoints lw 2 pt 7 title '{}'", k ? ", " : "", f.Data(std::to_string(k), data), series[k].title);
+  }
+  gp << "\n";
+  return f.Finish(title, std::move(caption));
+}
+
+void RenderFigures(const std::vector<Figure>& figures, const fs::path& dir, int parallel) {
+  // In parallel; PNGs replace earlier ones only when gnuplot succeeded.
   std::vector<Job> jobs;
   for (const Figure& fig : figures) {
     const std::string name = fs::path(fig.file).stem().string();
@@ -405,7 +431,6 @@ std::vector<Figure> MakeFigures(const PaperResults& r, const FigureInputs& in, c
                                                             jobs[i].log.string());
     }
   }
-  return figures;
 }
 
 }  // namespace aida::cli::paper

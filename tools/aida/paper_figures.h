@@ -43,4 +43,20 @@ struct FigureInputs {
 std::vector<Figure> MakeFigures(const PaperResults& results, const FigureInputs& inputs, const std::filesystem::path& figures_dir,
                                 int parallel);
 
+// One line of a line chart: its legend entry and its (x, y) points in x order.
+struct Series {
+  std::string title;
+  std::vector<std::pair<double, double>> points;
+};
+
+// A line chart with points (figures/src/<name>.gp and its data), rendered by RenderFigures. `x_tics`
+// (optional) labels x positions, for parameters whose values are not numbers.
+Figure LineChart(const std::filesystem::path& figures_dir, const std::string& name, const std::string& title, const std::string& x_label,
+                 const std::string& y_label, const std::vector<Series>& series, const std::vector<std::pair<double, std::string>>& x_tics,
+                 std::string caption);
+
+// Renders the figures' scripts with gnuplot, `parallel` at a time; each PNG replaces an earlier one only
+// once gnuplot succeeded. InputError when gnuplot is missing or fails.
+void RenderFigures(const std::vector<Figure>& figures, const std::filesystem::path& figures_dir, int parallel);
+
 }  // namespace aida::cli::paper

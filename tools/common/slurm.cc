@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/child_process.h"
 #include "core/error.h"
+#include "core/hash.h"
 #include "core/interrupt.h"
 #include "core/json_file.h"
 #include "core/progress.h"
@@ -219,6 +220,56 @@ void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::s
     throw InputError({"slurm", 0, ""}, fmt::format("the final job {} {}", final_job,
                                                    f == last.end() ? "is no longer known to squeue" : "ended " + f->second.state + " (" + f->second.reason + ")"));
   }
+}
+
+bool RunStagesOnSlurm(const std::string& prefix, const fs::path& out, const std::string& aida,
+                      const std::vector<std::pair<std::string, const std::vector<PlannedJob>*>>& stages,
+                      const std::vector<std::string>& aggregate_argv, const SlurmOptions& options, bool no_wait, bool progress) {
+  Execution done;
+  std::vector<std::vector<const PlannedJob*>> todo;
+  std::size_t num_todo = 0;
+  for (const auto& [stage, jobs] : stages) {
+    todo.push_back(PendingJobs(*jobs, done));
+    num_todo += todo.back().size();
+  }
+  if (num_todo == 0) {
+    fmt::print("  every job is done ({} reused); aggregating here\n", done.reused);
+    return false;
+  }
+  Fnv1a64 hash;
+  hash.Update(out.string());
+  SlurmSubmission slurm(prefix + "-" + hash.hex().substr(0, 8), out / "slurm", options, aida);
+  // Two submissions into one --out would clear each other's jobs.
+  for (const auto& [task, state] : QueryTasks(slurm.name(), out / "slurm")) {
+    if (IsActive(state.state)) {
+      throw InputError({"--out", 0, ""}, fmt::format("{}: an earlier Slurm submission into it is still running (job {} {}); wait for it "
+                                                     "(squeue -n {}) or cancel it (scancel -n {})",
+                                                     out.string(), task, state.state, slurm.name(), slurm.name()));
+    }
+  }
+  std::vector<SlurmArray> arrays;
+  std::vector<std::string> ids;
+  std::string submitted;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    arrays.push_back(slurm.SubmitArray(stages[i].first, todo[i], {ids.empty() ? "" : ids.back()}));
+    if (!arrays.back().job_id.empty()) ids.push_back(arrays.back().job_id);
+    submitted += fmt::format("{} {} task(s){}, ", todo[i].size(), stages[i].first,
+                             arrays.back().job_id.empty() ? "" : " (array " + arrays.back().job_id + ")");
+  }
+  fs::path aggregate_output;
+  const std::string aggregate = slurm.SubmitFinal("aggregate", aggregate_argv, ids, &aggregate_output);
+  fmt::print("  submitted to Slurm as '{}': {}aggregation job {} ({} job(s) already done)\n", slurm.name(), submitted, aggregate, done.reused);
+  if (no_wait) {
+    fmt::print("  --no-wait: follow with `squeue -n {}`; the aggregation job writes the results into {}, and the same command\n"
+               "  with the same --out aggregates whatever is done by then\n",
+               slurm.name(), out.string());
+    return true;
+  }
+  std::fflush(stdout);
+  slurm.Follow(arrays, aggregate, progress);
+  fmt::print("{}", ReadWholeFile(aggregate_output));
+  fmt::print("  Slurm output of the aggregation: {}\n", aggregate_output.string());
+  return true;
 }
 
 }  // namespace aida::cli

@@ -64,6 +64,16 @@ class SlurmSubmission {
   std::string aida_;
 };
 
+// The whole Slurm path of a command whose work is `stages` of planned jobs (each stage's array starts after
+// the previous one's) followed by `aggregate_argv` (the same command with the local executor, which finds
+// every job done and writes the results): submits the jobs not yet done under the job name
+// "<prefix>-<hash of out>", prints what it submitted, and follows it to the end unless `no_wait`, then
+// prints the aggregation's output. Refuses (InputError) while an earlier submission into `out` is still
+// active. Returns false, submitting nothing, when every job is already done: the caller aggregates itself.
+bool RunStagesOnSlurm(const std::string& prefix, const std::filesystem::path& out, const std::string& aida,
+                      const std::vector<std::pair<std::string, const std::vector<PlannedJob>*>>& stages,
+                      const std::vector<std::string>& aggregate_argv, const SlurmOptions& options, bool no_wait, bool progress);
+
 // The state of every task of the jobs named `name` that squeue still knows: "ID_INDEX" or "ID" -> state
 // and reason, e.g. {"41_3", {"FAILED", "NonZeroExitCode"}}.
 struct SlurmTaskState {
