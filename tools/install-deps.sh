@@ -14,6 +14,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core
   xvfb xauth
   clang libclang-rt-14-dev stress-ng
+  slurm-wlm munge
 )
 
 missing=()

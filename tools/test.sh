@@ -41,9 +41,10 @@ for s in $stages; do
       cmake --build build-san --parallel "$jobs"
       # Not repeated here: the end-to-end protocol runs (aida paper, the IDM recovery studies), which run the
       # same readers, trainers and evaluators as the smaller integration tests but 10x slower under ASan,
-      # and the DDS wall-time comparison, which means nothing in a sanitizer build.
+      # the same protocol on Slurm (its sweep and refusal tests do run here), and the DDS wall-time comparison,
+      # which means nothing in a sanitizer build.
       ctest --test-dir build-san --output-on-failure --parallel "$jobs" --timeout 1800 -LE fuzz \
-        -E '^(AidaCli\.Paper|IdmRecovery\.|DdsStreaming\.StoppedOrKilled)'
+        -E '^(AidaCli\.Paper|SlurmCluster\.Paper|IdmRecovery\.|DdsStreaming\.StoppedOrKilled)'
       ctest --test-dir build-san --output-on-failure --parallel "$jobs" -L fuzz
       ;;
     tsan)

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -84,6 +85,37 @@ TEST(AidaSumoCli, StudyTabulatesEveryModelWithAndWithoutTheEnvelope) {
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("missing.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "study2"));
+}
+
+// Issue 19: `aida sweep`'s SUMO grid (models x shares x an aida-sumo run option) runs aida-sumo run per cell;
+// its table holds every run's own summary, and a rerun reuses them all.
+TEST(AidaSumoCli, SweepRunsTheSumoGridAndTabulatesEachRun) {
+  testing::TempDir dir;
+  testing::WriteIdmModel(dir / "idm.json", {16.0, 1.2, 2.0, 1.0, 1.5});
+  {
+    std::ofstream spec(dir / "sweep.json");
+    spec << R"({"sumo": {"scenarios": [")" << kTraffic << R"("], "models": {"idm": ")" << (dir / "idm.json").string()
+         << R"("}, "shares": [0.2, 0.5], "seeds": [1], "end": 60, "options": {"--safety": ["none", "envelope"]}}})";
+  }
+  const std::string args = "sweep -q --jobs 2 --spec " + (dir / "sweep.json").string() + " --out " + (dir / "sweep").string();
+  testing::RunResult r = testing::RunProgram(AIDA_BINARY, args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("4 job(s): 0 discretisation(s), 0 training run(s), 4 SUMO run(s)"));
+  const CsvTable table = CsvTable::Read(dir / "sweep/results.csv");
+  ASSERT_EQ(table.num_rows(), 4u * 5u);  // 4 runs x 5 metrics
+  for (std::size_t i = 0; i < table.num_rows(); ++i) {
+    if (table.Text(i, table.Column("metric")) != "contacts") continue;
+    const std::string parameters = table.Text(i, table.Column("parameters"));  // share=S;safety=X
+    const std::string share = parameters.substr(6, parameters.find(';') - 6), safety = parameters.substr(parameters.find("safety="));
+    const nlohmann::json summary = ReadJsonFile(dir / "sweep/sumo/traffic/idm" / ("share" + share) / safety / "seed1/summary.json");
+    EXPECT_EQ(table.Number(i, table.Column("value")), summary["collisions"].get<double>()) << parameters;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep/figures/sumo_share_contacts.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep/figures/sumo_safety_throughput_veh_per_h.png"));
+  EXPECT_THAT(ReadWholeFile(dir / "sweep/results.md"), HasSubstr("| traffic | idm | 0.5 | safety=envelope |"));
+  r = testing::RunProgram(AIDA_BINARY, args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("4 jobs (4 reused)"));
 }
 
 TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {

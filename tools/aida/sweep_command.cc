@@ -277,6 +277,12 @@ std::string Tag(const std::vector<Axis>& axes, const std::vector<std::string>& v
   return tag.empty() ? "default" : tag;
 }
 
+// A tag as one CSV field: its parameters separated by ';'.
+std::string CsvParameters(std::string tag) {
+  std::replace(tag.begin(), tag.end(), ',', ';');
+  return tag;
+}
+
 struct TrainCell {
   std::string dataset, model;
   std::vector<std::string> values;  // one per train axis
@@ -455,7 +461,7 @@ int WriteResults(const Spec& spec, const Grid& g, const fs::path& out, int paral
         for (paper::Metric m : kTrainMetrics) {
           const auto it = metrics.values.find(m);
           const double v = it == metrics.values.end() ? std::nan("") : it->second;
-          csv += fmt::format("train,{},{},{},{},{},{},{}\n", c.dataset, c.model, tag, c.seed, group, paper::MetricKey(m), v);
+          csv += fmt::format("train,{},{},{},{},{},{},{}\n", c.dataset, c.model, CsvParameters(tag), c.seed, group, paper::MetricKey(m), v);
           cells[{c.dataset, c.model, tag}][group][m].push_back(v);
           for (std::size_t a = 0; a < t.axes.size(); ++a) {
             by_axis[a][m][group][fmt::format("{} ({})", paper::DisplayName(c.model), c.dataset)][c.values[a]].push_back(v);
@@ -494,7 +500,7 @@ int WriteResults(const Spec& spec, const Grid& g, const fs::path& out, int paral
       const SumoResult r = ReadSumoResult(c.dir / "summary.json");
       const std::string tag = Tag(s.axes, c.values);
       for (const auto& [metric, member] : kSumoMetrics) {
-        csv += fmt::format("sumo,{},{},share={};{},{},,{},{}\n", c.scenario, c.model, c.share, tag, c.seed, metric, r.*member);
+        csv += fmt::format("sumo,{},{},share={};{},{},,{},{}\n", c.scenario, c.model, c.share, CsvParameters(tag), c.seed, metric, r.*member);
         cells[{c.scenario, c.model, c.share, tag}][metric].push_back(r.*member);
         const std::string series = fmt::format("{} ({})", c.model, c.scenario);
         by_axis[0][metric][series][c.share].push_back(r.*member);
@@ -529,12 +535,13 @@ int WriteResults(const Spec& spec, const Grid& g, const fs::path& out, int paral
     md += "## Figures\n\n";
     for (const paper::Figure& f : figures) md += fmt::format("### {}\n\n![{}](figures/{})\n\n{}\n\n", f.title, f.title, f.file, f.caption);
   }
-  md += fmt::format("{} jobs ({} reused), {:.1f} min wall, {:.1f} min compute. Machine-readable: results.csv (one row per run, group and metric).\n",
-                    e.reused + e.run, e.reused, wall_s / 60, e.compute_s / 60);
+  const std::string jobs = fmt::format("{} jobs ({} reused), {:.1f} min wall, {:.1f} min compute", e.reused + e.run, e.reused, wall_s / 60,
+                                       e.compute_s / 60);
+  md += jobs + ". Machine-readable: results.csv (one row per run, group and metric).\n";
   WriteFileAtomically(out / "results.csv", [&](std::ostream& os) { os << csv; });
   WriteFileAtomically(out / "results.md", [&](std::ostream& os) { os << md; });
   fmt::print("{}", md.substr(0, md.find("## Figures")));
-  fmt::print("  -> {}/results.md (+ results.csv, figures/)\n", out.string());
+  fmt::print("  {}\n  -> {}/results.md (+ results.csv, figures/)\n", jobs, out.string());
   return kExitOk;
 }
 
