@@ -41,9 +41,7 @@ struct PaperArgs {
   double validation_fraction = 0;
   std::vector<std::string> models = paper::kProtocolModels;
   bool quick = false, quiet = false, ablation = false, lambda_sweep = false;
-  std::string executor = "local";
-  SlurmOptions slurm;
-  bool no_wait = false;
+  ExecutorArgs run;
   std::string command_line;
 };
 
@@ -235,11 +233,7 @@ std::vector<std::string> LocalArgv(const PaperArgs& a, const std::string& aida, 
 
 int RunPaper(const PaperArgs& a) {
   RequireWritableDirectory(a.out, "--out");
-  if (a.executor == "slurm") {
-    RequireSlurm();
-  } else if (a.no_wait) {
-    throw InputError({"--no-wait", 0, ""}, "only with --executor slurm (the local executor runs the jobs itself)");
-  }
+  CheckExecutor(a.run);
   const auto start = std::chrono::steady_clock::now();
   if (a.seeds < 1) throw InputError({"--seeds", 0, ""}, "needs at least one seed");
   if (a.extra_seeds < 1) throw InputError({"--extra-seeds", 0, ""}, "needs at least one seed");
@@ -311,8 +305,8 @@ int RunPaper(const PaperArgs& a) {
     }
   }
   // With Slurm: the discretisation's array, every model and seed's array after it, the aggregation after both.
-  if (a.executor == "slurm" && RunStagesOnSlurm("aida-paper", out, aida, {{"discretisation", &fits}, {"models", &jobs}},
-                                                LocalArgv(a, aida, a.slurm.cpus), a.slurm, a.no_wait, !a.quiet)) {
+  if (a.run.executor == "slurm" && RunStagesOnSlurm("aida-paper", out, aida, {{"discretisation", &fits}, {"models", &jobs}},
+                                                LocalArgv(a, aida, a.run.slurm.cpus), a.run.slurm, a.run.no_wait, !a.quiet)) {
     return kExitOk;
   }
   ExecuteLocally(fits, parallel, "discretisation", !a.quiet, execution);
@@ -430,16 +424,7 @@ CommandRunner RegisterPaper(CLI::App& app) {
   cmd->add_option("--epochs", a->epochs, "training epochs of BC and AIDA (default: 500; --quick: 15)");
   cmd->add_option("--discretisation", a->discretisation, "use this discretisation instead of fitting one");
   cmd->add_option("--sumo-study", a->sumo_study, "an `aida-sumo study` folder whose table the report shows (its study.md)");
-  cmd->add_option("--executor", a->executor, "where the jobs run: local (child processes, --jobs at a time) or slurm (job arrays)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"local", "slurm"}));
-  cmd->add_option("--slurm-partition", a->slurm.partition, "sbatch --partition (default: the cluster's)");
-  cmd->add_option("--slurm-time", a->slurm.time, "sbatch --time per task, e.g. 00:30:00 (default: the partition's)");
-  cmd->add_option("--slurm-cpus", a->slurm.cpus, "sbatch --cpus-per-task (a task is single-threaded; the aggregation uses them)")
-      ->capture_default_str()
-      ->check(aida::cli_checks::IntegerIn(1, 256));
-  cmd->add_option("--slurm-extra", a->slurm.extra, "further sbatch arguments, e.g. \"--account=A --qos=Q\"");
-  cmd->add_flag("--no-wait", a->no_wait, "with --executor slurm: submit and return; a later run in the same --out aggregates");
+  AddExecutorOptions(*cmd, a->run);
   cmd->add_flag("--quick", a->quick, "a CI-sized run of every stage (numbers are not the paper's protocol)");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   cmd->get_option("--seeds")->check(aida::cli_checks::IntegerIn(1, 1000));
@@ -453,7 +438,7 @@ CommandRunner RegisterPaper(CLI::App& app) {
     ApplyQuick(*a, *cmd);
     a->command_line = "aida paper --data " + a->data + " --out " + a->out + " --seeds " + std::to_string(a->seeds) +
                       (a->quick ? " --quick" : "") + (a->ablation ? " --ablation" : "") + (a->lambda_sweep ? " --lambda-sweep" : "") +
-                      (a->executor == "local" ? "" : " --executor " + a->executor);
+                      (a->run.executor == "local" ? "" : " --executor " + a->run.executor);
     return RunPaper(*a);
   };
 }

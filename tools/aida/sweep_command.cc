@@ -40,10 +40,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 struct SweepArgs {
-  std::string spec, out, executor = "local";
+  std::string spec, out;
+  ExecutorArgs run;
   int jobs = 0;
-  SlurmOptions slurm;
-  bool no_wait = false, quiet = false;
+  bool quiet = false;
 };
 
 // A grid axis: an option and its values as they go on the command line.
@@ -552,11 +552,7 @@ std::vector<std::string> LocalArgv(const SweepArgs& a, const std::string& aida, 
 
 int RunSweep(const SweepArgs& a) {
   RequireWritableDirectory(a.out, "--out");
-  if (a.executor == "slurm") {
-    RequireSlurm();
-  } else if (a.no_wait) {
-    throw InputError({"--no-wait", 0, ""}, "only with --executor slurm (the local executor runs the jobs itself)");
-  }
+  CheckExecutor(a.run);
   const auto start = std::chrono::steady_clock::now();
   const std::string aida = fs::read_symlink("/proc/self/exe").string();
   const Spec spec = ReadSpec(a.spec, aida);
@@ -564,12 +560,12 @@ int RunSweep(const SweepArgs& a) {
   const Grid g = PlanGrid(spec, out, aida);
   const int parallel = a.jobs > 0 ? a.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   fmt::print("aida sweep: {} job(s): {} discretisation(s), {} training run(s), {} SUMO run(s); executor {}\n", g.fits.size() + g.jobs.size(),
-             g.fits.size(), g.train.size(), g.sumo.size(), a.executor);
+             g.fits.size(), g.train.size(), g.sumo.size(), a.run.executor);
   const std::vector<fs::path> stale = RemoveStaleTemporaryFiles(out);
   if (!stale.empty()) fmt::print("  removed {} temporary file(s) of an interrupted run, e.g. {}\n", stale.size(), stale.front().string());
   std::fflush(stdout);
-  if (a.executor == "slurm" &&
-      RunStagesOnSlurm("aida-sweep", out, aida, {{"discretisation", &g.fits}, {"runs", &g.jobs}}, LocalArgv(a, aida, a.slurm.cpus), a.slurm, a.no_wait,
+  if (a.run.executor == "slurm" &&
+      RunStagesOnSlurm("aida-sweep", out, aida, {{"discretisation", &g.fits}, {"runs", &g.jobs}}, LocalArgv(a, aida, a.run.slurm.cpus), a.run.slurm, a.run.no_wait,
                        !a.quiet)) {
     return kExitOk;
   }
@@ -586,15 +582,8 @@ CommandRunner RegisterSweep(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("sweep", "a grid of training and SUMO runs from a spec, locally or on Slurm; one results table and figures");
   cmd->add_option("--spec", a->spec, "sweep spec (JSON; see the README's 'On a cluster')")->required();
   cmd->add_option("--out,-o", a->out, "results directory (reruns resume in it)")->required();
-  cmd->add_option("--executor", a->executor, "local (child processes, --jobs at a time) or slurm (job arrays)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"local", "slurm"}));
+  AddExecutorOptions(*cmd, a->run);
   cmd->add_option("--jobs,-j", a->jobs, "parallel jobs of the local executor (default: the number of cores)")->check(aida::cli_checks::IntegerIn(1, 256));
-  cmd->add_option("--slurm-partition", a->slurm.partition, "sbatch --partition (default: the cluster's)");
-  cmd->add_option("--slurm-time", a->slurm.time, "sbatch --time per task (default: the partition's)");
-  cmd->add_option("--slurm-cpus", a->slurm.cpus, "sbatch --cpus-per-task")->capture_default_str()->check(aida::cli_checks::IntegerIn(1, 256));
-  cmd->add_option("--slurm-extra", a->slurm.extra, "further sbatch arguments");
-  cmd->add_flag("--no-wait", a->no_wait, "with --executor slurm: submit and return; a later run in the same --out aggregates");
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");
   return [a] { return RunSweep(*a); };
 }

@@ -1,5 +1,6 @@
 #include "common/slurm.h"
 
+#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/cli_checks.h"
 #include "core/atomic_file.h"
 #include "core/child_process.h"
 #include "core/error.h"
@@ -78,7 +80,24 @@ std::string Dependency(const std::vector<std::string>& after) {
 
 }  // namespace
 
-void RequireSlurm() {
+void AddExecutorOptions(CLI::App& cmd, ExecutorArgs& a) {
+  cmd.add_option("--executor", a.executor, "where the jobs run: local (child processes, --jobs at a time) or slurm (job arrays)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"local", "slurm"}));
+  cmd.add_option("--slurm-partition", a.slurm.partition, "sbatch --partition (default: the cluster's)");
+  cmd.add_option("--slurm-time", a.slurm.time, "sbatch --time per task, e.g. 00:30:00 (default: the partition's)");
+  cmd.add_option("--slurm-cpus", a.slurm.cpus, "sbatch --cpus-per-task (a task is single-threaded; the aggregation uses them)")
+      ->capture_default_str()
+      ->check(aida::cli_checks::IntegerIn(1, 256));
+  cmd.add_option("--slurm-extra", a.slurm.extra, "further sbatch arguments, e.g. \"--account=A --qos=Q\"");
+  cmd.add_flag("--no-wait", a.no_wait, "with --executor slurm: submit and return; a later run in the same --out aggregates");
+}
+
+void CheckExecutor(const ExecutorArgs& a) {
+  if (a.executor != "slurm") {
+    if (a.no_wait) throw InputError({"--no-wait", 0, ""}, "only with --executor slurm (the local executor runs the jobs itself)");
+    return;
+  }
   for (const char* program : {"sbatch", "squeue"}) {
     if (!OnPath(program)) {
       throw InputError({"--executor", 0, "slurm"}, fmt::format("'{}' is not on PATH (install Slurm's client, e.g. Debian's slurm-client)", program));

@@ -13,6 +13,10 @@
 
 #include "common/job_plan.h"
 
+namespace CLI {
+class App;
+}
+
 namespace aida::cli {
 
 struct SlurmOptions {
@@ -22,8 +26,16 @@ struct SlurmOptions {
   std::string extra;      // further sbatch arguments, split at white space
 };
 
-// Throws InputError naming the program when sbatch or squeue is not on PATH.
-void RequireSlurm();
+// Where a command's planned jobs run: `--executor local|slurm` and the Slurm options, shared by `aida paper`
+// and `aida sweep`.
+struct ExecutorArgs {
+  std::string executor = "local";
+  SlurmOptions slurm;
+  bool no_wait = false;
+};
+void AddExecutorOptions(CLI::App& cmd, ExecutorArgs& args);
+// Before any work: with slurm, sbatch and squeue must be on PATH; --no-wait only with slurm. InputError.
+void CheckExecutor(const ExecutorArgs& args);
 
 // One submitted array (or single job, for the aggregation) and the jobs of its tasks, in index order.
 struct SlurmArray {
