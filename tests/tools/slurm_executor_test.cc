@@ -113,17 +113,37 @@ TEST_F(SlurmCluster, PaperOnSlurmEqualsLocalAndResumesAfterACancelledTask) {
 
   // One task cancelled while it runs: the run fails naming it, the rerun submits only what is not done.
   const pid_t submitter = testing::StartProgram(AIDA_BINARY, paper("cancelled", "slurm"), d + "/cancelled.log");
-  std::string task;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
+  const auto state_of = [&](const std::string& id) {
+    std::smatch m;
+    const std::string all = Shell("squeue -h -r -t all -o \"%i|%T\"").output;
+    return std::regex_search(all, m, std::regex("(^|\n)" + id + "\\|([A-Z_]+)")) ? m[2].str() : std::string();
+  };
+  // While that submission is queued, no other run may work in its --out (locally or on Slurm).
+  while (!fs::exists(dir_ / "cancelled/slurm/models.jobs.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  r = RunAida(paper("cancelled", "local") + " -q");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("a Slurm submission into it is still running"));
+  // A running task of the models' array (sbatch --comment names each array's stage); one that ends before
+  // the cancel reaches it is not counted, and the next running one is taken.
+  std::string task;
   while (task.empty() && std::chrono::steady_clock::now() < deadline) {
-    // A running task of the models' array (sbatch --comment names each array's stage).
     std::smatch m;
     const std::string running = Shell("squeue -h -r -t R -o \"%i|%k\"").output;
-    if (std::regex_search(running, m, std::regex("([0-9]+_[0-9]+)\\|aida models"))) task = m[1].str();
+    if (std::regex_search(running, m, std::regex("([0-9]+_[0-9]+)\\|aida models"))) {
+      Shell("scancel " + m[1].str());
+      std::string state = state_of(m[1].str());
+      for (int i = 0; i < 50 && (state == "RUNNING" || state == "COMPLETING"); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        state = state_of(m[1].str());
+      }
+      if (state == "CANCELLED") task = m[1].str();
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   ASSERT_FALSE(task.empty()) << ReadWholeFile(d + "/cancelled.log");
-  ASSERT_EQ(Shell("scancel " + task).exit_code, 0);
   EXPECT_EQ(testing::WaitProgram(submitter), 3);
   const std::string log = ReadWholeFile(d + "/cancelled.log");
   EXPECT_THAT(log, HasSubstr("Slurm job " + task + " CANCELLED"));

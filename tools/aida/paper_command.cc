@@ -234,6 +234,7 @@ std::vector<std::string> LocalArgv(const PaperArgs& a, const std::string& aida, 
 int RunPaper(const PaperArgs& a) {
   RequireWritableDirectory(a.out, "--out");
   CheckExecutor(a.run);
+  RefuseWhileSubmissionActive("aida-paper", a.out);
   const auto start = std::chrono::steady_clock::now();
   if (a.seeds < 1) throw InputError({"--seeds", 0, ""}, "needs at least one seed");
   if (a.extra_seeds < 1) throw InputError({"--extra-seeds", 0, ""}, "needs at least one seed");

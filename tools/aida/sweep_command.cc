@@ -553,6 +553,7 @@ std::vector<std::string> LocalArgv(const SweepArgs& a, const std::string& aida, 
 int RunSweep(const SweepArgs& a) {
   RequireWritableDirectory(a.out, "--out");
   CheckExecutor(a.run);
+  RefuseWhileSubmissionActive("aida-sweep", a.out);
   const auto start = std::chrono::steady_clock::now();
   const std::string aida = fs::read_symlink("/proc/self/exe").string();
   const Spec spec = ReadSpec(a.spec, aida);

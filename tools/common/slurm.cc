@@ -192,10 +192,21 @@ void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::s
   const auto job_of = [](const std::string& task) { return task.substr(0, task.find('_')); };
   Progress bar("slurm " + name_, total, "tasks", progress);
   std::map<std::string, SlurmTaskState> last;  // by task id
+  int failed_queries = 0;
   for (;;) {
+    std::vector<std::pair<std::string, SlurmTaskState>> tasks;
+    try {
+      tasks = QueryTasks(name_, dir_);
+      failed_queries = 0;
+    } catch (const InputError&) {
+      // A busy controller can time out a query; only a controller gone for 10 s ends the following.
+      if (++failed_queries >= 5) throw;
+      std::this_thread::sleep_for(std::chrono::seconds(2));
+      continue;
+    }
     last.clear();
     int running = 0, pending = 0;
-    for (const auto& [task, s] : QueryTasks(name_, dir_)) {
+    for (const auto& [task, s] : tasks) {
       if (!ours.count(job_of(task))) continue;
       last[task] = s;
       if (!IsActive(s.state)) continue;
@@ -241,6 +252,24 @@ void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::s
   }
 }
 
+std::string SlurmJobName(const std::string& prefix, const fs::path& out) {
+  Fnv1a64 hash;
+  hash.Update(fs::absolute(out).lexically_normal().string());
+  return prefix + "-" + hash.hex().substr(0, 8);
+}
+
+void RefuseWhileSubmissionActive(const std::string& prefix, const fs::path& out) {
+  if (!fs::is_directory(out / "slurm") || !OnPath("squeue")) return;
+  const std::string name = SlurmJobName(prefix, out);
+  const char* self = std::getenv("SLURM_JOB_ID");
+  for (const auto& [task, state] : QueryTasks(name, out / "slurm")) {
+    if (!IsActive(state.state) || (self != nullptr && task == self)) continue;
+    throw InputError({"--out", 0, ""}, fmt::format("{}: a Slurm submission into it is still running (job {} {}); wait for it "
+                                                   "(squeue -n {}) or cancel it (scancel -n {})",
+                                                   out.string(), task, state.state, name, name));
+  }
+}
+
 bool RunStagesOnSlurm(const std::string& prefix, const fs::path& out, const std::string& aida,
                       const std::vector<std::pair<std::string, const std::vector<PlannedJob>*>>& stages,
                       const std::vector<std::string>& aggregate_argv, const SlurmOptions& options, bool no_wait, bool progress) {
@@ -255,17 +284,7 @@ bool RunStagesOnSlurm(const std::string& prefix, const fs::path& out, const std:
     fmt::print("  every job is done ({} reused); aggregating here\n", done.reused);
     return false;
   }
-  Fnv1a64 hash;
-  hash.Update(out.string());
-  SlurmSubmission slurm(prefix + "-" + hash.hex().substr(0, 8), out / "slurm", options, aida);
-  // Two submissions into one --out would clear each other's jobs.
-  for (const auto& [task, state] : QueryTasks(slurm.name(), out / "slurm")) {
-    if (IsActive(state.state)) {
-      throw InputError({"--out", 0, ""}, fmt::format("{}: an earlier Slurm submission into it is still running (job {} {}); wait for it "
-                                                     "(squeue -n {}) or cancel it (scancel -n {})",
-                                                     out.string(), task, state.state, slurm.name(), slurm.name()));
-    }
-  }
+  SlurmSubmission slurm(SlurmJobName(prefix, out), out / "slurm", options, aida);
   std::vector<SlurmArray> arrays;
   std::vector<std::string> ids;
   std::string submitted;

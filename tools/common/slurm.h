@@ -76,12 +76,20 @@ class SlurmSubmission {
   std::string aida_;
 };
 
+// The job name of a command's Slurm submissions into `out`: "<prefix>-<8 hex digits of out's path>".
+std::string SlurmJobName(const std::string& prefix, const std::filesystem::path& out);
+
+// Refuses (InputError naming --out) while a Slurm submission into `out` still has a job pending or running,
+// other than the one this process runs in ($SLURM_JOB_ID, the aggregation): a second run into the same
+// --out would clear that submission's outputs, and its removal of stale temporary files cannot tell a dead
+// writer from a live one on another node. Nothing to check where nothing was submitted (no <out>/slurm).
+void RefuseWhileSubmissionActive(const std::string& prefix, const std::filesystem::path& out);
+
 // The whole Slurm path of a command whose work is `stages` of planned jobs (each stage's array starts after
 // the previous one's) followed by `aggregate_argv` (the same command with the local executor, which finds
 // every job done and writes the results): submits the jobs not yet done under the job name
-// "<prefix>-<hash of out>", prints what it submitted, and follows it to the end unless `no_wait`, then
-// prints the aggregation's output. Refuses (InputError) while an earlier submission into `out` is still
-// active. Returns false, submitting nothing, when every job is already done: the caller aggregates itself.
+// SlurmJobName(prefix, out), prints what it submitted, and follows it to the end unless `no_wait`, then
+// prints the aggregation's output (the caller has checked RefuseWhileSubmissionActive). Returns false, submitting nothing, when every job is already done: the caller aggregates itself.
 bool RunStagesOnSlurm(const std::string& prefix, const std::filesystem::path& out, const std::string& aida,
                       const std::vector<std::pair<std::string, const std::vector<PlannedJob>*>>& stages,
                       const std::vector<std::string>& aggregate_argv, const SlurmOptions& options, bool no_wait, bool progress);
