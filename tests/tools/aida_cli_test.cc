@@ -278,9 +278,10 @@ TEST(AidaCli, HostileInputsAreRefusedBeforeAnyWork) {
   RunResult r;
   const std::string train = "train -q --data " + d + "/ds.aidads --discretisation " + d + "/disc.json ";
 
-  // Option values that parse but make no sense: usage errors (exit 2) that name the option.
+  // Option values that parse but make no sense, and options of another model (which would be ignored):
+  // usage errors (exit 2) that name the option.
   for (const std::string bad : {"--batch 0", "--epochs 0", "--epochs -3", "--lr nan", "--lr inf", "--seed -1", "--validation-fraction 1.0",
-                                 "--states 0"}) {
+                                 "--states 0", "--lambda 0.2", "--fit trajectory", "--flow-hidden 30"}) {
     r = RunAida(train + "--model bc-mlp " + bad + " --out " + d + "/bad.json");
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr(bad.substr(0, bad.find(' ')))) << bad;

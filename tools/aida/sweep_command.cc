@@ -1,11 +1,11 @@
 // `aida sweep --spec sweep.json --out DIR [--executor local|slurm]`: a grid of training runs (datasets x
 // models x seeds x any `aida train` options, each trained and evaluated offline and online as in `aida
-// paper`) and of SUMO runs (scenarios x models x shares x seeds x any `aida-sumo run` options), run as
+// paper`; an option under a model's name is an axis of that model only) and of SUMO runs (scenarios x models x shares x seeds x any `aida-sumo run` options), run as
 // planned jobs (common/job_plan.h) locally or as Slurm arrays, then one results table (results.csv in long
 // form, results.md averaged over seeds) and a figure per swept parameter. The spec is checked whole before
 // any work: an unknown key, an empty axis, a missing file is an error naming the key.
 //   {"datasets": {"default": "ds.aidads"}, "models": ["aida", "bc-mlp"], "seeds": 3,
-//    "train": {"--lambda": [0.2, 1.0]}, "evaluate": {"episodes": 100, "samples": 30},
+//    "train": {"--epochs": [200, 500], "aida": {"--lambda": [0.2, 1.0]}}, "evaluate": {"episodes": 100, "samples": 30},
 //    "sumo": {"scenarios": ["traffic.sumocfg"], "models": {"aida": "aida.json"}, "shares": [0.1, 0.3],
 //             "seeds": [1, 2], "end": 900, "options": {"--safety": ["none", "envelope"]}}}
 // Layout: <out>/discretisation/<dataset>/, runs/<dataset>/<model>/<parameters>/seed<k>/,
@@ -46,10 +46,11 @@ struct SweepArgs {
   bool quiet = false;
 };
 
-// A grid axis: an option and its values as they go on the command line.
+// A grid axis: an option and its values as they go on the command line, for every model or one.
 struct Axis {
   std::string option;
   std::vector<std::string> values;
+  std::string model;  // empty: every model of the grid
 };
 
 struct TrainSpec {
@@ -167,7 +168,7 @@ class SpecReader {
     for (const auto& [option, values] : j.items()) {
       if (option.rfind("--", 0) != 0 || option.size() < 3) Fail(Join(key, option), "options are written with their dashes, e.g. \"--lambda\"");
       if (managed.count(option)) Fail(Join(key, option), "is set by the sweep itself");
-      axes.push_back({option, Values(values, Join(key, option))});
+      axes.push_back({option, Values(values, Join(key, option)), ""});
     }
     return axes;
   }
@@ -199,7 +200,27 @@ Spec ReadSpec(const std::string& file, const std::string& aida) {
       t.models.push_back(m);
     }
     t.seeds = j.contains("seeds") ? r.Seeds(j["seeds"], "seeds") : std::vector<int>{0};
-    if (j.contains("train")) t.axes = r.Axes(j["train"], "train", {"--model", "--data", "--discretisation", "--seed", "--out", "-q", "--quiet"});
+    if (j.contains("train")) {
+      // {"--option": [values]} for every model, {"<model>": {"--option": [values]}} for one.
+      const std::set<std::string> managed = {"--model", "--data", "--discretisation", "--seed", "--out", "-q", "--quiet"};
+      if (!j["train"].is_object()) r.Fail("train", "must be an object {\"--option\": [values], \"<model>\": {...}}");
+      json global = json::object();
+      for (const auto& [key, value] : j["train"].items()) {
+        if (key.rfind("--", 0) == 0) global[key] = value;
+      }
+      t.axes = r.Axes(global, "train", managed);
+      for (const auto& [key, value] : j["train"].items()) {
+        if (key.rfind("--", 0) == 0) continue;
+        if (std::find(t.models.begin(), t.models.end(), key) == t.models.end()) {
+          r.Fail("train." + key, "neither an option (\"--name\") nor one of the sweep's models");
+        }
+        for (Axis axis : r.Axes(value, "train." + key, managed)) {
+          if (global.contains(axis.option)) r.Fail("train." + key + "." + axis.option, "is also an axis of every model");
+          axis.model = key;
+          t.axes.push_back(std::move(axis));
+        }
+      }
+    }
     if (j.contains("evaluate")) {
       r.OnlyKeys(j["evaluate"], "evaluate", {"episodes", "samples"});
       if (j["evaluate"].contains("episodes")) t.episodes = r.PositiveInt(j["evaluate"]["episodes"], "evaluate.episodes");
@@ -251,13 +272,15 @@ Spec ReadSpec(const std::string& file, const std::string& aida) {
 
 // --- the grid ------------------------------------------------------------------------------------------
 
-// Every combination of the axes' values, the first axis slowest.
-std::vector<std::vector<std::string>> Combinations(const std::vector<Axis>& axes) {
+// Every combination of the values of the axes that apply to `model` (all of them for an empty model), the
+// first axis slowest; an axis of another model gets the empty value, which is not passed on.
+std::vector<std::vector<std::string>> Combinations(const std::vector<Axis>& axes, const std::string& model = "") {
   std::vector<std::vector<std::string>> out = {{}};
   for (const Axis& axis : axes) {
+    const bool applies = axis.model.empty() || model.empty() || axis.model == model;
     std::vector<std::vector<std::string>> next;
     for (const auto& prefix : out) {
-      for (const std::string& v : axis.values) {
+      for (const std::string& v : applies ? axis.values : std::vector<std::string>{""}) {
         next.push_back(prefix);
         next.back().push_back(v);
       }
@@ -270,7 +293,9 @@ std::vector<std::vector<std::string>> Combinations(const std::vector<Axis>& axes
 // A folder name for one combination: "lambda=0.2,epochs=50", or "default" without axes.
 std::string Tag(const std::vector<Axis>& axes, const std::vector<std::string>& values) {
   std::string tag;
-  for (std::size_t i = 0; i < axes.size(); ++i) tag += fmt::format("{}{}={}", i ? "," : "", axes[i].option.substr(2), values[i]);
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    if (!values[i].empty()) tag += fmt::format("{}{}={}", tag.empty() ? "" : ",", axes[i].option.substr(2), values[i]);
+  }
   for (char& c : tag) {
     if (c == '/' || c == ' ' || c == '\t') c = '_';
   }
@@ -319,13 +344,15 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
       g.fits.push_back(Plan("discretisation " + name, {{aida, "discretise", "--data", file.string(), "--out", disc.string(), "--seed", "0"}},
                             disc_dir, dataset.content_hash, AIDA_CODE_VERSION));
       for (const std::string& model : t.models) {
-        for (const auto& values : Combinations(t.axes)) {
+        for (const auto& values : Combinations(t.axes, model)) {
           for (int seed : t.seeds) {
             TrainCell c{name, model, values, seed, out / "runs" / name / model / Tag(t.axes, values) / fmt::format("seed{}", seed), {}};
             c.model_file = c.dir / fmt::format("{}-seed{}.json", model, seed);
             std::vector<std::string> train = {aida, "train", "-q", "--model", model, "--data", file.string(), "--discretisation", disc.string(),
                                               "--seed", std::to_string(seed), "--out", c.model_file.string()};
-            for (std::size_t i = 0; i < t.axes.size(); ++i) train.insert(train.end(), {t.axes[i].option, values[i]});
+            for (std::size_t i = 0; i < t.axes.size(); ++i) {
+              if (!values[i].empty()) train.insert(train.end(), {t.axes[i].option, values[i]});
+            }
             const std::vector<std::string> offline = {aida, "evaluate", "offline", "-q", "--data", file.string(), "--model", c.model_file.string(),
                                                       "--out", c.dir.string(), "--seed", std::to_string(seed), "--trace-seed", "0",
                                                       "--samples", std::to_string(t.samples)};
@@ -464,13 +491,14 @@ int WriteResults(const Spec& spec, const Grid& g, const fs::path& out, int paral
           csv += fmt::format("train,{},{},{},{},{},{},{}\n", c.dataset, c.model, CsvParameters(tag), c.seed, group, paper::MetricKey(m), v);
           cells[{c.dataset, c.model, tag}][group][m].push_back(v);
           for (std::size_t a = 0; a < t.axes.size(); ++a) {
+            if (c.values[a].empty()) continue;  // an axis of another model
             by_axis[a][m][group][fmt::format("{} ({})", paper::DisplayName(c.model), c.dataset)][c.values[a]].push_back(v);
           }
         }
       }
     }
-    md += fmt::format("## Training runs\n\n{} dataset(s) x {} model(s) x {} parameter combination(s) x {} seed(s); mean ± sd over seeds.\n\n",
-                      t.datasets.size(), t.models.size(), Combinations(t.axes).size(), t.seeds.size());
+    md += fmt::format("## Training runs\n\n{} run(s): {} dataset(s) x {} model(s) x their parameter combinations x {} seed(s); mean ± sd over seeds.\n\n",
+                      g.train.size(), t.datasets.size(), t.models.size(), t.seeds.size());
     md += "| dataset | model | parameters | group | MAE IQM (m/s²) | ADE IQM (m) | collisions % |\n|---|---|---|---|---:|---:|---:|\n";
     for (const auto& [key, by_group] : cells) {
       for (const auto& [group, m] : by_group) {
@@ -519,7 +547,7 @@ int WriteResults(const Spec& spec, const Grid& g, const fs::path& out, int paral
                         paper::MeanSd(m.at("mean_speed_mps"), 2), paper::MeanSd(percent, 2));
     }
     md += "\n";
-    std::vector<Axis> axes = {{"--share", s.shares}};
+    std::vector<Axis> axes = {{"--share", s.shares, ""}};
     axes.insert(axes.end(), s.axes.begin(), s.axes.end());
     for (std::size_t a = 0; a < axes.size(); ++a) {
       if (axes[a].values.size() < 2) continue;

@@ -356,6 +356,17 @@ CommandRunner RegisterTrain(CLI::App& app) {
   cmd->get_option("--weight-decay")->check(aida::cli_checks::FiniteIn(0));
   cmd->get_option("--validation-fraction")->check(aida::cli_checks::FractionBelowOne());
   cmd->get_option("--validation-seed")->check(aida::cli_checks::Seed());
+  // An option of one model given to another would be ignored without a word (a sweep's axis would then
+  // train the same model several times): refused as a usage error, by the "AIDA:"/"IDM:" of its help.
+  cmd->callback([cmd, a] {
+    for (const CLI::Option* o : cmd->get_options()) {
+      const std::string& help = o->get_description();
+      const std::string owner = help.rfind("AIDA:", 0) == 0 ? "aida" : help.rfind("IDM:", 0) == 0 ? "idm" : "";
+      if (o->count() > 0 && !owner.empty() && a->model != owner) {
+        throw CLI::ValidationError(o->get_name(), fmt::format("applies to --model {} only, not {}", owner, a->model));
+      }
+    }
+  });
   return [a] { return RunTrain(*a); };
 }
 
