@@ -168,7 +168,7 @@ TEST_F(SlurmCluster, TwoAxisSweepOnSlurmEqualsLocalAndAggregatesAfterNoWait) {
   {
     std::ofstream spec(dir_ / "sweep.json");
     spec << R"({"datasets": {"scene": ")" << data << R"("}, "models": ["bc-mlp", "aida"], "seeds": 2,
-               "train": {"--epochs": [2, 3]}, "evaluate": {"episodes": 4, "samples": 5}})";
+               "train": {"--epochs": [2, 3], "aida": {"--lambda": [0.5]}}, "evaluate": {"episodes": 4, "samples": 5}})";
   }
   const std::string sweep = "sweep --spec " + d + "/sweep.json --jobs 2 --out " + d + "/";
   RunResult r = RunAida(sweep + "local -q");
@@ -177,6 +177,10 @@ TEST_F(SlurmCluster, TwoAxisSweepOnSlurmEqualsLocalAndAggregatesAfterNoWait) {
   r = RunAida(sweep + "slurm -q --executor slurm");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ReadWholeFile(dir_ / "slurm/results.csv"), ReadWholeFile(dir_ / "local/results.csv"));
+  // The axis under a model's name is that model's only.
+  const std::string results = ReadWholeFile(dir_ / "local/results.csv");
+  EXPECT_THAT(results, HasSubstr("train,scene,aida,epochs=2;lambda=0.5,0,"));
+  EXPECT_THAT(results, HasSubstr("train,scene,bc-mlp,epochs=2,0,"));
   EXPECT_TRUE(fs::exists(dir_ / "slurm/figures/train_epochs_mae_iqm_mps2_dense.png") ||
               fs::exists(dir_ / "slurm/figures/train_epochs_mae_iqm_mps2_sparse.png"));
 
