@@ -378,7 +378,7 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
                          out / "sumo" / scenario.stem().string() / model / ("share" + share) / Tag(s.axes, values) / fmt::format("seed{}", seed)};
               std::vector<std::string> run = {spec.aida_sumo, "run", "-q", "-c", scenario.string(), "--share", share, "--share-model", file.string(),
                                               "--seed", std::to_string(seed), "--end", s.end_s, "--out", c.dir.string()};
-              for (std::size_t i = 0; i < s.axes.size(); ++i) run.insert(run.end(), {s.axes[i].option, s.axes[i].values.empty() ? "" : values[i]});
+              for (std::size_t i = 0; i < s.axes.size(); ++i) run.insert(run.end(), {s.axes[i].option, values[i]});
               g.jobs.push_back(Plan(fmt::format("sumo {} {} share {} {} seed {}", c.scenario, model, share, Tag(s.axes, values), seed), {run}, c.dir,
                                     inputs, AIDA_CODE_VERSION));
               g.sumo.push_back(std::move(c));

@@ -182,7 +182,8 @@ std::string SlurmSubmission::SubmitFinal(const std::string& stage, const std::ve
   return Sbatch(args);
 }
 
-void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, bool progress) const {
+void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, const fs::path& final_output,
+                             bool progress) const {
   std::set<std::string> ours = {final_job};
   long total = 0;
   for (const SlurmArray& a : arrays) {
@@ -247,8 +248,9 @@ void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::s
   if (!failures.empty()) throw InputError({"slurm", 0, ""}, "tasks failed (finished ones are kept; rerun to resume):" + failures);
   const auto f = last.find(final_job);
   if (!final_job.empty() && (f == last.end() || f->second.state != "COMPLETED")) {
-    throw InputError({"slurm", 0, ""}, fmt::format("the final job {} {}", final_job,
-                                                   f == last.end() ? "is no longer known to squeue" : "ended " + f->second.state + " (" + f->second.reason + ")"));
+    throw InputError({"slurm", 0, ""}, fmt::format("the aggregation job {} {}; its output: {}", final_job,
+                                                   f == last.end() ? "is no longer known to squeue" : "ended " + f->second.state + " (" + f->second.reason + ")",
+                                                   final_output.string()));
   }
 }
 
@@ -304,7 +306,7 @@ bool RunStagesOnSlurm(const std::string& prefix, const fs::path& out, const std:
     return true;
   }
   std::fflush(stdout);
-  slurm.Follow(arrays, aggregate, progress);
+  slurm.Follow(arrays, aggregate, aggregate_output, progress);
   fmt::print("{}", ReadWholeFile(aggregate_output));
   fmt::print("  Slurm output of the aggregation: {}\n", aggregate_output.string());
   return true;

@@ -61,8 +61,10 @@ class SlurmSubmission {
 
   // Follows the arrays and then `final_job` until none is pending or running, showing done / running /
   // pending tasks with rate and ETA. Throws InputError listing every task that did not finish (its job id,
-  // Slurm's state and reason, the job's log and Slurm's output), and when the final job failed.
-  void Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, bool progress) const;
+  // Slurm's state and reason, the job's log and Slurm's output), and when the final job failed (with its
+  // output, `final_output`).
+  void Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, const std::filesystem::path& final_output,
+              bool progress) const;
 
   const std::string& name() const { return name_; }
 
