@@ -290,14 +290,25 @@ bool RunStagesOnSlurm(const std::string& prefix, const fs::path& out, const std:
   std::vector<SlurmArray> arrays;
   std::vector<std::string> ids;
   std::string submitted;
-  for (std::size_t i = 0; i < stages.size(); ++i) {
-    arrays.push_back(slurm.SubmitArray(stages[i].first, todo[i], {ids.empty() ? "" : ids.back()}));
-    if (!arrays.back().job_id.empty()) ids.push_back(arrays.back().job_id);
-    submitted += fmt::format("{} {} task(s){}, ", todo[i].size(), stages[i].first,
-                             arrays.back().job_id.empty() ? "" : " (array " + arrays.back().job_id + ")");
-  }
   fs::path aggregate_output;
-  const std::string aggregate = slurm.SubmitFinal("aggregate", aggregate_argv, ids, &aggregate_output);
+  std::string aggregate;
+  try {
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      arrays.push_back(slurm.SubmitArray(stages[i].first, todo[i], {ids.empty() ? "" : ids.back()}));
+      if (!arrays.back().job_id.empty()) ids.push_back(arrays.back().job_id);
+      submitted += fmt::format("{} {} task(s){}, ", todo[i].size(), stages[i].first,
+                               arrays.back().job_id.empty() ? "" : " (array " + arrays.back().job_id + ")");
+    }
+    aggregate = slurm.SubmitFinal("aggregate", aggregate_argv, ids, &aggregate_output);
+  } catch (const InputError&) {
+    // A half-made submission would run without its aggregation and block reruns: cancel what was submitted.
+    if (!ids.empty()) {
+      std::vector<std::string> cancel = {"scancel"};
+      cancel.insert(cancel.end(), ids.begin(), ids.end());
+      RunCapturing(cancel, out / "slurm");
+    }
+    throw;
+  }
   fmt::print("  submitted to Slurm as '{}': {}aggregation job {} ({} job(s) already done)\n", slurm.name(), submitted, aggregate, done.reused);
   if (no_wait) {
     fmt::print("  --no-wait: follow with `squeue -n {}`; the aggregation job writes the results into {}, and the same command\n"
