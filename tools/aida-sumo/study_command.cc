@@ -14,6 +14,7 @@
 
 #include "command.h"
 #include "common/job_pool.h"
+#include "common/run_summary.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/json_file.h"
@@ -23,6 +24,8 @@ namespace aida::sumo_cli {
 namespace {
 
 namespace fs = std::filesystem;
+using cli::ReadRunSummary;
+using Row = cli::RunSummary;
 
 struct StudyArgs {
   std::string config, out;
@@ -38,58 +41,6 @@ struct Cell {
   int seed = 0;
   fs::path dir;
 };
-
-// The quantities of one run's summary.json that the table shows.
-struct Row {
-  double contacts = 0, primary = 0, secondary = 0, cut_in = 0, sumo = 0, per_mvkm = 0, per_mvkm_primary = 0, intervention_rate = 0,
-         throughput = 0, speed = 0, headway_p10 = 0, headway_p50 = 0, headway_p90 = 0, sumo_headway_p50 = 0, bounded = 0;
-};
-
-double Value(const nlohmann::json& j, const std::string& key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
-}
-
-// j[key], or null when j has no such member (operator[] on a const json must not be given a missing key).
-const nlohmann::json& Member(const nlohmann::json& j, const std::string& key) {
-  static const nlohmann::json null;
-  return j.is_object() && j.contains(key) ? j[key] : null;
-}
-
-Row RowOf(const nlohmann::json& s) {
-  Row r;
-  const nlohmann::json& c = s.at("contacts");
-  r.contacts = Value(s, "collisions");
-  r.primary = Value(c, "primary");
-  r.secondary = Value(c, "secondary");
-  r.cut_in = Value(c, "cut_in");
-  r.sumo = Value(c, "sumo");
-  r.per_mvkm = Value(Member(c, "per_million_vehicle_km"), "all");
-  r.per_mvkm_primary = Value(Member(c, "per_million_vehicle_km"), "primary");
-  long steps = 0, interventions = 0;
-  for (const auto& [model, e] : s.at("envelope").at("by_model").items()) {
-    steps += e.at("agent_steps").get<long>();
-    interventions += e.at("interventions").get<long>();
-  }
-  r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;
-  r.throughput = Value(s, "throughput_veh_per_h");
-  r.speed = Value(Member(Member(s, "speed_mps"), "all"), "mean");
-  const nlohmann::json& headways = Member(s, "time_headway_s");
-  r.headway_p10 = Value(Member(headways, "controlled"), "p10");
-  r.headway_p50 = Value(Member(headways, "controlled"), "p50");
-  r.headway_p90 = Value(Member(headways, "controlled"), "p90");
-  r.sumo_headway_p50 = Value(Member(headways, "sumo"), "p50");
-  r.bounded = Value(s, "bounded_share");
-  return r;
-}
-
-// InputError naming the file when a summary lacks what the table needs (e.g. one of an older version).
-Row ReadRow(const fs::path& summary_path) {
-  try {
-    return RowOf(ReadJsonFile(summary_path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError({summary_path.string(), 0, "contacts/envelope"}, std::string("not a summary of this aida-sumo run: ") + e.what());
-  }
-}
 
 std::string Number(double v, int decimals) { return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, decimals); }
 
@@ -147,7 +98,7 @@ int RunStudy(const StudyArgs& a) {
   std::map<int, double> baseline_throughput;
   std::vector<Row> rows;
   for (const Cell& c : cells) {
-    rows.push_back(ReadRow(c.dir / "summary.json"));
+    rows.push_back(ReadRunSummary(c.dir / "summary.json"));
     if (c.file.empty()) baseline_throughput[c.seed] = rows.back().throughput;
   }
   std::ostringstream csv;

@@ -291,18 +291,15 @@ int RunPaper(const PaperArgs& a) {
       const fs::path dir = runs / v->name / fmt::format("seed{}", seed);
       const fs::path file = dir / fmt::format("{}-seed{}.json", v->name, seed);
       model_files[{v->name, seed}] = file;
-      std::vector<std::string> train = {aida, "train", "-q", "--model", v->model_type, "--data", data, "--discretisation",
-                                        v->k15 ? discretisation_k15 : discretisation, "--seed", std::to_string(seed), "--out", file.string()};
-      train.insert(train.end(), v->train_args.begin(), v->train_args.end());
-      if (a.epochs > 0 && v->model_type != "idm") train.insert(train.end(), {"--epochs", std::to_string(a.epochs)});
+      std::vector<std::string> train_args = v->train_args;
+      if (a.epochs > 0 && v->model_type != "idm") train_args.insert(train_args.end(), {"--epochs", std::to_string(a.epochs)});
       // The same held-out episodes for every model: the hold-out's seed is fixed, not the run's.
-      if (a.validation_fraction > 0) train.insert(train.end(), {"--validation-fraction", fmt::format("{}", a.validation_fraction), "--validation-seed", "0"});
-      const std::vector<std::string> offline = {aida, "evaluate", "offline", "-q", "--data", data, "--model", file.string(), "--out",
-                                                dir.string(), "--seed", std::to_string(seed), "--trace-seed", "0", "--samples",
-                                                std::to_string(a.samples)};
-      const std::vector<std::string> online = {aida, "evaluate", "online", "--data", data, "--model", file.string(), "--out", dir.string(),
-                                               "--seed", std::to_string(seed), "--episodes", std::to_string(a.episodes)};
-      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), {train, offline, online}, dir, dataset.content_hash, AIDA_CODE_VERSION));
+      if (a.validation_fraction > 0) {
+        train_args.insert(train_args.end(), {"--validation-fraction", fmt::format("{}", a.validation_fraction), "--validation-seed", "0"});
+      }
+      const auto commands = paper::SeedRunCommands({aida, v->model_type, data, v->k15 ? discretisation_k15 : discretisation, seed, file.string(),
+                                                    dir.string(), train_args, a.samples, a.episodes});
+      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), commands, dir, dataset.content_hash, AIDA_CODE_VERSION));
     }
   }
   // With Slurm: the discretisation's array, every model and seed's array after it, the aggregation after both.

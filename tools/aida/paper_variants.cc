@@ -69,4 +69,16 @@ std::string DisplayName(const std::string& model) {
   }
 }
 
+std::vector<std::vector<std::string>> SeedRunCommands(const SeedRunSpec& r) {
+  const std::string seed = std::to_string(r.seed);
+  std::vector<std::string> train = {r.aida, "train", "-q", "--model", r.model_type, "--data", r.data, "--discretisation", r.discretisation,
+                                    "--seed", seed, "--out", r.model_file};
+  train.insert(train.end(), r.train_args.begin(), r.train_args.end());
+  return {train,
+          {r.aida, "evaluate", "offline", "-q", "--data", r.data, "--model", r.model_file, "--out", r.dir, "--seed", seed, "--trace-seed", "0",
+           "--samples", std::to_string(r.samples)},
+          {r.aida, "evaluate", "online", "--data", r.data, "--model", r.model_file, "--out", r.dir, "--seed", seed, "--episodes",
+           std::to_string(r.episodes)}};
+}
+
 }  // namespace aida::cli::paper

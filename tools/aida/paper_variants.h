@@ -35,4 +35,17 @@ ModelVariant VariantByName(const std::string& name);
 
 std::string DisplayName(const std::string& model);  // "IDM", "BC-MLP", ..., "AIDA S=10"
 
+// One (model, seed) run as the protocol runs it: `aida train` (with `train_args` after the common options),
+// `aida evaluate offline` (the traced episodes shared by every seed, --samples sampled actions per step) and
+// `aida evaluate online` (--episodes per lane group), writing into `dir`. Shared by `aida paper` and
+// `aida sweep`, whose runs must be evaluated alike.
+struct SeedRunSpec {
+  std::string aida, model_type, data, discretisation;
+  int seed = 0;
+  std::string model_file, dir;
+  std::vector<std::string> train_args;
+  int samples = 30, episodes = 100;
+};
+std::vector<std::vector<std::string>> SeedRunCommands(const SeedRunSpec& run);
+
 }  // namespace aida::cli::paper

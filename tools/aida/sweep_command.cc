@@ -22,11 +22,14 @@
 #include "command.h"
 #include "common/cli_checks.h"
 #include "common/job_plan.h"
+#include "common/run_summary.h"
 #include "common/slurm.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/hash.h"
 #include "core/json_file.h"
+#include "core/number_text.h"
+#include "evaluation/statistics.h"
 #include "paper_figures.h"
 #include "paper_report.h"
 #include "paper_results.h"
@@ -62,8 +65,7 @@ struct TrainSpec {
 };
 
 struct SumoSpec {
-  std::vector<fs::path> scenarios;
-  std::map<std::string, fs::path> models;  // name -> model file
+  std::map<std::string, fs::path> scenarios, models;  // name -> configuration / model file
   std::vector<std::string> shares;
   std::vector<int> seeds;
   std::string end_s = "900";
@@ -239,13 +241,12 @@ Spec ReadSpec(const std::string& file, const std::string& aida) {
       if (!s.contains(key)) r.Fail(std::string("sumo.") + key, "missing");
     }
     SumoSpec u;
-    for (const auto& [name, p] : r.NamedFiles(s["scenarios"], "sumo.scenarios", base)) u.scenarios.push_back(p);
+    u.scenarios = r.NamedFiles(s["scenarios"], "sumo.scenarios", base);
     u.models = r.NamedFiles(s["models"], "sumo.models", base);
     u.shares = r.Values(s["shares"], "sumo.shares");
     for (const std::string& share : u.shares) {
-      char* end = nullptr;
-      const double v = std::strtod(share.c_str(), &end);
-      if (end == share.c_str() || *end != '\0' || !(v > 0 && v <= 1)) r.Fail("sumo.shares", "'" + share + "' is not a share in (0, 1]");
+      const std::optional<double> v = ParseFiniteNumber(share);
+      if (!v || !(*v > 0 && *v <= 1)) r.Fail("sumo.shares", "'" + share + "' is not a share in (0, 1]");
     }
     u.seeds = s.contains("seeds") ? r.Seeds(s["seeds"], "sumo.seeds") : std::vector<int>{1};
     if (s.contains("end")) {
@@ -348,17 +349,13 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
           for (int seed : t.seeds) {
             TrainCell c{name, model, values, seed, out / "runs" / name / model / Tag(t.axes, values) / fmt::format("seed{}", seed), {}};
             c.model_file = c.dir / fmt::format("{}-seed{}.json", model, seed);
-            std::vector<std::string> train = {aida, "train", "-q", "--model", model, "--data", file.string(), "--discretisation", disc.string(),
-                                              "--seed", std::to_string(seed), "--out", c.model_file.string()};
+            std::vector<std::string> train_args;
             for (std::size_t i = 0; i < t.axes.size(); ++i) {
-              if (!values[i].empty()) train.insert(train.end(), {t.axes[i].option, values[i]});
+              if (!values[i].empty()) train_args.insert(train_args.end(), {t.axes[i].option, values[i]});
             }
-            const std::vector<std::string> offline = {aida, "evaluate", "offline", "-q", "--data", file.string(), "--model", c.model_file.string(),
-                                                      "--out", c.dir.string(), "--seed", std::to_string(seed), "--trace-seed", "0",
-                                                      "--samples", std::to_string(t.samples)};
-            const std::vector<std::string> online = {aida, "evaluate", "online", "--data", file.string(), "--model", c.model_file.string(),
-                                                     "--out", c.dir.string(), "--seed", std::to_string(seed), "--episodes", std::to_string(t.episodes)};
-            g.jobs.push_back(Plan(fmt::format("{} {} {} seed {}", name, model, Tag(t.axes, values), seed), {train, offline, online}, c.dir,
+            const auto commands = paper::SeedRunCommands({aida, model, file.string(), disc.string(), seed, c.model_file.string(), c.dir.string(),
+                                                          train_args, t.samples, t.episodes});
+            g.jobs.push_back(Plan(fmt::format("{} {} {} seed {}", name, model, Tag(t.axes, values), seed), commands, c.dir,
                                   dataset.content_hash, AIDA_CODE_VERSION));
             g.train.push_back(std::move(c));
           }
@@ -368,14 +365,14 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
   }
   if (spec.sumo) {
     const SumoSpec& s = *spec.sumo;
-    for (const fs::path& scenario : s.scenarios) {
+    for (const auto& [scenario_name, scenario] : s.scenarios) {
       for (const auto& [model, file] : s.models) {
         const std::string inputs = FileHash(scenario) + "/" + FileHash(file);
         for (const std::string& share : s.shares) {
           for (const auto& values : Combinations(s.axes)) {
             for (int seed : s.seeds) {
-              SumoCell c{scenario.stem().string(), model, share, values, seed,
-                         out / "sumo" / scenario.stem().string() / model / ("share" + share) / Tag(s.axes, values) / fmt::format("seed{}", seed)};
+              SumoCell c{scenario_name, model, share, values, seed,
+                         out / "sumo" / scenario_name / model / ("share" + share) / Tag(s.axes, values) / fmt::format("seed{}", seed)};
               std::vector<std::string> run = {spec.aida_sumo, "run", "-q", "-c", scenario.string(), "--share", share, "--share-model", file.string(),
                                               "--seed", std::to_string(seed), "--end", s.end_s, "--out", c.dir.string()};
               for (std::size_t i = 0; i < s.axes.size(); ++i) run.insert(run.end(), {s.axes[i].option, values[i]});
@@ -395,60 +392,16 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
 
 const std::vector<paper::Metric> kTrainMetrics = {paper::Metric::kMaeIqm, paper::Metric::kAdeIqm, paper::Metric::kCollisionRate};
 
-struct SumoResult {
-  double contacts = 0, primary = 0, throughput = 0, speed = 0, intervention_rate = 0;
-};
-const std::vector<std::pair<std::string, double SumoResult::*>> kSumoMetrics = {
-    {"contacts", &SumoResult::contacts},           {"primary_contacts", &SumoResult::primary}, {"throughput_veh_per_h", &SumoResult::throughput},
-    {"mean_speed_mps", &SumoResult::speed},        {"intervention_rate", &SumoResult::intervention_rate}};
-
-double NumberOr(const json& j, const std::vector<std::string>& path) {
-  const json* at = &j;
-  for (const std::string& key : path) {
-    if (!at->is_object() || !at->contains(key)) return std::nan("");
-    at = &(*at)[key];
-  }
-  return at->is_number() ? at->get<double>() : std::nan("");
-}
-
-SumoResult ReadSumoResult(const fs::path& summary_file) {
-  const json s = ReadJsonFile(summary_file);
-  SumoResult r;
-  r.contacts = NumberOr(s, {"collisions"});
-  r.primary = NumberOr(s, {"contacts", "primary"});
-  r.throughput = NumberOr(s, {"throughput_veh_per_h"});
-  r.speed = NumberOr(s, {"speed_mps", "all", "mean"});
-  double steps = 0, interventions = 0;
-  if (s.contains("envelope") && s["envelope"].contains("by_model")) {
-    for (const auto& [model, e] : s["envelope"]["by_model"].items()) {
-      steps += NumberOr(e, {"agent_steps"});
-      interventions += NumberOr(e, {"interventions"});
-    }
-  }
-  r.intervention_rate = steps > 0 ? interventions / steps : 0.0;
-  if (std::isnan(r.contacts) || std::isnan(r.throughput)) {
-    throw InputError({summary_file.string(), 0, "collisions/throughput_veh_per_h"}, "not a summary of an aida-sumo run");
-  }
-  return r;
-}
-
-double Mean(const std::vector<double>& v) {
-  double sum = 0;
-  for (double x : v) sum += x;
-  return v.empty() ? std::nan("") : sum / static_cast<double>(v.size());
-}
+const std::vector<std::pair<std::string, double RunSummary::*>> kSumoMetrics = {
+    {"contacts", &RunSummary::contacts},      {"primary_contacts", &RunSummary::primary}, {"throughput_veh_per_h", &RunSummary::throughput},
+    {"mean_speed_mps", &RunSummary::speed},   {"intervention_rate", &RunSummary::intervention_rate}};
 
 // Figures of one swept parameter: the metric's mean (over seeds and the other axes' values) per value,
 // one line per `series` key. Numbers on x when every value is a number, else the values as labels.
 paper::Figure ParameterFigure(const fs::path& dir, const std::string& name, const std::string& title, const std::string& option,
                               const std::vector<std::string>& values, const std::string& y_label,
                               const std::map<std::string, std::map<std::string, std::vector<double>>>& by_series_value) {
-  bool numeric = true;
-  for (const std::string& v : values) {
-    char* end = nullptr;
-    std::strtod(v.c_str(), &end);
-    numeric = numeric && end != v.c_str() && *end == '\0';
-  }
+  const bool numeric = std::all_of(values.begin(), values.end(), [](const std::string& v) { return ParseFiniteNumber(v).has_value(); });
   std::vector<std::pair<double, std::string>> tics;
   std::vector<paper::Series> series;
   for (const auto& [key, by_value] : by_series_value) {
@@ -456,7 +409,7 @@ paper::Figure ParameterFigure(const fs::path& dir, const std::string& name, cons
     for (std::size_t i = 0; i < values.size(); ++i) {
       const auto it = by_value.find(values[i]);
       if (it == by_value.end()) continue;
-      s.points.push_back({numeric ? std::stod(values[i]) : static_cast<double>(i), Mean(it->second)});
+      s.points.push_back({numeric ? *ParseFiniteNumber(values[i]) : static_cast<double>(i), evaluation::Mean(it->second)});
     }
     std::sort(s.points.begin(), s.points.end());
     series.push_back(std::move(s));
@@ -525,7 +478,7 @@ int WriteResults(const Spec& spec, const Grid& g, const fs::path& out, int paral
     // axis (0: share, 1..: options) -> metric -> "model (scenario)" -> value -> values
     std::map<std::size_t, std::map<std::string, std::map<std::string, std::map<std::string, std::vector<double>>>>> by_axis;
     for (const SumoCell& c : g.sumo) {
-      const SumoResult r = ReadSumoResult(c.dir / "summary.json");
+      const RunSummary r = ReadRunSummary(c.dir / "summary.json");
       const std::string tag = Tag(s.axes, c.values);
       for (const auto& [metric, member] : kSumoMetrics) {
         csv += fmt::format("sumo,{},{},share={};{},{},,{},{}\n", c.scenario, c.model, c.share, CsvParameters(tag), c.seed, metric, r.*member);

@@ -1,0 +1,67 @@
+#include "common/run_summary.h"
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/json_file.h"
+
+namespace aida::cli {
+
+namespace {
+
+double Value(const nlohmann::json& j, const std::string& key) {
+  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+// j[key], or null when j has no such member (operator[] on a const json must not be given a missing key).
+const nlohmann::json& Member(const nlohmann::json& j, const std::string& key) {
+  static const nlohmann::json null;
+  return j.is_object() && j.contains(key) ? j[key] : null;
+}
+
+RunSummary SummaryOf(const nlohmann::json& s) {
+  RunSummary r;
+  const nlohmann::json& c = s.at("contacts");
+  r.contacts = Value(s, "collisions");
+  r.primary = Value(c, "primary");
+  r.secondary = Value(c, "secondary");
+  r.cut_in = Value(c, "cut_in");
+  r.sumo = Value(c, "sumo");
+  r.per_mvkm = Value(Member(c, "per_million_vehicle_km"), "all");
+  r.per_mvkm_primary = Value(Member(c, "per_million_vehicle_km"), "primary");
+  long steps = 0, interventions = 0;
+  for (const auto& [model, e] : s.at("envelope").at("by_model").items()) {
+    steps += e.at("agent_steps").get<long>();
+    interventions += e.at("interventions").get<long>();
+  }
+  r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;
+  r.throughput = Value(s, "throughput_veh_per_h");
+  r.speed = Value(Member(Member(s, "speed_mps"), "all"), "mean");
+  const nlohmann::json& headways = Member(s, "time_headway_s");
+  r.headway_p10 = Value(Member(headways, "controlled"), "p10");
+  r.headway_p50 = Value(Member(headways, "controlled"), "p50");
+  r.headway_p90 = Value(Member(headways, "controlled"), "p90");
+  r.sumo_headway_p50 = Value(Member(headways, "sumo"), "p50");
+  r.bounded = Value(s, "bounded_share");
+  return r;
+}
+
+}  // namespace
+
+RunSummary ReadRunSummary(const std::filesystem::path& summary_path) {
+  RunSummary r;
+  try {
+    r = SummaryOf(ReadJsonFile(summary_path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError({summary_path.string(), 0, "contacts/envelope"}, std::string("not a summary of this aida-sumo run: ") + e.what());
+  }
+  if (std::isnan(r.contacts) || std::isnan(r.throughput)) {
+    throw InputError({summary_path.string(), 0, "collisions/throughput_veh_per_h"}, "not a summary of this aida-sumo run");
+  }
+  return r;
+}
+
+}  // namespace aida::cli

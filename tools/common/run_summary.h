@@ -1,0 +1,19 @@
+// What the tables of `aida-sumo study` and `aida sweep` read from one `aida-sumo run`'s summary.json.
+#pragma once
+
+#include <filesystem>
+
+namespace aida::cli {
+
+// Counts, rates and headways of one run; NaN where the summary has no such value (e.g. no controlled
+// headways in a run without model cars).
+struct RunSummary {
+  double contacts = 0, primary = 0, secondary = 0, cut_in = 0, sumo = 0, per_mvkm = 0, per_mvkm_primary = 0, intervention_rate = 0,
+         throughput = 0, speed = 0, headway_p10 = 0, headway_p50 = 0, headway_p90 = 0, sumo_headway_p50 = 0, bounded = 0;
+};
+
+// InputError naming the file when it is not a summary of this aida-sumo (one of an older version, say):
+// the contacts, the envelope's counts, the collisions and the throughput must be there.
+RunSummary ReadRunSummary(const std::filesystem::path& summary_path);
+
+}  // namespace aida::cli
