@@ -13,6 +13,7 @@
 #include "common/cli_checks.h"
 #include "core/atomic_file.h"
 #include "core/child_process.h"
+#include "core/delimited_text.h"
 #include "core/error.h"
 #include "core/hash.h"
 #include "core/interrupt.h"
@@ -57,11 +58,6 @@ std::string ShellQuoted(const std::string& word) {
   return q + "'";
 }
 
-std::string Trimmed(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r\n"), last = s.find_last_not_of(" \t\r\n");
-  return first == std::string::npos ? "" : s.substr(first, last - first + 1);
-}
-
 // A batch script that execs one command.
 void WriteScript(const fs::path& file, const std::vector<std::string>& argv, const std::string& tail) {
   std::string line = "exec";
@@ -77,6 +73,71 @@ std::string Dependency(const std::vector<std::string>& after) {
   }
   return ids.empty() ? "" : "--dependency=afterok:" + ids;
 }
+
+struct SlurmTaskState {
+  std::string state, reason;
+};
+
+// True for the states in which a job may still run (pending, running, completing, configuring, suspended...).
+bool IsActive(const std::string& state) {
+  static const std::set<std::string> kActive = {"PENDING", "RUNNING", "COMPLETING", "CONFIGURING", "SUSPENDED", "REQUEUED", "RESIZING", "SIGNALING", "STAGE_OUT"};
+  return kActive.count(state) > 0;
+}
+
+// The state of every task of the jobs named `name` that squeue still knows: "ID_INDEX" or "ID" -> state
+// and reason, e.g. {"41_3", {"FAILED", "NonZeroExitCode"}}.
+std::vector<std::pair<std::string, SlurmTaskState>> QueryTasks(const std::string& name, const fs::path& scratch) {
+  // By name, with every state: a job id squeue has already forgotten is simply absent (by id it would fail).
+  const Captured c = RunCapturing({"squeue", "-h", "-r", "-t", "all", "-n", name, "-o", "%i|%T|%r"}, scratch);
+  if (c.status != 0) throw InputError({"squeue", 0, ""}, fmt::format("exited with {}: {}", c.status, Trim(c.output)));
+  std::vector<std::pair<std::string, SlurmTaskState>> tasks;
+  std::stringstream lines(c.output);
+  for (std::string line; std::getline(lines, line);) {
+    const std::vector<std::string_view> f = SplitFields(line, '|');
+    if (f.size() == 3) tasks.push_back({std::string(f[0]), {std::string(f[1]), std::string(f[2])}});
+  }
+  return tasks;
+}
+
+// One submitted array (or single job, for the aggregation) and the jobs of its tasks, in index order.
+struct SlurmArray {
+  std::string job_id;  // the array's job id
+  std::vector<const PlannedJob*> jobs;
+  std::filesystem::path output_pattern;  // Slurm's own output, %A_%a
+};
+
+class SlurmSubmission {
+ public:
+  // Every job of this submission gets the job name `name` (squeue -n follows them); its files go to `dir`.
+  SlurmSubmission(std::string name, std::filesystem::path dir, SlurmOptions options, std::string aida_program);
+
+  // Submits `jobs` (cleared for their run) as one array that starts after every array in `after` ended well.
+  // Returns the array (empty job id when `jobs` is empty: nothing to run).
+  SlurmArray SubmitArray(const std::string& stage, const std::vector<const PlannedJob*>& jobs, const std::vector<std::string>& after);
+
+  // Submits one command that runs after `after` ended well and is cancelled by Slurm if they did not
+  // (--kill-on-invalid-dep=yes). Returns its job id; its output goes to *output.
+  std::string SubmitFinal(const std::string& stage, const std::vector<std::string>& argv, const std::vector<std::string>& after,
+                          std::filesystem::path* output);
+
+  // Follows the arrays and then `final_job` until none is pending or running, showing done / running /
+  // pending tasks with rate and ETA. Throws InputError listing every task that did not finish (its job id,
+  // Slurm's state and reason, the job's log and Slurm's output), and when the final job failed (with its
+  // output, `final_output`).
+  void Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, const std::filesystem::path& final_output,
+              bool progress) const;
+
+  const std::string& name() const { return name_; }
+
+ private:
+  std::vector<std::string> CommonArguments(const std::string& stage) const;
+  std::string Sbatch(const std::vector<std::string>& arguments) const;
+
+  std::string name_;
+  std::filesystem::path dir_;
+  SlurmOptions options_;
+  std::string aida_;
+};
 
 }  // namespace
 
@@ -105,25 +166,6 @@ void CheckExecutor(const ExecutorArgs& a) {
   }
 }
 
-bool IsActive(const std::string& state) {
-  static const std::set<std::string> kActive = {"PENDING", "RUNNING", "COMPLETING", "CONFIGURING", "SUSPENDED", "REQUEUED", "RESIZING", "SIGNALING", "STAGE_OUT"};
-  return kActive.count(state) > 0;
-}
-
-std::vector<std::pair<std::string, SlurmTaskState>> QueryTasks(const std::string& name, const fs::path& scratch) {
-  // By name, with every state: a job id squeue has already forgotten is simply absent (by id it would fail).
-  const Captured c = RunCapturing({"squeue", "-h", "-r", "-t", "all", "-n", name, "-o", "%i|%T|%r"}, scratch);
-  if (c.status != 0) throw InputError({"squeue", 0, ""}, fmt::format("exited with {}: {}", c.status, Trimmed(c.output)));
-  std::vector<std::pair<std::string, SlurmTaskState>> tasks;
-  std::stringstream lines(c.output);
-  for (std::string line; std::getline(lines, line);) {
-    const auto a = line.find('|'), b = line.find('|', a == std::string::npos ? a : a + 1);
-    if (a == std::string::npos || b == std::string::npos) continue;
-    tasks.push_back({Trimmed(line.substr(0, a)), {Trimmed(line.substr(a + 1, b - a - 1)), Trimmed(line.substr(b + 1))}});
-  }
-  return tasks;
-}
-
 SlurmSubmission::SlurmSubmission(std::string name, fs::path dir, SlurmOptions options, std::string aida_program)
     : name_(std::move(name)), dir_(std::move(dir)), options_(std::move(options)), aida_(std::move(aida_program)) {
   fs::create_directories(dir_ / "logs");
@@ -141,7 +183,7 @@ std::vector<std::string> SlurmSubmission::CommonArguments(const std::string& sta
 
 std::string SlurmSubmission::Sbatch(const std::vector<std::string>& arguments) const {
   const Captured c = RunCapturing(arguments, dir_);
-  const std::string out = Trimmed(c.output);
+  const std::string out(Trim(c.output));
   const std::string id = out.substr(0, out.find(';'));  // --parsable: "id" or "id;cluster"
   if (c.status != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
     throw InputError({"sbatch", 0, ""}, fmt::format("submission failed (exit {}): {}", c.status, out));
@@ -152,7 +194,6 @@ std::string SlurmSubmission::Sbatch(const std::vector<std::string>& arguments) c
 SlurmArray SlurmSubmission::SubmitArray(const std::string& stage, const std::vector<const PlannedJob*>& jobs,
                                         const std::vector<std::string>& after) {
   SlurmArray array;
-  array.stage = stage;
   array.jobs = jobs;
   if (jobs.empty()) return array;
   const fs::path jobs_file = dir_ / (stage + ".jobs.json"), script = dir_ / (stage + ".sh");

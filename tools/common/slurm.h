@@ -37,47 +37,6 @@ void AddExecutorOptions(CLI::App& cmd, ExecutorArgs& args);
 // Before any work: with slurm, sbatch and squeue must be on PATH; --no-wait only with slurm. InputError.
 void CheckExecutor(const ExecutorArgs& args);
 
-// One submitted array (or single job, for the aggregation) and the jobs of its tasks, in index order.
-struct SlurmArray {
-  std::string job_id;  // the array's job id
-  std::string stage;   // e.g. "discretisation", "models"
-  std::vector<const PlannedJob*> jobs;
-  std::filesystem::path output_pattern;  // Slurm's own output, %A_%a
-};
-
-class SlurmSubmission {
- public:
-  // Every job of this submission gets the job name `name` (squeue -n follows them); its files go to `dir`.
-  SlurmSubmission(std::string name, std::filesystem::path dir, SlurmOptions options, std::string aida_program);
-
-  // Submits `jobs` (cleared for their run) as one array that starts after every array in `after` ended well.
-  // Returns the array (empty job id when `jobs` is empty: nothing to run).
-  SlurmArray SubmitArray(const std::string& stage, const std::vector<const PlannedJob*>& jobs, const std::vector<std::string>& after);
-
-  // Submits one command that runs after `after` ended well and is cancelled by Slurm if they did not
-  // (--kill-on-invalid-dep=yes). Returns its job id; its output goes to output().
-  std::string SubmitFinal(const std::string& stage, const std::vector<std::string>& argv, const std::vector<std::string>& after,
-                          std::filesystem::path* output);
-
-  // Follows the arrays and then `final_job` until none is pending or running, showing done / running /
-  // pending tasks with rate and ETA. Throws InputError listing every task that did not finish (its job id,
-  // Slurm's state and reason, the job's log and Slurm's output), and when the final job failed (with its
-  // output, `final_output`).
-  void Follow(const std::vector<SlurmArray>& arrays, const std::string& final_job, const std::filesystem::path& final_output,
-              bool progress) const;
-
-  const std::string& name() const { return name_; }
-
- private:
-  std::vector<std::string> CommonArguments(const std::string& stage) const;
-  std::string Sbatch(const std::vector<std::string>& arguments) const;
-
-  std::string name_;
-  std::filesystem::path dir_;
-  SlurmOptions options_;
-  std::string aida_;
-};
-
 // The job name of a command's Slurm submissions into `out`: "<prefix>-<8 hex digits of out's path>".
 std::string SlurmJobName(const std::string& prefix, const std::filesystem::path& out);
 
@@ -91,19 +50,10 @@ void RefuseWhileSubmissionActive(const std::string& prefix, const std::filesyste
 // the previous one's) followed by `aggregate_argv` (the same command with the local executor, which finds
 // every job done and writes the results): submits the jobs not yet done under the job name
 // SlurmJobName(prefix, out), prints what it submitted, and follows it to the end unless `no_wait`, then
-// prints the aggregation's output (the caller has checked RefuseWhileSubmissionActive). Returns false, submitting nothing, when every job is already done: the caller aggregates itself.
+// prints the aggregation's output (the caller has checked RefuseWhileSubmissionActive). Returns false,
+// submitting nothing, when every job is already done: the caller aggregates itself.
 bool RunStagesOnSlurm(const std::string& prefix, const std::filesystem::path& out, const std::string& aida,
                       const std::vector<std::pair<std::string, const std::vector<PlannedJob>*>>& stages,
                       const std::vector<std::string>& aggregate_argv, const SlurmOptions& options, bool no_wait, bool progress);
-
-// The state of every task of the jobs named `name` that squeue still knows: "ID_INDEX" or "ID" -> state
-// and reason, e.g. {"41_3", {"FAILED", "NonZeroExitCode"}}.
-struct SlurmTaskState {
-  std::string state, reason;
-};
-std::vector<std::pair<std::string, SlurmTaskState>> QueryTasks(const std::string& name, const std::filesystem::path& scratch);
-
-// True for the states in which a job may still run (pending, running, completing, configuring, suspended...).
-bool IsActive(const std::string& state);
 
 }  // namespace aida::cli
