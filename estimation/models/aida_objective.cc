@@ -8,6 +8,45 @@
 
 namespace aida::models {
 
+namespace {
+
+// y = M x (add = false) or y += M x (add = true) for a column-major S x S matrix M, the belief filter's
+// prediction and its adjoint. At S = 20 Eigen's general matrix-vector product spends more on set-up than on
+// its 400 multiply-adds, so: the paper's state counts (10, 20, 30) get a kernel with S fixed at compile
+// time, whose accumulators stay in registers, in two interleaved sets so that each chain of dependent
+// multiply-adds is half as long; any other S runs the same sums as a loop over the columns.
+template <int S, bool add>
+void FixedSquareProduct(const double* __restrict m, const double* __restrict x, double* __restrict y) {
+  double even[S] = {}, odd[S] = {};
+  for (int c = 0; c + 1 < S; c += 2) {
+    for (int r = 0; r < S; ++r) even[r] += m[c * S + r] * x[c];
+    for (int r = 0; r < S; ++r) odd[r] += m[(c + 1) * S + r] * x[c + 1];
+  }
+  if constexpr (S % 2 == 1) {
+    for (int r = 0; r < S; ++r) even[r] += m[(S - 1) * S + r] * x[S - 1];
+  }
+  for (int r = 0; r < S; ++r) y[r] = (add ? y[r] : 0.0) + (even[r] + odd[r]);
+}
+
+template <bool add>
+void SmallProduct(const Eigen::MatrixXd& m, const double* x, double* __restrict y) {
+  const Eigen::Index n = m.rows();
+  switch (n) {
+    case 10: return FixedSquareProduct<10, add>(m.data(), x, y);
+    case 20: return FixedSquareProduct<20, add>(m.data(), x, y);
+    case 30: return FixedSquareProduct<30, add>(m.data(), x, y);
+    default: break;
+  }
+  const double* __restrict column = m.data();
+  if (!add) std::fill(y, y + n, 0.0);
+  for (Eigen::Index c = 0; c < n; ++c, column += n) {
+    const double xc = x[c];
+    for (Eigen::Index r = 0; r < n; ++r) y[r] += column[r] * xc;
+  }
+}
+
+}  // namespace
+
 AidaBatch MakeAidaBatch(const std::vector<AidaSequence>& sequences, const std::vector<int>& indices, int num_actions) {
   AidaBatch batch;
   batch.episodes = indices;
@@ -61,6 +100,8 @@ void AidaObjective::Reserve(Eigen::Index columns) {
   log_policy_.resize(A, columns);
   belief_bar_.resize(S, columns);
   work_.resize(std::max(F, 2 * D), columns);
+  column_max_.resize(columns);
+  normaliser_.resize(columns);
   if (weights_.has_prediction()) {
     prediction_chain_.resize(S, weights_.prediction_steps + 1);
     prediction_l_bar_.resize(S, columns);
@@ -93,8 +134,9 @@ void AidaObjective::FlowForward(const AidaBatch& batch) {
     NetworkForward(network_double_, batch);
   }
   // x_i = (o_i - m_i) exp(-alpha_i); log|det dx/do| = -sum_i alpha_i, added to every state's log-likelihood.
-  x_.leftCols(N) = ((batch.observations - flow_out_.leftCols(D).transpose()).array() *
-                    (-flow_out_.rightCols(D).transpose()).array().exp()).matrix();
+  // The exponential over contiguous columns (vectorised), kept for the backward pass.
+  flow_scale_ = (-flow_out_.rightCols(D)).array().exp().matrix();
+  x_.leftCols(N) = ((batch.observations - flow_out_.leftCols(D).transpose()).array() * flow_scale_.transpose().array()).matrix();
 }
 
 void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
@@ -108,7 +150,16 @@ void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
   loglik_.leftCols(N).noalias() = plan_.quadratic * phi_.leftCols(N);
   if (layout_.has_flow()) loglik_.leftCols(N).rowwise() -= flow_out_.rightCols(layout_.obs_dim).rowwise().sum().transpose();
 
-  double observation_ll = 0;
+  // exp(l_t - max l_t) depends on the data and the observation model only, so it is taken for the whole
+  // batch at once, outside the sequential recursion; so is log sigma_t = max l_t + log z_t after it.
+  // Column by column: Eigen vectorises the exponential of a column minus a scalar, not of a matrix minus a
+  // broadcast row.
+  for (Eigen::Index j = 0; j < N; ++j) {
+    column_max_[j] = loglik_.col(j).maxCoeff();
+    scaled_.col(j) = (loglik_.col(j).array() - column_max_[j]).exp().matrix();
+  }
+  transition_t_.resize(plan_.transition.size());
+  for (std::size_t a = 0; a < plan_.transition.size(); ++a) transition_t_[a] = plan_.transition[a].transpose();
   for (int t = 0; t < batch.num_times(); ++t) {
     const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
     for (Eigen::Index i = 0; i < live; ++i) {
@@ -118,18 +169,19 @@ void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
         b = plan_.initial;
       } else {
         const Eigen::Index jp = batch.offsets[t - 1] + i;
-        b.noalias() = plan_.transition[batch.actions[jp]].transpose() * belief_.col(jp);
+        SmallProduct<false>(transition_t_[batch.actions[jp]], belief_.col(jp).data(), b.data());
       }
-      const double m = loglik_.col(j).maxCoeff();
       auto e = scaled_.col(j);
-      e = (loglik_.col(j).array() - m).exp().matrix();
       b.array() *= e.array();
       const double z = b.sum();
       b /= z;
       e /= z;
-      if (t > 0) observation_ll += m + std::log(z);
+      normaliser_[j] = z;
     }
   }
+  const Eigen::Index first = batch.offsets[std::min(1, batch.num_times())];  // the columns of t >= 1
+  const double observation_ll =
+      (column_max_.segment(first, N - first).array() + normaliser_.segment(first, N - first).array().log()).sum();
 
   log_policy_.leftCols(N).noalias() = plan_.q1().transpose() * belief_.leftCols(N);
   double policy_ll = 0;
@@ -205,26 +257,28 @@ void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& thet
   // The prediction term reads the log-likelihoods, so before the filter's pass turns them into dJ/dl.
   if (weights_.has_prediction()) PredictionBackward(batch);
 
-  // Filter, backwards in time (see the header for the step adjoint). loglik_ becomes dJ/dl_t.
-  for (int t = batch.num_times() - 1; t >= 0; --t) {
+  // Filter, backwards in time (see the header for the step adjoint): belief_bar_ becomes
+  // bbar - <bbar, b_t> + k_t and scaled_ becomes dJ/dp_t; dJ/dl_t and dJ/dp_0 follow after the pass.
+  for (int t = batch.num_times() - 1; t >= 1; --t) {
     const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
-    const double k_t = t > 0 ? weights_.lambda : 0.0;
     for (Eigen::Index i = 0; i < live; ++i) {
       const Eigen::Index j = begin + i;
-      const auto b = belief_.col(j);
       auto b_bar = belief_bar_.col(j);
-      b_bar.array() += k_t - b_bar.dot(b);
-      loglik_.col(j) = b_bar.cwiseProduct(b);
+      b_bar.array() += weights_.lambda - b_bar.dot(belief_.col(j));
       auto p_bar = scaled_.col(j);  // dJ/dp_t over the scaled likelihoods, which are not needed after this
       p_bar = b_bar.cwiseProduct(p_bar);
-      if (t == 0) {
-        adjoint_.initial += p_bar;
-      } else {
-        const Eigen::Index jp = batch.offsets[t - 1] + i;
-        belief_bar_.col(jp).noalias() += plan_.transition[batch.actions[jp]] * p_bar;
-      }
+      SmallProduct<true>(plan_.transition[batch.actions[batch.offsets[t - 1] + i]], p_bar.data(), belief_bar_.col(batch.offsets[t - 1] + i).data());
     }
   }
+  if (batch.num_times() > 0) {  // t = 0: no observation term (k_0 = 0), and p_0 is the initial state
+    const Eigen::Index live = batch.num_live(0);
+    auto b_bar = belief_bar_.leftCols(live);
+    const Eigen::RowVectorXd dot = b_bar.cwiseProduct(belief_.leftCols(live)).colwise().sum();
+    b_bar.rowwise() -= dot;
+    scaled_.leftCols(live) = b_bar.cwiseProduct(scaled_.leftCols(live));
+    adjoint_.initial += scaled_.leftCols(live).rowwise().sum();
+  }
+  loglik_.leftCols(N) = belief_bar_.leftCols(N).cwiseProduct(belief_.leftCols(N));
   // dJ/dT[a] = sum over the steps after action a of b_{t-1} (dJ/dp_t)^T, gathered into one product.
   for (std::size_t a = 0; a < batch.after_action.size(); ++a) {
     const auto& after = batch.after_action[a];
@@ -269,7 +323,7 @@ void AidaObjective::FlowBackward(double* gradient) {
     // x_i = (o_i - m_i) exp(-alpha_i) and the log-determinant -sum_i alpha_i enters every state's l_t(s).
     const double det_bar = loglik_.col(j).sum();
     for (Eigen::Index i = 0; i < D; ++i) {
-      const double scale = std::exp(-flow_out_(j, D + i));
+      const double scale = flow_scale_(j, i);
       flow_out_bar_(j, i) = -x_bar[i] * scale;
       flow_out_bar_(j, D + i) = -x_bar[i] * x[i] - det_bar;
     }

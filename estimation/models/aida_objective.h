@@ -17,7 +17,7 @@
 // the last summed after the pass as one matrix product per action over the steps that followed it.
 // The batch is time-major with episodes sorted by length, so the live episodes at step t are a prefix and
 // each step of the filter is a loop over contiguous columns. Workspaces grow to the largest batch and are
-// reused; after that, Evaluate allocates only once per call (the plan, the flow's activations), never per step.
+// reused; after that, Evaluate allocates only a few times per call (the plan, the flow's activations), never per step.
 #pragma once
 
 #include <Eigen/Core>
@@ -104,6 +104,8 @@ class AidaObjective {
   Eigen::MatrixXd phi_;         // F x N quadratic features of x
   Eigen::MatrixXd loglik_;      // S x N log O(o_t|s); reused for dJ/dl_t in the backward pass
   Eigen::MatrixXd scaled_;      // S x N exp(l_t - max) / sum w
+  Eigen::RowVectorXd column_max_, normaliser_;  // N: max_s l_t(s) and sum w of each step
+  std::vector<Eigen::MatrixXd> transition_t_;   // A x (S x S): T[a] transposed, for the forward predictions
   Eigen::MatrixXd belief_;      // S x N b_t
   Eigen::MatrixXd log_policy_;  // A x N log pi(.|b_t); reused for dJ/dQ(b_t,.) in the backward pass
   Eigen::MatrixXd belief_bar_;  // S x N dJ/db_t
@@ -118,6 +120,7 @@ class AidaObjective {
   FlowNetwork<double> network_double_;
   FlowNetwork<float> network_float_;
   MatrixX<double> flow_out_, flow_out_bar_;
+  MatrixX<double> flow_scale_;  // N x D exp(-alpha)
 };
 
 }  // namespace aida::models

@@ -230,13 +230,14 @@ struct LayoutCase {
   CovarianceType covariance;
   int flow_hidden;
   int prediction_steps = 0;  // with the k-step prediction term (weight 0.3) when > 0
+  int num_states = 4;        // 10, 20 and 30 run the filter's fixed-size kernels, others the general loop
 };
 
 class AidaGradient : public ::testing::TestWithParam<LayoutCase> {
  protected:
   AidaLayout MakeLayout() const {
     AidaLayout layout;
-    layout.num_states = 4;
+    layout.num_states = GetParam().num_states;
     layout.num_actions = 3;
     layout.obs_dim = 3;
     layout.horizon = 5;
@@ -364,10 +365,13 @@ TEST_P(AidaGradient, FloatFlowAgreesWithTheDoubleObjective) {
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaGradient,
                          ::testing::Values(LayoutCase{CovarianceType::kFull, 0}, LayoutCase{CovarianceType::kDiagonal, 0},
                                            LayoutCase{CovarianceType::kTied, 0}, LayoutCase{CovarianceType::kFull, 6},
-                                           LayoutCase{CovarianceType::kFull, 0, 3}, LayoutCase{CovarianceType::kDiagonal, 6, 2}),
+                                           LayoutCase{CovarianceType::kFull, 0, 3}, LayoutCase{CovarianceType::kDiagonal, 6, 2},
+                                           LayoutCase{CovarianceType::kFull, 0, 0, 20}, LayoutCase{CovarianceType::kDiagonal, 6, 2, 10},
+                                           LayoutCase{CovarianceType::kTied, 0, 0, 30}),
                          [](const ::testing::TestParamInfo<LayoutCase>& case_info) {
                            return std::string(CovarianceName(case_info.param.covariance)) + (case_info.param.flow_hidden ? "_flow" : "") +
-                                  (case_info.param.prediction_steps ? "_prediction" + std::to_string(case_info.param.prediction_steps) : "");
+                                  (case_info.param.prediction_steps ? "_prediction" + std::to_string(case_info.param.prediction_steps) : "") +
+                                  (case_info.param.num_states != 4 ? "_S" + std::to_string(case_info.param.num_states) : "");
                          });
 
 TEST(MadeMask, MakesTheFlowAutoregressive) {
