@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 
 #include "core/error.h"
 
@@ -10,38 +11,92 @@ namespace aida::models {
 
 namespace {
 
-// y = M x (add = false) or y += M x (add = true) for a column-major S x S matrix M, the belief filter's
+// y = M x (add = false) or y += M x (add = true) for a column-major n x n matrix M: the belief filter's
 // prediction and its adjoint. At S = 20 Eigen's general matrix-vector product spends more on set-up than on
-// its 400 multiply-adds, so: the paper's state counts (10, 20, 30) get a kernel with S fixed at compile
-// time, whose accumulators stay in registers, in two interleaved sets so that each chain of dependent
-// multiply-adds is half as long; any other S runs the same sums as a loop over the columns.
+// its 400 multiply-adds. With n fixed at compile time (S = the paper's 10, 20, 30) the accumulators stay in
+// registers, in two interleaved sets so that each chain of dependent multiply-adds is half as long; with
+// S = Eigen::Dynamic the same sums run as a loop over the columns.
 template <int S, bool add>
-void FixedSquareProduct(const double* __restrict m, const double* __restrict x, double* __restrict y) {
-  double even[S] = {}, odd[S] = {};
-  for (int c = 0; c + 1 < S; c += 2) {
-    for (int r = 0; r < S; ++r) even[r] += m[c * S + r] * x[c];
-    for (int r = 0; r < S; ++r) odd[r] += m[(c + 1) * S + r] * x[c + 1];
+void Product(const double* __restrict m, const double* __restrict x, double* __restrict y, Eigen::Index n) {
+  if constexpr (S == Eigen::Dynamic) {
+    if (!add) std::fill(y, y + n, 0.0);
+    for (Eigen::Index c = 0; c < n; ++c, m += n) {
+      const double xc = x[c];
+      for (Eigen::Index r = 0; r < n; ++r) y[r] += m[r] * xc;
+    }
+  } else {
+    double even[S] = {}, odd[S] = {};
+    for (int c = 0; c + 1 < S; c += 2) {
+      for (int r = 0; r < S; ++r) even[r] += m[c * S + r] * x[c];
+      for (int r = 0; r < S; ++r) odd[r] += m[(c + 1) * S + r] * x[c + 1];
+    }
+    if constexpr (S % 2 == 1) {
+      for (int r = 0; r < S; ++r) even[r] += m[(S - 1) * S + r] * x[S - 1];
+    }
+    for (int r = 0; r < S; ++r) y[r] = (add ? y[r] : 0.0) + (even[r] + odd[r]);
   }
-  if constexpr (S % 2 == 1) {
-    for (int r = 0; r < S; ++r) even[r] += m[(S - 1) * S + r] * x[S - 1];
+}
+
+// Runs `f` with the number of states as a compile-time constant when it is one of the paper's (10, 20, 30),
+// else with Eigen::Dynamic.
+template <typename F>
+void WithStateCount(Eigen::Index num_states, F&& f) {
+  switch (num_states) {
+    case 10: return f(std::integral_constant<int, 10>());
+    case 20: return f(std::integral_constant<int, 20>());
+    case 30: return f(std::integral_constant<int, 30>());
+    default: return f(std::integral_constant<int, Eigen::Dynamic>());
   }
-  for (int r = 0; r < S; ++r) y[r] = (add ? y[r] : 0.0) + (even[r] + odd[r]);
 }
 
 template <bool add>
-void SmallProduct(const Eigen::MatrixXd& m, const double* x, double* __restrict y) {
-  const Eigen::Index n = m.rows();
-  switch (n) {
-    case 10: return FixedSquareProduct<10, add>(m.data(), x, y);
-    case 20: return FixedSquareProduct<20, add>(m.data(), x, y);
-    case 30: return FixedSquareProduct<30, add>(m.data(), x, y);
-    default: break;
+void SmallProduct(const Eigen::MatrixXd& m, const double* x, double* y) {
+  WithStateCount(m.rows(), [&](auto s) { Product<decltype(s)::value, add>(m.data(), x, y, m.rows()); });
+}
+
+// The filter's forward recursion over a batch (see the header): b_t = e_t * p_t / z_t with the scaled
+// likelihoods e_t already in `scaled`, which become e_t / z_t; z_t goes to `normaliser`.
+template <int S>
+void FilterRecursion(const AidaBatch& batch, const std::vector<Eigen::MatrixXd>& transition_t, const Eigen::VectorXd& initial,
+                     Eigen::MatrixXd& belief, Eigen::MatrixXd& scaled, Eigen::RowVectorXd& normaliser) {
+  using Vector = Eigen::Matrix<double, S, 1>;
+  const Eigen::Index n = belief.rows();
+  for (int t = 0; t < batch.num_times(); ++t) {
+    const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
+    for (Eigen::Index i = 0; i < live; ++i) {
+      const Eigen::Index j = begin + i;
+      Eigen::Map<Vector> b(belief.col(j).data(), n), e(scaled.col(j).data(), n);
+      if (t == 0) {
+        b = initial;
+      } else {
+        const Eigen::Index jp = batch.offsets[t - 1] + i;
+        Product<S, false>(transition_t[batch.actions[jp]].data(), belief.col(jp).data(), b.data(), n);
+      }
+      b.array() *= e.array();
+      const double z = b.sum();
+      b /= z;
+      e /= z;
+      normaliser[j] = z;
+    }
   }
-  const double* __restrict column = m.data();
-  if (!add) std::fill(y, y + n, 0.0);
-  for (Eigen::Index c = 0; c < n; ++c, column += n) {
-    const double xc = x[c];
-    for (Eigen::Index r = 0; r < n; ++r) y[r] += column[r] * xc;
+}
+
+// The recursion's adjoint for t >= 1 (see the header), backwards in time: belief_bar becomes
+// bbar - <bbar, b_t> + lambda, scaled becomes dJ/dp_t, and dJ/db_{t-1} += T[a_{t-1}] dJ/dp_t.
+template <int S>
+void FilterAdjoint(const AidaBatch& batch, const std::vector<Eigen::MatrixXd>& transition, double lambda, const Eigen::MatrixXd& belief,
+                   Eigen::MatrixXd& belief_bar, Eigen::MatrixXd& scaled) {
+  using Vector = Eigen::Matrix<double, S, 1>;
+  const Eigen::Index n = belief.rows();
+  for (int t = batch.num_times() - 1; t >= 1; --t) {
+    const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
+    for (Eigen::Index i = 0; i < live; ++i) {
+      const Eigen::Index j = begin + i, jp = batch.offsets[t - 1] + i;
+      Eigen::Map<Vector> b_bar(belief_bar.col(j).data(), n), p_bar(scaled.col(j).data(), n);
+      b_bar.array() += lambda - b_bar.dot(Eigen::Map<const Vector>(belief.col(j).data(), n));
+      p_bar = b_bar.cwiseProduct(p_bar);
+      Product<S, true>(transition[batch.actions[jp]].data(), p_bar.data(), belief_bar.col(jp).data(), n);
+    }
   }
 }
 
@@ -160,25 +215,9 @@ void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
   }
   transition_t_.resize(plan_.transition.size());
   for (std::size_t a = 0; a < plan_.transition.size(); ++a) transition_t_[a] = plan_.transition[a].transpose();
-  for (int t = 0; t < batch.num_times(); ++t) {
-    const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
-    for (Eigen::Index i = 0; i < live; ++i) {
-      const Eigen::Index j = begin + i;
-      auto b = belief_.col(j);
-      if (t == 0) {
-        b = plan_.initial;
-      } else {
-        const Eigen::Index jp = batch.offsets[t - 1] + i;
-        SmallProduct<false>(transition_t_[batch.actions[jp]], belief_.col(jp).data(), b.data());
-      }
-      auto e = scaled_.col(j);
-      b.array() *= e.array();
-      const double z = b.sum();
-      b /= z;
-      e /= z;
-      normaliser_[j] = z;
-    }
-  }
+  WithStateCount(layout_.num_states, [&](auto s) {
+    FilterRecursion<decltype(s)::value>(batch, transition_t_, plan_.initial, belief_, scaled_, normaliser_);
+  });
   const Eigen::Index first = batch.offsets[std::min(1, batch.num_times())];  // the columns of t >= 1
   const double observation_ll =
       (column_max_.segment(first, N - first).array() + normaliser_.segment(first, N - first).array().log()).sum();
@@ -201,7 +240,7 @@ void AidaObjective::PredictionChain(const AidaBatch& batch, int t, Eigen::Index 
   const int k = weights_.prediction_steps;
   prediction_chain_.col(0) = belief_.col(batch.offsets[t] + i);
   for (int m = 0; m < k; ++m) {
-    prediction_chain_.col(m + 1).noalias() = plan_.transition[batch.actions[batch.offsets[t + m] + i]].transpose() * prediction_chain_.col(m);
+    SmallProduct<false>(transition_t_[batch.actions[batch.offsets[t + m] + i]], prediction_chain_.col(m).data(), prediction_chain_.col(m + 1).data());
   }
 }
 
@@ -235,7 +274,7 @@ void AidaObjective::PredictionBackward(const AidaBatch& batch) {
       for (int m = k - 1; m >= 0; --m) {
         const int a = batch.actions[batch.offsets[t + m] + i];
         adjoint_.transition[a].noalias() += prediction_chain_.col(m) * p_bar_.transpose();
-        prediction_next_bar_.noalias() = plan_.transition[a] * p_bar_;
+        SmallProduct<false>(plan_.transition[a], p_bar_.data(), prediction_next_bar_.data());
         p_bar_.swap(prediction_next_bar_);
       }
       belief_bar_.col(batch.offsets[t] + i) += p_bar_;
@@ -259,17 +298,7 @@ void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& thet
 
   // Filter, backwards in time (see the header for the step adjoint): belief_bar_ becomes
   // bbar - <bbar, b_t> + k_t and scaled_ becomes dJ/dp_t; dJ/dl_t and dJ/dp_0 follow after the pass.
-  for (int t = batch.num_times() - 1; t >= 1; --t) {
-    const Eigen::Index begin = batch.offsets[t], live = batch.num_live(t);
-    for (Eigen::Index i = 0; i < live; ++i) {
-      const Eigen::Index j = begin + i;
-      auto b_bar = belief_bar_.col(j);
-      b_bar.array() += weights_.lambda - b_bar.dot(belief_.col(j));
-      auto p_bar = scaled_.col(j);  // dJ/dp_t over the scaled likelihoods, which are not needed after this
-      p_bar = b_bar.cwiseProduct(p_bar);
-      SmallProduct<true>(plan_.transition[batch.actions[batch.offsets[t - 1] + i]], p_bar.data(), belief_bar_.col(batch.offsets[t - 1] + i).data());
-    }
-  }
+  WithStateCount(S, [&](auto s) { FilterAdjoint<decltype(s)::value>(batch, plan_.transition, weights_.lambda, belief_, belief_bar_, scaled_); });
   if (batch.num_times() > 0) {  // t = 0: no observation term (k_0 = 0), and p_0 is the initial state
     const Eigen::Index live = batch.num_live(0);
     auto b_bar = belief_bar_.leftCols(live);
