@@ -157,6 +157,8 @@ void AidaObjective::Reserve(Eigen::Index columns) {
   work_.resize(std::max(F, 2 * D), columns);
   column_max_.resize(columns);
   normaliser_.resize(columns);
+  policy_max_.resize(columns);
+  policy_sum_.resize(columns);
   if (weights_.has_prediction()) {
     prediction_chain_.resize(S, weights_.prediction_steps + 1);
     prediction_l_bar_.resize(S, columns);
@@ -223,12 +225,17 @@ void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
       (column_max_.segment(first, N - first).array() + normaliser_.segment(first, N - first).array().log()).sum();
 
   log_policy_.leftCols(N).noalias() = plan_.q1().transpose() * belief_.leftCols(N);
+  // log pi(.|b_t) = Q - logsumexp Q, the logarithms of the whole batch in one vectorised pass.
+  for (Eigen::Index j = 0; j < N; ++j) {
+    const auto q = log_policy_.col(j);
+    policy_max_[j] = q.maxCoeff();
+    policy_sum_[j] = (q.array() - policy_max_[j]).exp().sum();
+  }
+  policy_max_.head(N).array() += policy_sum_.head(N).array().log();
   double policy_ll = 0;
   for (Eigen::Index j = 0; j < N; ++j) {
-    auto q = log_policy_.col(j);
-    const double m = q.maxCoeff();
-    q.array() -= m + std::log((q.array() - m).exp().sum());
-    policy_ll += q[batch.actions[j]];
+    log_policy_.col(j).array() -= policy_max_[j];
+    policy_ll += log_policy_(batch.actions[j], j);
   }
   value.policy_log_likelihood = policy_ll;
   value.observation_log_likelihood = observation_ll;
@@ -287,8 +294,7 @@ void AidaObjective::Backward(const AidaBatch& batch, const Eigen::VectorXd& thet
   adjoint_.Reset(layout_);
   // Policy: dJ/dQ(b_t, a) = e_{a_t} - pi(.|b_t), stored over log_policy_.
   auto q_bar = log_policy_.leftCols(N);
-  q_bar = q_bar.array().exp().matrix();
-  q_bar = -q_bar;
+  q_bar = -q_bar.array().exp().matrix();
   for (Eigen::Index j = 0; j < N; ++j) q_bar(batch.actions[j], j) += 1.0;
   adjoint_.q1.noalias() = belief_.leftCols(N) * q_bar.transpose();
   belief_bar_.leftCols(N).noalias() = plan_.q1() * q_bar;
