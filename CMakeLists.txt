@@ -17,7 +17,6 @@ option(AIDA_BUILD_TESTS "Build unit and integration tests" ON)
 option(AIDA_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
 
 include(cmake/AidaCompileOptions.cmake)
-include(cmake/AidaVersion.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)

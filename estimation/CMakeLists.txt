@@ -1,10 +1,17 @@
 # Estimation: ingestion, preprocessing, model maths (shared with the plugin), training and evaluation.
 
-add_library(aida_core core/atomic_file.cc core/child_process.cc core/csv_table.cc core/progress.cc)
+# The code version (core/code_version.h), regenerated at every build; rewritten only when it changes.
+set(aida_code_version_source ${CMAKE_CURRENT_BINARY_DIR}/code_version.cc)
+add_custom_target(aida_code_version
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${aida_code_version_source}
+                          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/WriteCodeVersion.cmake
+                  BYPRODUCTS ${aida_code_version_source}
+                  COMMENT "code version")
+add_library(aida_core core/atomic_file.cc core/child_process.cc core/csv_table.cc core/progress.cc ${aida_code_version_source})
 add_library(aida::core ALIAS aida_core)
+add_dependencies(aida_core aida_code_version)
 target_include_directories(aida_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_core PUBLIC nlohmann_json::nlohmann_json PRIVATE aida::compile_options)
-target_compile_definitions(aida_core PUBLIC AIDA_CODE_VERSION="${AIDA_CODE_VERSION}")
 
 add_library(aida_geometry geometry/polygon.cc geometry/polyline.cc geometry/frenet_path.cc)
 add_library(aida::geometry ALIAS aida_geometry)

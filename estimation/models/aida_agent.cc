@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "models/small_product.h"
+
 namespace aida::models {
 
 AidaAgent::AidaAgent(AidaLayout layout, std::shared_ptr<const AidaPlan> plan, InputScaling scaling,
@@ -47,7 +49,7 @@ void AidaAgent::UpdateBelief(const Eigen::Ref<const Eigen::VectorXd>& loglik) {
   if (previous_action_ < 0) {
     prediction_ = plan_->initial;
   } else {
-    prediction_.noalias() = plan_->transition[previous_action_].transpose() * belief_;
+    SquareProduct<false>(plan_->transition_t[previous_action_], belief_.data(), prediction_.data());
   }
   const double m = loglik.maxCoeff();
   belief_ = ((loglik.array() - m).exp() * prediction_.array()).matrix();
@@ -62,19 +64,35 @@ void AidaAgent::Observe(const features::CarFollowingObservation& o) {
   SoftmaxInto(q_, probabilities_);
 }
 
-// Columns are agents: Phi (F x n) -> L = C Phi (S x n); each agent's belief update; B (S x n) -> Q_1^T B.
+// Columns are agents: the scaled observations (D x n) through the flow as one network pass over the fleet,
+// Phi (F x n) -> L = C Phi (S x n); each agent's belief update; B (S x n) -> Q_1^T B.
 class AidaFleet final : public FleetObserver {
  public:
-  explicit AidaFleet(const AidaAgent& model) : plan_(model.plan_), layout_(model.layout_) {}
+  explicit AidaFleet(const AidaAgent& model) : plan_(model.plan_), layout_(model.layout_), scaling_(model.scaling_) {
+    if (layout_.has_flow()) flow_.emplace(layout_.flow_layout(), SharedParameters(plan_, &plan_->masked_flow));
+  }
 
   void Observe(DriverAgent* const* agents, const features::CarFollowingObservation* observations, std::size_t count) override {
     const auto n = static_cast<Eigen::Index>(count);
+    const Eigen::Index D = layout_.obs_dim;
+    EnsureColumns(input_, D, n);
+    EnsureColumns(x_, D, n);
     EnsureColumns(phi_, NumQuadraticFeatures(layout_.obs_dim), n);
     EnsureColumns(loglik_, layout_.num_states, n);
     EnsureColumns(belief_, layout_.num_states, n);
     EnsureColumns(q_, layout_.num_actions, n);
     const auto plan_of = [](const AidaAgent& a) -> const std::shared_ptr<const AidaPlan>& { return a.plan_; };
-    for (Eigen::Index i = 0; i < n; ++i) FleetMember<AidaAgent>(agents[i], plan_, plan_of).Features(observations[i], phi_.col(i));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      FleetMember<AidaAgent>(agents[i], plan_, plan_of);
+      input_.col(i) = scaling_.Scale(observations[i]);
+    }
+    if (flow_) {  // x = (o - m) exp(-alpha), as AidaAgent::Features
+      const Eigen::MatrixXd& out = flow_->Evaluate(input_, n);
+      x_.leftCols(n) = ((input_.leftCols(n) - out.topLeftCorner(D, n)).array() * (-out.block(D, 0, D, n)).array().exp()).matrix();
+    } else {
+      x_.leftCols(n) = input_.leftCols(n);
+    }
+    for (Eigen::Index i = 0; i < n; ++i) QuadraticFeatures(x_.col(i), phi_.col(i));
     loglik_.leftCols(n).noalias() = plan_->quadratic * phi_.leftCols(n);
     for (Eigen::Index i = 0; i < n; ++i) {
       auto& a = static_cast<AidaAgent&>(*agents[i]);
@@ -88,7 +106,9 @@ class AidaFleet final : public FleetObserver {
  private:
   std::shared_ptr<const AidaPlan> plan_;
   AidaLayout layout_;
-  Eigen::MatrixXd phi_, loglik_, belief_, q_;
+  InputScaling scaling_;  // the model's, as every member's
+  std::optional<MlpColumns> flow_;
+  Eigen::MatrixXd input_, x_, phi_, loglik_, belief_, q_;
 };
 
 std::unique_ptr<FleetObserver> AidaAgent::MakeFleetObserver() const { return std::make_unique<AidaFleet>(*this); }

@@ -3,56 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <type_traits>
 
 #include "core/error.h"
+#include "models/small_product.h"
 
 namespace aida::models {
 
 namespace {
-
-// y = M x (add = false) or y += M x (add = true) for a column-major n x n matrix M: the belief filter's
-// prediction and its adjoint. At S = 20 Eigen's general matrix-vector product spends more on set-up than on
-// its 400 multiply-adds. With n fixed at compile time (S = the paper's 10, 20, 30) the accumulators stay in
-// registers, in two interleaved sets so that each chain of dependent multiply-adds is half as long; with
-// S = Eigen::Dynamic the same sums run as a loop over the columns.
-template <int S, bool add>
-void Product(const double* __restrict m, const double* __restrict x, double* __restrict y, Eigen::Index n) {
-  if constexpr (S == Eigen::Dynamic) {
-    if (!add) std::fill(y, y + n, 0.0);
-    for (Eigen::Index c = 0; c < n; ++c, m += n) {
-      const double xc = x[c];
-      for (Eigen::Index r = 0; r < n; ++r) y[r] += m[r] * xc;
-    }
-  } else {
-    double even[S] = {}, odd[S] = {};
-    for (int c = 0; c + 1 < S; c += 2) {
-      for (int r = 0; r < S; ++r) even[r] += m[c * S + r] * x[c];
-      for (int r = 0; r < S; ++r) odd[r] += m[(c + 1) * S + r] * x[c + 1];
-    }
-    if constexpr (S % 2 == 1) {
-      for (int r = 0; r < S; ++r) even[r] += m[(S - 1) * S + r] * x[S - 1];
-    }
-    for (int r = 0; r < S; ++r) y[r] = (add ? y[r] : 0.0) + (even[r] + odd[r]);
-  }
-}
-
-// Runs `f` with the number of states as a compile-time constant when it is one of the paper's (10, 20, 30),
-// else with Eigen::Dynamic.
-template <typename F>
-void WithStateCount(Eigen::Index num_states, F&& f) {
-  switch (num_states) {
-    case 10: return f(std::integral_constant<int, 10>());
-    case 20: return f(std::integral_constant<int, 20>());
-    case 30: return f(std::integral_constant<int, 30>());
-    default: return f(std::integral_constant<int, Eigen::Dynamic>());
-  }
-}
-
-template <bool add>
-void SmallProduct(const Eigen::MatrixXd& m, const double* x, double* y) {
-  WithStateCount(m.rows(), [&](auto s) { Product<decltype(s)::value, add>(m.data(), x, y, m.rows()); });
-}
 
 // The filter's forward recursion over a batch (see the header): b_t = e_t * p_t / z_t with the scaled
 // likelihoods e_t already in `scaled`, which become e_t / z_t; z_t goes to `normaliser`.
@@ -70,7 +27,7 @@ void FilterRecursion(const AidaBatch& batch, const std::vector<Eigen::MatrixXd>&
         b = initial;
       } else {
         const Eigen::Index jp = batch.offsets[t - 1] + i;
-        Product<S, false>(transition_t[batch.actions[jp]].data(), belief.col(jp).data(), b.data(), n);
+        SquareProduct<S, false>(transition_t[batch.actions[jp]].data(), belief.col(jp).data(), b.data(), n);
       }
       b.array() *= e.array();
       const double z = b.sum();
@@ -95,7 +52,7 @@ void FilterAdjoint(const AidaBatch& batch, const std::vector<Eigen::MatrixXd>& t
       Eigen::Map<Vector> b_bar(belief_bar.col(j).data(), n), p_bar(scaled.col(j).data(), n);
       b_bar.array() += lambda - b_bar.dot(Eigen::Map<const Vector>(belief.col(j).data(), n));
       p_bar = b_bar.cwiseProduct(p_bar);
-      Product<S, true>(transition[batch.actions[jp]].data(), p_bar.data(), belief_bar.col(jp).data(), n);
+      SquareProduct<S, true>(transition[batch.actions[jp]].data(), p_bar.data(), belief_bar.col(jp).data(), n);
     }
   }
 }
@@ -215,10 +172,8 @@ void AidaObjective::Forward(const AidaBatch& batch, AidaObjectiveValue& value) {
     column_max_[j] = loglik_.col(j).maxCoeff();
     scaled_.col(j) = (loglik_.col(j).array() - column_max_[j]).exp().matrix();
   }
-  transition_t_.resize(plan_.transition.size());
-  for (std::size_t a = 0; a < plan_.transition.size(); ++a) transition_t_[a] = plan_.transition[a].transpose();
   WithStateCount(layout_.num_states, [&](auto s) {
-    FilterRecursion<decltype(s)::value>(batch, transition_t_, plan_.initial, belief_, scaled_, normaliser_);
+    FilterRecursion<decltype(s)::value>(batch, plan_.transition_t, plan_.initial, belief_, scaled_, normaliser_);
   });
   const Eigen::Index first = batch.offsets[std::min(1, batch.num_times())];  // the columns of t >= 1
   const double observation_ll =
@@ -247,7 +202,7 @@ void AidaObjective::PredictionChain(const AidaBatch& batch, int t, Eigen::Index 
   const int k = weights_.prediction_steps;
   prediction_chain_.col(0) = belief_.col(batch.offsets[t] + i);
   for (int m = 0; m < k; ++m) {
-    SmallProduct<false>(transition_t_[batch.actions[batch.offsets[t + m] + i]], prediction_chain_.col(m).data(), prediction_chain_.col(m + 1).data());
+    SquareProduct<false>(plan_.transition_t[batch.actions[batch.offsets[t + m] + i]], prediction_chain_.col(m).data(), prediction_chain_.col(m + 1).data());
   }
 }
 
@@ -281,7 +236,7 @@ void AidaObjective::PredictionBackward(const AidaBatch& batch) {
       for (int m = k - 1; m >= 0; --m) {
         const int a = batch.actions[batch.offsets[t + m] + i];
         adjoint_.transition[a].noalias() += prediction_chain_.col(m) * p_bar_.transpose();
-        SmallProduct<false>(plan_.transition[a], p_bar_.data(), prediction_next_bar_.data());
+        SquareProduct<false>(plan_.transition[a], p_bar_.data(), prediction_next_bar_.data());
         p_bar_.swap(prediction_next_bar_);
       }
       belief_bar_.col(batch.offsets[t] + i) += p_bar_;

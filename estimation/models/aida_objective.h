@@ -106,7 +106,6 @@ class AidaObjective {
   Eigen::MatrixXd scaled_;      // S x N exp(l_t - max) / sum w
   Eigen::RowVectorXd column_max_, normaliser_;  // N: max_s l_t(s) and sum w of each step
   Eigen::RowVectorXd policy_max_, policy_sum_;  // N: max_a Q(b_t, a) (then the log-sum-exp) and sum exp(Q - max)
-  std::vector<Eigen::MatrixXd> transition_t_;   // A x (S x S): T[a] transposed, for the forward predictions
   Eigen::MatrixXd belief_;      // S x N b_t
   Eigen::MatrixXd log_policy_;  // A x N log pi(.|b_t); reused for dJ/dQ(b_t,.) in the backward pass
   Eigen::MatrixXd belief_bar_;  // S x N dJ/db_t

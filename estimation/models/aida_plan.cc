@@ -17,6 +17,8 @@ void ComputePlan(const AidaLayout& layout, const double* theta, AidaPlan& plan) 
     t = (logits.colwise() - logits.rowwise().maxCoeff()).array().exp().matrix();
     t = t.array().colwise() / t.rowwise().sum().array();
   }
+  plan.transition_t.resize(A);
+  for (int a = 0; a < A; ++a) plan.transition_t[a] = plan.transition[a].transpose();
   plan.log_preference = LogSoftmax<double>(Eigen::Map<const Eigen::VectorXd>(theta + layout.preference_offset(), S));
   plan.initial = LogSoftmax<double>(Eigen::Map<const Eigen::VectorXd>(theta + layout.initial_offset(), S)).array().exp().matrix();
 

@@ -18,6 +18,7 @@ namespace aida::models {
 
 struct AidaPlan {
   std::vector<Eigen::MatrixXd> transition;  // A x (S x S), T[a](s'|s) at (s, s')
+  std::vector<Eigen::MatrixXd> transition_t;  // T[a] transposed: the prediction T[a]^T b as a column product
   Eigen::VectorXd log_preference;           // log P~(s)
   Eigen::VectorXd initial;                  // p_0(s)
   Eigen::MatrixXd means;                    // D x S, mu_s of the base Gaussians

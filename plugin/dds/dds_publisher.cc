@@ -10,6 +10,7 @@
 
 #include "aida_topics.h"
 #include "core/error.h"
+#include "core/code_version.h"
 
 namespace aida::dds {
 namespace {
@@ -235,7 +236,7 @@ void StepPublisher::PublishRun(bool running) {
   CopyBounded(run.run_id, sizeof run.run_id, options_.run_id);
   run.scenario = const_cast<char*>(options_.scenario.c_str());
   run.seed = options_.seed;
-  run.code_version = const_cast<char*>(AIDA_CODE_VERSION);
+  run.code_version = const_cast<char*>(aida::CodeVersion());
   run.step_s = options_.step_s;
   run.running = running;
   Check(dds_write(run_writer_, &run), kRunTopic);

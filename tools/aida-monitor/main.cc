@@ -24,6 +24,7 @@
 #include "core/json_file.h"
 #include "subscriber.h"
 #include "common/cli_checks.h"
+#include "core/code_version.h"
 
 namespace aida::monitor {
 namespace {
@@ -207,7 +208,7 @@ int RunPlot(const std::string& record, const std::string& vehicle, const std::st
 
 int main(int argc, char** argv) {
   CLI::App app{"aida-monitor: live view and recording of AIDA-SUMO's DDS streams.", "aida-monitor"};
-  app.set_version_flag("--version", AIDA_CODE_VERSION);
+  app.set_version_flag("--version", aida::CodeVersion());
   aida::monitor::MonitorArgs a;
   app.add_option("--domain", a.domain, "DDS domain id")->capture_default_str();
   app.add_option("--count", a.count, "stop after this many step samples");

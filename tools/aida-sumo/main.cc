@@ -4,6 +4,7 @@
 #include "command.h"
 #include "common/cli_main.h"
 #include "core/error.h"
+#include "core/code_version.h"
 
 namespace aida::sumo_cli {
 
@@ -23,7 +24,7 @@ int ParseSpeedMode(const std::string& text) {
 
 int main(int argc, char** argv) {
   CLI::App app{"aida-sumo: trained driver models drive SUMO vehicles (libsumo, in-process).", "aida-sumo"};
-  app.set_version_flag("--version", AIDA_CODE_VERSION);
+  app.set_version_flag("--version", aida::CodeVersion());
   using namespace aida::sumo_cli;
   return aida::cli_main::RunSubcommands(app, "aida-sumo", {RegisterRun, RegisterReplay, RegisterBench, RegisterStudy}, argc, argv);
 }

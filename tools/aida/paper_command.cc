@@ -28,6 +28,7 @@
 #include "preprocess/dataset.h"
 #include "training/aida_trainer.h"
 #include "common/cli_checks.h"
+#include "core/code_version.h"
 
 namespace aida::cli {
 namespace {
@@ -267,11 +268,11 @@ int RunPaper(const PaperArgs& a) {
   if (discretisation.empty()) {
     discretisation = (out / "discretisation" / "discretisation.json").string();
     fits.push_back(Plan("discretisation", {{aida, "discretise", "--data", data, "--out", discretisation, "--seed", "0"}},
-                        out / "discretisation", dataset.content_hash, AIDA_CODE_VERSION));
+                        out / "discretisation", dataset.content_hash, aida::CodeVersion()));
   }
   if (plan.needs_k15) {
     fits.push_back(Plan("discretisation K=15", {{aida, "discretise", "--data", data, "--out", discretisation_k15, "--seed", "0", "--k", "15"}},
-                        out / "discretisation-k15", dataset.content_hash, AIDA_CODE_VERSION));
+                        out / "discretisation-k15", dataset.content_hash, aida::CodeVersion()));
   }
 
   // 2. Every model and seed: train, evaluate offline (traced episodes shared by all seeds), evaluate online.
@@ -299,7 +300,7 @@ int RunPaper(const PaperArgs& a) {
       }
       const auto commands = paper::SeedRunCommands({aida, v->model_type, data, v->k15 ? discretisation_k15 : discretisation, seed, file.string(),
                                                     dir.string(), train_args, a.samples, a.episodes});
-      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), commands, dir, dataset.content_hash, AIDA_CODE_VERSION));
+      jobs.push_back(Plan(fmt::format("{} seed {}", v->name, seed), commands, dir, dataset.content_hash, aida::CodeVersion()));
     }
   }
   // With Slurm: the discretisation's array, every model and seed's array after it, the aggregation after both.
@@ -337,7 +338,7 @@ int RunPaper(const PaperArgs& a) {
       const fs::path dir = runs / paper::kAida / fmt::format("seed{}", seed) / "inspect";
       inspect.push_back(Plan(fmt::format("inspect aida seed {}", seed),
                              {{aida, "inspect", "--model", model_files[{paper::kAida, seed}].string(), "--data", data, "--out", dir.string()}},
-                             dir, dataset.content_hash, AIDA_CODE_VERSION));
+                             dir, dataset.content_hash, aida::CodeVersion()));
     }
     ExecuteLocally(inspect, parallel, "inspect", false, execution);
     inputs.aida_inspect_dir = runs / paper::kAida / fmt::format("seed{}", inputs.aida_seed) / "inspect";
@@ -347,7 +348,7 @@ int RunPaper(const PaperArgs& a) {
   // 4. Summary files, figures and the report.
   paper::ReportContext context;
   context.command_line = a.command_line;
-  context.code_version = AIDA_CODE_VERSION;
+  context.code_version = aida::CodeVersion();
   context.generated_utc = UtcNow();
   context.data_path = a.data;
   context.data_hash = dataset.content_hash;

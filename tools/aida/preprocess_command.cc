@@ -17,6 +17,7 @@
 #include "preprocess/recorded_leads.h"
 #include "preprocess/trajectory_smoothing.h"
 #include "common/cli_checks.h"
+#include "core/code_version.h"
 
 namespace aida::cli {
 namespace {
@@ -194,7 +195,7 @@ int RunPreprocess(const PreprocessArgs& args) {
   nlohmann::json groups = nlohmann::json::object();
   for (const auto& [g, ids] : config.groups) groups[g] = ids;
   result.dataset.metadata = {
-      {"code_version", AIDA_CODE_VERSION},
+      {"code_version", aida::CodeVersion()},
       {"scenario", scenario},
       {"map", {{"path", map_path.string()}}},
       {"track_files", sources},

@@ -35,6 +35,7 @@
 #include "paper_results.h"
 #include "paper_variants.h"
 #include "preprocess/dataset.h"
+#include "core/code_version.h"
 
 namespace aida::cli {
 namespace {
@@ -343,7 +344,7 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
       const preprocess::Dataset dataset = preprocess::ReadDataset(file.string());
       const fs::path disc_dir = out / "discretisation" / name, disc = disc_dir / "discretisation.json";
       g.fits.push_back(Plan("discretisation " + name, {{aida, "discretise", "--data", file.string(), "--out", disc.string(), "--seed", "0"}},
-                            disc_dir, dataset.content_hash, AIDA_CODE_VERSION));
+                            disc_dir, dataset.content_hash, aida::CodeVersion()));
       for (const std::string& model : t.models) {
         for (const auto& values : Combinations(t.axes, model)) {
           for (int seed : t.seeds) {
@@ -356,7 +357,7 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
             const auto commands = paper::SeedRunCommands({aida, model, file.string(), disc.string(), seed, c.model_file.string(), c.dir.string(),
                                                           train_args, t.samples, t.episodes});
             g.jobs.push_back(Plan(fmt::format("{} {} {} seed {}", name, model, Tag(t.axes, values), seed), commands, c.dir,
-                                  dataset.content_hash, AIDA_CODE_VERSION));
+                                  dataset.content_hash, aida::CodeVersion()));
             g.train.push_back(std::move(c));
           }
         }
@@ -377,7 +378,7 @@ Grid PlanGrid(const Spec& spec, const fs::path& out, const std::string& aida) {
                                               "--seed", std::to_string(seed), "--end", s.end_s, "--out", c.dir.string()};
               for (std::size_t i = 0; i < s.axes.size(); ++i) run.insert(run.end(), {s.axes[i].option, values[i]});
               g.jobs.push_back(Plan(fmt::format("sumo {} {} share {} {} seed {}", c.scenario, model, share, Tag(s.axes, values), seed), {run}, c.dir,
-                                    inputs, AIDA_CODE_VERSION));
+                                    inputs, aida::CodeVersion()));
               g.sumo.push_back(std::move(c));
             }
           }

@@ -17,6 +17,7 @@
 #include "training/aida_trainer.h"
 #include "model_io/model_file.h"
 #include "common/cli_checks.h"
+#include "core/code_version.h"
 
 namespace aida::cli {
 namespace {
@@ -132,7 +133,7 @@ int RunTrain(const TrainArgs& a) {
   model.model_type = a.model;
   model.seed = a.seed;
   model.data_hash = dataset.content_hash;
-  model.code_version = AIDA_CODE_VERSION;
+  model.code_version = aida::CodeVersion();
   model.discretisation = LoadOrFitDiscretisation(a.discretisation, dataset, a.k, a.seed);
   const auto episodes = training::TrainEpisodes(dataset);
   if (episodes.empty()) throw InputError({a.data, 0, "episodes"}, "no training episodes in the split group");

@@ -186,14 +186,17 @@ TEST(FleetObserver, BcRnnFleetEqualsEachAgentsObserveAcrossSteps) {
 }
 
 // AIDA's belief carries across steps through the action taken; SampleAcceleration sets it in both copies.
+// S = 20 runs the filter's fixed-size prediction kernel (small_product.h), S = 5 its general loop.
 TEST(FleetObserver, AidaFleetEqualsEachAgentsObserveWithAndWithoutFlow) {
-  for (int flow_hidden : {0, 6}) {
-    AidaLayout layout;
-    layout.num_states = 5;
-    layout.num_actions = 4;
-    layout.flow_hidden = flow_hidden;
-    const std::shared_ptr<const AidaPlan> shared = testing::RandomAidaPlan(layout);
-    ExpectFleetMatchesSingleSteps([&] { return std::make_unique<AidaAgent>(layout, shared, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1)); });
+  for (int num_states : {5, 20}) {
+    for (int flow_hidden : {0, 6}) {
+      AidaLayout layout;
+      layout.num_states = num_states;
+      layout.num_actions = 4;
+      layout.flow_hidden = flow_hidden;
+      const std::shared_ptr<const AidaPlan> shared = testing::RandomAidaPlan(layout);
+      ExpectFleetMatchesSingleSteps([&] { return std::make_unique<AidaAgent>(layout, shared, Scaling(), Eigen::VectorXd::LinSpaced(4, -1, 1)); });
+    }
   }
 }
 
