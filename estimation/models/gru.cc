@@ -8,35 +8,36 @@ namespace aida::models {
 template <typename S>
 MatrixX<S> GruStepBackward(const GruLayout& L, const S* theta, const MatrixX<S>& x, const Eigen::Matrix<S, Eigen::Dynamic, 1>& mask,
                            const GruStepCache<S>& cache, const MatrixX<S>& dh_next, S* gradient) {
-  using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   using RowVector = Eigen::Matrix<S, 1, Eigen::Dynamic>;
   const int H = L.hidden_size();
   const Eigen::Index B = dh_next.rows();
-  // Masked rows pass their gradient straight to h; live rows go through the cell.
-  const MatrixX<S> d_live = mask.asDiagonal() * dh_next;
-  MatrixX<S> dh = (Vector::Ones(B) - mask).asDiagonal() * dh_next;
   const auto& r = cache.r;
   const auto& z = cache.z;
   const auto& n = cache.n;
-  // h' = (1 - z) n + z h
-  const MatrixX<S> dn = d_live.cwiseProduct(MatrixX<S>::Ones(B, H) - z);
-  const MatrixX<S> dz = d_live.cwiseProduct(cache.h_prev - n);
-  dh += d_live.cwiseProduct(z);
-  // n = tanh(a_n + r c_n)
-  const MatrixX<S> d_pre_n = dn.cwiseProduct(MatrixX<S>::Ones(B, H) - n.cwiseProduct(n));
-  const MatrixX<S> dr = d_pre_n.cwiseProduct(cache.c_n);
+  // Live rows go through the cell; masked rows (mask 0) pass their gradient straight to h. Training
+  // batches have every row live (their episodes are sorted by length), so the mask is applied only when
+  // it has a zero.
+  const bool all_live = mask.isOnes();
+  MatrixX<S> masked;
+  if (!all_live) masked = mask.asDiagonal() * dh_next;
+  const MatrixX<S>& d_live = all_live ? dh_next : masked;
+  // h' = (1 - z) n + z h, n = tanh(a_n + r c_n): each gate's pre-activation gradient in one pass,
+  //   da_n = d (1 - z)(1 - n^2),  da_z = d (h - n) z (1 - z),  da_r = da_n c_n r (1 - r),
+  // and dc = [da_r, da_z, da_n r].
   MatrixX<S> da(B, 3 * H), dc(B, 3 * H);
-  da.leftCols(H) = dr.cwiseProduct(r).cwiseProduct(MatrixX<S>::Ones(B, H) - r);
-  da.middleCols(H, H) = dz.cwiseProduct(z).cwiseProduct(MatrixX<S>::Ones(B, H) - z);
-  da.rightCols(H) = d_pre_n;
+  da.rightCols(H) = (d_live.array() * (S(1) - z.array()) * (S(1) - n.array().square())).matrix();
+  da.middleCols(H, H) = (d_live.array() * (cache.h_prev.array() - n.array()) * z.array() * (S(1) - z.array())).matrix();
+  da.leftCols(H) = (da.rightCols(H).array() * cache.c_n.array() * r.array() * (S(1) - r.array())).matrix();
   dc.leftCols(2 * H) = da.leftCols(2 * H);
-  dc.rightCols(H) = d_pre_n.cwiseProduct(r);
+  dc.rightCols(H) = da.rightCols(H).cwiseProduct(r);
   Eigen::Map<MatrixX<S>> gw_i(gradient + L.w_i(), L.input_size(), 3 * H), gw_h(gradient + L.w_h(), H, 3 * H);
   Eigen::Map<RowVector> gb_i(gradient + L.b_i(), 3 * H), gb_h(gradient + L.b_h(), 3 * H);
   gw_i.noalias() += x.transpose() * da;
   gw_h.noalias() += cache.h_prev.transpose() * dc;
   gb_i += da.colwise().sum();
   gb_h += dc.colwise().sum();
+  MatrixX<S> dh = d_live.cwiseProduct(z);
+  if (!all_live) dh += (Eigen::Matrix<S, Eigen::Dynamic, 1>::Ones(B) - mask).asDiagonal() * dh_next;
   const Eigen::Map<const MatrixX<S>> w_h(theta + L.w_h(), H, 3 * H);
   dh.noalias() += dc * w_h.transpose();
   return dh;

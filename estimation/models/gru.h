@@ -58,34 +58,44 @@ void GruStep(const GruLayout& L, const T* theta, const MatrixX<T>& x, const Eige
   a.rowwise() += b_i;
   MatrixX<T> c = h * w_h;
   c.rowwise() += b_h;
-  MatrixX<T> r, z, n;
   if constexpr (std::is_floating_point_v<T>) {
     // Vectorised: Eigen's exp is SIMD for double and float, its tanh is not for double; tanh(v) =
     // 2 sigmoid(2v) - 1, which saturates correctly at both ends (exp(-2v) -> inf gives -1, -> 0 gives 1).
-    r = (1.0 + (-(a.leftCols(H) + c.leftCols(H))).array().exp()).inverse().matrix();
-    z = (1.0 + (-(a.middleCols(H, H) + c.middleCols(H, H))).array().exp()).inverse().matrix();
-    n = (2.0 * (1.0 + (-2.0 * (a.rightCols(H) + r.cwiseProduct(c.rightCols(H)))).array().exp()).inverse() - 1.0).matrix();
-  } else {
-    r = (a.leftCols(H) + c.leftCols(H)).unaryExpr([](const T& v) { return Sigmoid(v); });
-    z = (a.middleCols(H, H) + c.middleCols(H, H)).unaryExpr([](const T& v) { return Sigmoid(v); });
-    n = (a.rightCols(H) + r.cwiseProduct(c.rightCols(H))).unaryExpr([](const T& v) { return tanh(v); });
-  }
-  MatrixX<T> updated = (MatrixX<T>::Ones(z.rows(), H) - z).cwiseProduct(n) + z.cwiseProduct(h);
-  h_next.resize(h.rows(), H);
-  for (Eigen::Index b = 0; b < h.rows(); ++b) {
-    if (mask[b] != T(0)) {
-      h_next.row(b) = updated.row(b);
-    } else {
-      h_next.row(b) = h.row(b);
+    // Each gate block is B x H contiguous values, taken as one flat array so the exponential runs in
+    // packets over all of it (as a B x H block, every column of B values would end in a scalar tail).
+    GruStepCache<T> local;
+    GruStepCache<T>& k = cache ? *cache : local;
+    const Eigen::Index B = h.rows(), BH = B * H;
+    using Flat = Eigen::Array<T, Eigen::Dynamic, 1>;
+    const auto flat = [BH](MatrixX<T>& m) { return Eigen::Map<Flat>(m.data(), BH); };
+    k.r = a.leftCols(H) + c.leftCols(H);
+    k.z = a.middleCols(H, H) + c.middleCols(H, H);
+    k.c_n = c.rightCols(H);
+    flat(k.r) = (T(1) + (-flat(k.r)).exp()).inverse();
+    flat(k.z) = (T(1) + (-flat(k.z)).exp()).inverse();
+    k.n = a.rightCols(H) + k.r.cwiseProduct(k.c_n);
+    flat(k.n) = T(2) * (T(1) + (T(-2) * flat(k.n)).exp()).inverse() - T(1);
+    if (cache) k.h_prev = h;
+    // h' = (1 - z) n + z h where the step exists; where it does not (mask 0) the state is carried.
+    h_next = (k.n.array() + k.z.array() * (h.array() - k.n.array())).matrix();
+    if (!mask.isOnes()) {
+      for (Eigen::Index b = 0; b < B; ++b) {
+        if (mask[b] == T(0)) h_next.row(b) = h.row(b);
+      }
     }
-  }
-  if (cache) {
-    if constexpr (std::is_floating_point_v<T>) {
-      cache->h_prev = h;
-      cache->r = r;
-      cache->z = z;
-      cache->n = n;
-      cache->c_n = c.rightCols(H);
+    return;
+  } else {
+    const MatrixX<T> r = (a.leftCols(H) + c.leftCols(H)).unaryExpr([](const T& v) { return Sigmoid(v); });
+    const MatrixX<T> z = (a.middleCols(H, H) + c.middleCols(H, H)).unaryExpr([](const T& v) { return Sigmoid(v); });
+    const MatrixX<T> n = (a.rightCols(H) + r.cwiseProduct(c.rightCols(H))).unaryExpr([](const T& v) { return tanh(v); });
+    const MatrixX<T> updated = (MatrixX<T>::Ones(z.rows(), H) - z).cwiseProduct(n) + z.cwiseProduct(h);
+    h_next.resize(h.rows(), H);
+    for (Eigen::Index b = 0; b < h.rows(); ++b) {
+      if (mask[b] != T(0)) {
+        h_next.row(b) = updated.row(b);
+      } else {
+        h_next.row(b) = h.row(b);
+      }
     }
   }
 }
