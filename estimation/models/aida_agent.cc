@@ -6,6 +6,18 @@
 
 namespace aida::models {
 
+namespace {
+
+// The flow's base coordinates x = (o - m) exp(-alpha) from the inputs o (D rows, one sample per column) and
+// the network's output [m; alpha] (2D rows) for them, into `x`.
+template <typename Input, typename Output, typename X>
+void FlowBase(const Input& o, const Output& out, X&& x) {
+  const Eigen::Index D = o.rows();
+  x = ((o - out.topRows(D)).array() * (-out.bottomRows(D)).array().exp()).matrix();
+}
+
+}  // namespace
+
 AidaAgent::AidaAgent(AidaLayout layout, std::shared_ptr<const AidaPlan> plan, InputScaling scaling,
                      Eigen::VectorXd action_means_mps2)
     : layout_(layout),
@@ -32,13 +44,11 @@ void AidaAgent::Reset() {
 
 template <typename Out>
 void AidaAgent::Features(const features::CarFollowingObservation& o, Out&& phi) {
-  const int D = layout_.obs_dim;
   input_ = scaling_.Scale(o);
   if (flow_) {
     // x_i = (o_i - m_i) exp(-alpha_i) (gaussian_observation.h). The flow's log-determinant is common to all
     // states and cancels in the normalised belief.
-    const Eigen::VectorXd& out = flow_->Evaluate(input_);
-    x_ = (input_ - out.head(D)).cwiseProduct((-out.tail(D)).array().exp().matrix());
+    FlowBase(input_, flow_->Evaluate(input_), x_);
   } else {
     x_ = input_;
   }
@@ -86,9 +96,8 @@ class AidaFleet final : public FleetObserver {
       FleetMember<AidaAgent>(agents[i], plan_, plan_of);
       input_.col(i) = scaling_.Scale(observations[i]);
     }
-    if (flow_) {  // x = (o - m) exp(-alpha), as AidaAgent::Features
-      const Eigen::MatrixXd& out = flow_->Evaluate(input_, n);
-      x_.leftCols(n) = ((input_.leftCols(n) - out.topLeftCorner(D, n)).array() * (-out.block(D, 0, D, n)).array().exp()).matrix();
+    if (flow_) {
+      FlowBase(input_.leftCols(n), flow_->Evaluate(input_, n).leftCols(n), x_.leftCols(n));
     } else {
       x_.leftCols(n) = input_.leftCols(n);
     }

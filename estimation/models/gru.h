@@ -76,27 +76,16 @@ void GruStep(const GruLayout& L, const T* theta, const MatrixX<T>& x, const Eige
     k.n = a.rightCols(H) + k.r.cwiseProduct(k.c_n);
     flat(k.n) = T(2) * (T(1) + (T(-2) * flat(k.n)).exp()).inverse() - T(1);
     if (cache) k.h_prev = h;
-    // h' = (1 - z) n + z h where the step exists; where it does not (mask 0) the state is carried.
-    h_next = (k.n.array() + k.z.array() * (h.array() - k.n.array())).matrix();
-    if (!mask.isOnes()) {
-      for (Eigen::Index b = 0; b < B; ++b) {
-        if (mask[b] == T(0)) h_next.row(b) = h.row(b);
-      }
-    }
-    return;
+    h_next = (k.n.array() + k.z.array() * (h.array() - k.n.array())).matrix();  // (1 - z) n + z h
   } else {
     const MatrixX<T> r = (a.leftCols(H) + c.leftCols(H)).unaryExpr([](const T& v) { return Sigmoid(v); });
     const MatrixX<T> z = (a.middleCols(H, H) + c.middleCols(H, H)).unaryExpr([](const T& v) { return Sigmoid(v); });
     const MatrixX<T> n = (a.rightCols(H) + r.cwiseProduct(c.rightCols(H))).unaryExpr([](const T& v) { return tanh(v); });
-    const MatrixX<T> updated = (MatrixX<T>::Ones(z.rows(), H) - z).cwiseProduct(n) + z.cwiseProduct(h);
-    h_next.resize(h.rows(), H);
-    for (Eigen::Index b = 0; b < h.rows(); ++b) {
-      if (mask[b] != T(0)) {
-        h_next.row(b) = updated.row(b);
-      } else {
-        h_next.row(b) = h.row(b);
-      }
-    }
+    h_next = (MatrixX<T>::Ones(z.rows(), H) - z).cwiseProduct(n) + z.cwiseProduct(h);
+  }
+  // Where the step does not exist (mask 0) the state is carried.
+  for (Eigen::Index b = 0; b < h.rows(); ++b) {
+    if (mask[b] == T(0)) h_next.row(b) = h.row(b);
   }
 }
 
