@@ -3,8 +3,9 @@
 // with N vehicles (default 1000) in dense traffic at 0.1 s steps, lane changes by SUMO's LC2013 in every
 // variant, run in this process once with SUMO's built-in IDM and
 // once per agent (our IDM with the same parameters, and the AIDA / BC-RNN model files given) driving every
-// vehicle; repetitions interleaved, each variant's fastest run reported as us per vehicle-step and as the
-// ratio to the built-in run's fastest. Targets (issue): IDM agent <= 1.3x, AIDA <= 1.5x, BC-RNN <= 2x.
+// vehicle; repetitions interleaved. Each variant's ratio is the median over repetitions of its run's time
+// over the built-in run's of the same repetition (paired), with the fastest run's ratio beside it.
+// Targets (issue 17): IDM agent <= 1.15x, AIDA <= 1.35x, BC-RNN <= 1.6x.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -123,9 +124,9 @@ int RunBench(const BenchArgs& a) {
   const std::string template_model = !a.aida.empty() ? a.aida : a.bc_rnn;
   if (template_model.empty()) throw InputError({"--aida/--bc-rnn", 0, ""}, "give at least one trained model file (its discretisation is reused)");
   WriteIdmModel(work / "idm-agent.json", template_model);
-  variants.push_back({"idm-agent", (work / "idm-agent.json").string(), 1.3, {}, {}});
-  if (!a.aida.empty()) variants.push_back({"aida", fs::absolute(a.aida).string(), 1.5, {}, {}});
-  if (!a.bc_rnn.empty()) variants.push_back({"bc-rnn", fs::absolute(a.bc_rnn).string(), 2.0, {}, {}});
+  variants.push_back({"idm-agent", (work / "idm-agent.json").string(), 1.15, {}, {}});
+  if (!a.aida.empty()) variants.push_back({"aida", fs::absolute(a.aida).string(), 1.35, {}, {}});
+  if (!a.bc_rnn.empty()) variants.push_back({"bc-rnn", fs::absolute(a.bc_rnn).string(), 1.6, {}, {}});
   // Publishing every AIDA step (a monitor may subscribe: aida-monitor -q, same domain 0).
   std::unique_ptr<dds::StepPublisher> publisher;
   if (a.dds && !a.aida.empty()) {
@@ -139,10 +140,9 @@ int RunBench(const BenchArgs& a) {
     for (Variant& v : variants) v.runs.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps, v.dds ? publisher.get() : nullptr));
     fmt::print("  repetition {}/{} done\n", r + 1, a.repetitions);
   }
-  // The ratio is of each variant's fastest run to its reference's fastest run. The VM's speed changes by
-  // up to 2x within seconds (other guests), and interference only ever adds time, so the fastest of several
-  // interleaved runs is the least disturbed measurement of each. Medians and per-repetition ratios are
-  // printed and kept in the JSON beside it.
+  // The target is judged on the median paired ratio: the VM's speed changes by up to 2x within seconds
+  // (other guests), and a repetition's runs follow each other, so their ratio cancels most of it. The ratio
+  // of the fastest runs (interference only ever adds time) is printed and kept in the JSON beside it.
   const auto reference_of = [&](const Variant& v) -> const Variant& {
     return v.dds ? *std::find_if(variants.begin(), variants.end(), [](const Variant& x) { return x.name == "aida"; }) : variants[0];
   };
@@ -150,8 +150,8 @@ int RunBench(const BenchArgs& a) {
     return *std::min_element(v.runs.begin(), v.runs.end(), [](const RunTime& x, const RunTime& y) { return x.total_us < y.total_us; });
   };
   nlohmann::json results = nlohmann::json::array();
-  fmt::print("  {:<10} {:>14} {:>14} {:>14} {:>12} {:>8} {:>8} {:>6}\n", "variant", "best us/veh-st", "in SUMO's step", "in controller",
-             "median us", "ratio", "target", "");
+  fmt::print("  {:<10} {:>14} {:>14} {:>14} {:>12} {:>8} {:>8} {:>8} {:>6}\n", "variant", "best us/veh-st", "in SUMO's step", "in controller",
+             "median us", "ratio", "fastest", "target", "");
   bool all_met = true;
   for (const Variant& v : variants) {
     const Variant& reference = reference_of(v);
@@ -161,15 +161,15 @@ int RunBench(const BenchArgs& a) {
       ratios.push_back(v.runs[r].total_us / reference.runs[r].total_us);
     }
     const RunTime best = fastest(v);
-    const double ratio = best.total_us / fastest(reference).total_us;
+    const double ratio = Median(ratios), fastest_ratio = best.total_us / fastest(reference).total_us;
     const bool met = ratio <= v.target;
     all_met &= met;
-    fmt::print("  {:<10} {:>14.3f} {:>14.3f} {:>14.3f} {:>12.3f} {:>8.2f} {:>8} {:>6}\n", v.name, best.total_us, best.sumo_step_us,
-               best.total_us - best.sumo_step_us, Median(total), ratio, v.model.empty() ? "-" : fmt::format("{:.2f}x", v.target),
+    fmt::print("  {:<10} {:>14.3f} {:>14.3f} {:>14.3f} {:>12.3f} {:>8.2f} {:>8.2f} {:>8} {:>6}\n", v.name, best.total_us, best.sumo_step_us,
+               best.total_us - best.sumo_step_us, Median(total), ratio, fastest_ratio, v.model.empty() ? "-" : fmt::format("{:.2f}x", v.target),
                v.model.empty() ? "" : (met ? "ok" : "MISSED"));
     results.push_back({{"variant", v.name}, {"model", v.model}, {"best_us_per_vehicle_step", best.total_us},
                        {"best_sumo_step_us", best.sumo_step_us}, {"median_us_per_vehicle_step", Median(total)}, {"runs_us", total},
-                       {"paired_ratios", ratios}, {"ratio", ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met}});
+                       {"paired_ratios", ratios}, {"ratio", ratio}, {"fastest_ratio", fastest_ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met}});
   }
   if (publisher) {
     publisher->WaitUntilWritten();
