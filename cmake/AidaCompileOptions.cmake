@@ -77,7 +77,7 @@ if(AIDA_X86_64_MARCH)
   message(STATUS "Numerical code compiled for ${AIDA_X86_64_MARCH}")
 endif()
 # GCC 12's own AVX-512 intrinsics read an undefined register as a pass-through operand, which its
-# (maybe-)uninitialized warnings report inside Eigen's packet reductions (GCC bug 105593, fixed in 13).
+# (maybe-)uninitialized warnings report inside Eigen's packet reductions (GCC bug 105593; Debian 12's GCC 12.2 has it).
 if(AIDA_X86_64_MARCH STREQUAL "x86-64-v4" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(aida_compile_options INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/core.h>
+
 #include "features/car_following_features.h"
 #include "models/aida_inspection.h"
 #include "models/efe.h"
@@ -26,10 +28,20 @@ Eigen::Index TransitionIndex(const AidaLayout& layout, int a, int from, int to) 
 
 }  // namespace
 
+double NearCrashRegion::BoundaryGap(double closing_mps) const {
+  if (trigger == NearCrashTrigger::kTimeToCollision) return max_ttc_s * closing_mps;
+  return closing_mps * closing_mps / (2 * min_drac_mps2);
+}
+
 bool NearCrashRegion::Contains(double gap_m, double rel_speed_mps) const {
   const double closing = -rel_speed_mps;
   return gap_m >= min_gap_m && gap_m <= max_gap_m && closing >= min_closing_mps && closing <= max_closing_mps &&
-         gap_m <= max_ttc_s * closing;
+         gap_m <= BoundaryGap(closing);
+}
+
+std::string NearCrashRegion::Describe() const {
+  return trigger == NearCrashTrigger::kTimeToCollision ? fmt::format("TTC <= {:g} s", max_ttc_s)
+                                                       : fmt::format("DRAC >= {:.3g} m/s^2", min_drac_mps2);
 }
 
 Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) {
@@ -49,6 +61,8 @@ Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) {
 void NearCrashEditOptions::Validate() const {
   const NearCrashRegion& r = region;
   Require(std::isfinite(r.max_ttc_s) && r.max_ttc_s > 0, "max TTC must be a positive number of seconds");
+  Require(std::isfinite(r.min_drac_mps2) && r.min_drac_mps2 >= 0,
+          "the required deceleration must be >= 0 m/s^2 (0: the learned strongest brake)");
   Require(std::isfinite(r.min_gap_m) && std::isfinite(r.max_gap_m) && r.min_gap_m >= 0 && r.max_gap_m > r.min_gap_m,
           "the gap range must satisfy 0 <= min_gap < max_gap");
   Require(std::isfinite(r.min_closing_mps) && std::isfinite(r.max_closing_mps) && r.min_closing_mps > 0 &&
@@ -96,6 +110,10 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   AidaPlan plan;
   ComputePlan(layout, theta.data(), plan);
   NearCrashEdit edit;
+  edit.region = options.region;
+  if (edit.region.trigger == NearCrashTrigger::kRequiredDeceleration && edit.region.min_drac_mps2 == 0) {
+    edit.region.min_drac_mps2 = -strongest_brake;
+  }
   edit.layout = layout;
   edit.layout.num_states = S + 1;
   edit.danger_state = S;
@@ -109,7 +127,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   const double m_min = edit.action_means_mps2.minCoeff();
 
   // Moments of the region in the flow's base space.
-  const Eigen::Matrix3Xd physical = NearCrashObservations(options.region, 60);
+  const Eigen::Matrix3Xd physical = NearCrashObservations(edit.region, 60);
   Require(physical.cols() >= 10, "the near-crash region holds fewer than 10 grid points");
   Eigen::Matrix3Xd x(3, physical.cols());
   for (Eigen::Index k = 0; k < physical.cols(); ++k) {

@@ -34,6 +34,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "models/agent.h"
@@ -42,15 +43,27 @@
 
 namespace aida::models {
 
-// Near-crash observations: closing (dv <= -min_closing_mps) with time to collision d / -dv <= max_ttc_s,
-// gaps in [min_gap_m, max_gap_m], closing speeds up to max_closing_mps.
+// Near-crash observations: closing (dv <= -min_closing_mps, up to max_closing_mps) at a gap in
+// [min_gap_m, max_gap_m] that is within the trigger's boundary d_max(closing):
+//   time to collision      d / closing <= max_ttc_s,              d_max = max_ttc_s * closing;
+//   required deceleration  closing^2 / (2 d) >= min_drac_mps2,     d_max = closing^2 / (2 min_drac_mps2):
+//                          the constant deceleration that stops the approach to a lead holding its speed
+//                          just at the lead (DRAC). With min_drac_mps2 = 0 the edit sets it to the learned
+//                          strongest brake's magnitude: the region is exactly where the learned actions
+//                          can no longer avoid the contact.
+enum class NearCrashTrigger { kTimeToCollision, kRequiredDeceleration };
+
 struct NearCrashRegion {
+  NearCrashTrigger trigger = NearCrashTrigger::kTimeToCollision;
   double max_ttc_s = 2.0;
+  double min_drac_mps2 = 0;
   double min_gap_m = 0.2, max_gap_m = 40.0;
   double min_closing_mps = 0.5, max_closing_mps = 15.0;
   double lead_width_m = 1.8;  // W of the looming term tau^-1
+  double BoundaryGap(double closing_mps) const;  // d_max(closing), the largest gap of the region at that closing speed
   // Contains (d, dv) (tau^-1 follows from them).
   bool Contains(double gap_m, double rel_speed_mps) const;
+  std::string Describe() const;  // "TTC <= 2 s" or "DRAC >= 1.2 m/s^2"
 };
 
 // Physical (gap_m, rel_speed_mps, tau_inv_per_s) of a regular grid over the region (columns), `n` x `n`
@@ -69,6 +82,7 @@ struct NearCrashEditOptions {
 };
 
 struct NearCrashEdit {
+  NearCrashRegion region;       // the options' region with min_drac_mps2 resolved
   AidaLayout layout;            // the learned layout with one more state (and action, with E)
   Eigen::VectorXd parameters;   // theta of `layout`
   int danger_state = 0;         // s* = the learned S

@@ -267,7 +267,17 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   r = RunAida("edit --max-ttc -1 --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--max-ttc"));
+  r = RunAida("edit --trigger distance --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--trigger"));
   EXPECT_FALSE(std::filesystem::exists(dir / "edit-bad"));
+  // The required-deceleration trigger, resolved to the learned strongest brake, is what the report states.
+  r = RunAida("edit --grid 8 --trigger drac --model " + d + "/aida.json --out " + d + "/edited-drac/aida-drac.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("DRAC >= "));
+  const nlohmann::json drac = ReadJsonFile(dir / "edited-drac/aida-drac_edit/edit.json");
+  EXPECT_EQ(drac["options"]["trigger"], "drac");
+  EXPECT_DOUBLE_EQ(drac["options"]["min_drac_mps2"].get<double>(), -model_io::ReadModelFile(dir / "aida.json").discretisation.mixture.means.minCoeff());
 }
 
 // Hostile inputs of issue 18, each refused with its cause before any work and without leaving output.

@@ -6,10 +6,11 @@
 //                     over the near-crash grid before/after and, with --data, how often the edited belief
 //                     enters the near-crash state on the dataset and the action log-likelihood before/after
 //   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*)
-//   policy_grid.png   the same as two heat maps (gnuplot), the near-crash boundary d = TTC_max * closing
+//   policy_grid.png   the same as two heat maps (gnuplot) with the near-crash region's boundary
 #include <fmt/core.h>
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -58,7 +59,7 @@ struct PolicyGrid {
 PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layout, const models::AidaPlan& before,
                         const models::NearCrashEdit& edit, const models::AidaPlan& after, const models::InputScaling& scaling,
                         const Eigen::VectorXd& means_before) {
-  const models::NearCrashRegion& r = a.edit.region;
+  const models::NearCrashRegion& r = edit.region;
   PolicyGrid g;
   g.csv = "gap_m,rel_speed_mps,tau_inv_per_s,near_crash,expected_accel_before_mps2,expected_accel_after_mps2,danger_belief\n";
   std::ostringstream image_before, image_after;
@@ -100,14 +101,20 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
 }
 
 // Renders the two heat maps with gnuplot (script and data kept in the report folder).
-void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, double strongest_brake) {
+void RenderGrid(const fs::path& dir, const PolicyGrid& g, const models::NearCrashRegion& r, double strongest_brake) {
   const fs::path before = dir / "policy_grid_before.dat", after = dir / "policy_grid_after.dat", script = dir / "policy_grid.gp";
+  const fs::path boundary = dir / "policy_grid_boundary.dat";
   const fs::path png = dir / "policy_grid.png", tmp = TemporaryPathFor(png);
   WriteFileAtomically(before, [&](std::ostream& os) { os << g.image_before; });
   WriteFileAtomically(after, [&](std::ostream& os) { os << g.image_after; });
-  // The region's boundary d = TTC_max * closing, inside the plotted range.
-  const models::NearCrashRegion& r = a.edit.region;
-  const double boundary_end_m = std::min(r.max_gap_m, r.max_ttc_s * r.max_closing_mps);
+  // The region's boundary d = d_max(closing) inside the plotted range, as a polyline (z = 0 on the map).
+  WriteFileAtomically(boundary, [&](std::ostream& os) {
+    constexpr int kPoints = 200;
+    for (int k = 0; k <= kPoints; ++k) {
+      const double closing = r.min_closing_mps + (r.max_closing_mps - r.min_closing_mps) * k / kPoints, gap = r.BoundaryGap(closing);
+      if (gap >= r.min_gap_m && gap <= r.max_gap_m) os << fmt::format("{:.4g} {:.4g} 0\n", gap, closing);
+    }
+  });
   std::ostringstream gp;
   gp << "set terminal pngcairo enhanced size 1100,460 font 'DejaVu Sans,10'\n"
      << fmt::format("set output '{}'\n", tmp.string())
@@ -116,11 +123,11 @@ void RenderGrid(const fs::path& dir, const PolicyGrid& g, const EditArgs& a, dou
      << fmt::format("set cbrange [{:.3g}:{:.3g}]\n", strongest_brake, 1.0)
      << "set palette defined (0 '#b2182b', 0.5 '#f7f7f7', 1 '#2166ac')\n"
      << fmt::format("set xrange [{}:{}]\nset yrange [0:{}]\n", r.min_gap_m, r.max_gap_m, r.max_closing_mps)
-     << fmt::format("set arrow from {0},{1} to {2},{3} nohead front lw 2 dt 2 lc rgb 'black'\n", r.min_gap_m, r.min_gap_m / r.max_ttc_s,
-                    boundary_end_m, boundary_end_m / r.max_ttc_s)
-     << fmt::format("set label 'TTC = {} s' at {},{} front\n", r.max_ttc_s, 0.3 * boundary_end_m, 0.62 * boundary_end_m / r.max_ttc_s)
-     << fmt::format("set title 'learned'\nsplot '{}' using 1:2:3 with pm3d notitle\n", before.string())
-     << fmt::format("set title 'edited'\nsplot '{}' using 1:2:3 with pm3d notitle\n", after.string())
+     << "set key top left opaque\n"
+     << fmt::format("set title 'learned'\nsplot '{}' using 1:2:3 with pm3d notitle, '{}' using 1:2:3 with lines lw 2 dt 2 lc rgb 'black' title '{}'\n",
+                    before.string(), boundary.string(), r.Describe())
+     << fmt::format("set title 'edited'\nsplot '{}' using 1:2:3 with pm3d notitle, '{}' using 1:2:3 with lines lw 2 dt 2 lc rgb 'black' title '{}'\n",
+                    after.string(), boundary.string(), r.Describe())
      << "unset multiplot\nunset output\n";
   WriteFileAtomically(script, [&](std::ostream& os) { os << gp.str(); });
   const fs::path log = dir / "policy_grid.log";
@@ -276,9 +283,11 @@ int RunEdit(EditArgs a) {
 
   nlohmann::json report = {
       {"model", a.model}, {"edited_model", a.out},
-      {"options", {{"max_ttc_s", a.edit.region.max_ttc_s}, {"gap_range_m", {a.edit.region.min_gap_m, a.edit.region.max_gap_m}},
-                   {"closing_range_mps", {a.edit.region.min_closing_mps, a.edit.region.max_closing_mps}},
-                   {"lead_width_m", a.edit.region.lead_width_m}, {"entry_probability", a.edit.entry_probability},
+      {"options", {{"trigger", edit.region.trigger == models::NearCrashTrigger::kTimeToCollision ? "ttc" : "drac"},
+                   {"max_ttc_s", edit.region.max_ttc_s}, {"min_drac_mps2", edit.region.min_drac_mps2},
+                   {"region", edit.region.Describe()}, {"gap_range_m", {edit.region.min_gap_m, edit.region.max_gap_m}},
+                   {"closing_range_mps", {edit.region.min_closing_mps, edit.region.max_closing_mps}},
+                   {"lead_width_m", edit.region.lead_width_m}, {"entry_probability", a.edit.entry_probability},
                    {"preference_gap_nats", a.edit.preference_gap_nats}, {"max_escape", a.edit.max_escape},
                    {"variance_floor", a.edit.variance_floor}}},
       {"learned_states", layout.num_states}, {"near_crash_state", edit.danger_state},
@@ -303,7 +312,7 @@ int RunEdit(EditArgs a) {
   written.training["edit"] = report;
   WriteFileAtomically(fs::path(a.report) / "policy_grid.csv", [&](std::ostream& os) { os << grid.csv; });
   WriteJsonFile(fs::path(a.report) / "edit.json", report, 2);
-  RenderGrid(a.report, grid, a, edit.action_means_mps2.minCoeff());
+  RenderGrid(a.report, grid, edit.region, edit.action_means_mps2.minCoeff());
   model_io::WriteModelFile(a.out, written);
 
   fmt::print("aida edit: {} -> {} ({} learned states + near-crash state {}; {} parameters added, {} learned parameters changed)\n",
@@ -317,9 +326,9 @@ int RunEdit(EditArgs a) {
              "; largest emergency-brake probability of a state's policy {:.2g}\n",
              learned["max_abs_change_transition_probability"].get<double>(), learned["max_abs_change_preference"].get<double>(),
              learned["max_abs_change_state_policy"].get<double>(), learned["max_emergency_brake_probability_of_a_state_policy"].get<double>());
-  fmt::print("  near-crash grid ({} points, TTC <= {} s, held {} steps): expected accel {:.2f} -> {:.2f} m/s^2, "
+  fmt::print("  near-crash grid ({} points, {}, held {} steps): expected accel {:.2f} -> {:.2f} m/s^2, "
              "harder braking at {} ({:.0f} %), mean b(s*) {:.2f}; outside the region the policy moved by <= {:.2g} m/s^2\n",
-             grid.near_crash_points, a.edit.region.max_ttc_s, kHoldSteps, grid.mean_accel_before, grid.mean_accel_after,
+             grid.near_crash_points, edit.region.Describe(), kHoldSteps, grid.mean_accel_before, grid.mean_accel_after,
              grid.harder_braking, 100.0 * grid.harder_braking / std::max(1, grid.near_crash_points), grid.mean_danger_belief,
              grid.outside_max_change);
   if (dataset) {
@@ -344,7 +353,16 @@ CommandRunner RegisterEdit(CLI::App& app) {
   cmd->add_option("--report", a->report, "folder of edit.json, policy_grid.csv/png (default: <out stem>_edit beside --out)");
   cmd->add_option("--data", a->data, "dataset: how often the edited belief enters the near-crash state, log-likelihood before/after");
   models::NearCrashEditOptions& e = a->edit;
-  cmd->add_option("--max-ttc", e.region.max_ttc_s, "near-crash: closing with time to collision <= this (s)")->capture_default_str();
+  cmd->add_option("--trigger", e.region.trigger,
+                  "near-crash region: ttc (time to collision <= --max-ttc) or drac (the deceleration that avoids the contact "
+                  ">= --min-drac)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, models::NearCrashTrigger>{
+          {"ttc", models::NearCrashTrigger::kTimeToCollision}, {"drac", models::NearCrashTrigger::kRequiredDeceleration}}))
+      ->default_str("ttc");
+  cmd->add_option("--max-ttc", e.region.max_ttc_s, "near-crash (ttc): closing with time to collision <= this (s)")->capture_default_str();
+  cmd->add_option("--min-drac", e.region.min_drac_mps2,
+                  "near-crash (drac): closing^2 / (2 gap) >= this (m/s^2; 0: the learned strongest brake's magnitude)")
+      ->capture_default_str();
   cmd->add_option("--min-closing", e.region.min_closing_mps, "near-crash: closing speed at least (m/s)")->capture_default_str();
   cmd->add_option("--entry-probability", e.entry_probability, "T(s, s*) of every learned state and action")->capture_default_str();
   cmd->add_option("--preference-gap", e.preference_gap_nats, "log P~(s*) below the least preferred learned state (nats)")->capture_default_str();
@@ -355,6 +373,7 @@ CommandRunner RegisterEdit(CLI::App& app) {
   cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
   cmd->get_option("--max-ttc")->check(aida::cli_checks::FinitePositive());
   cmd->get_option("--min-closing")->check(aida::cli_checks::FinitePositive());
+  cmd->get_option("--min-drac")->check(aida::cli_checks::FiniteIn(0, 15));
   cmd->get_option("--entry-probability")->check(aida::cli_checks::FiniteIn(1e-12, 0.49));
   cmd->get_option("--preference-gap")->check(aida::cli_checks::FinitePositive());
   cmd->get_option("--max-escape")->check(aida::cli_checks::FiniteIn(1e-3, 0.999));

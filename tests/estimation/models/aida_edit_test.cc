@@ -4,6 +4,7 @@
 
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "models/aida_edit.h"
 #include "models/aida_plan.h"
@@ -15,6 +16,7 @@ struct Case {
   CovarianceType covariance;
   int flow_hidden;
   double emergency_brake_mps2;
+  NearCrashTrigger trigger = NearCrashTrigger::kTimeToCollision;
 };
 
 class AidaEditTest : public ::testing::TestWithParam<Case> {
@@ -37,6 +39,7 @@ class AidaEditTest : public ::testing::TestWithParam<Case> {
     means_.resize(4);
     means_ << -1.2, -0.3, 0.2, 0.8;
     options_.emergency_brake_mps2 = GetParam().emergency_brake_mps2;
+    options_.region.trigger = GetParam().trigger;
     edit_ = EditForNearCrash(layout_, theta_, scaling_, means_, options_);
     ComputePlan(layout_, theta_.data(), before_);
     ComputePlan(edit_.layout, edit_.parameters.data(), after_);
@@ -103,7 +106,7 @@ TEST_P(AidaEditTest, TheEditsProbabilitiesAreThoseSpecified) {
 }
 
 TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepTheirPolicies) {
-  const Eigen::Matrix3Xd grid = NearCrashObservations(options_.region, 25);
+  const Eigen::Matrix3Xd grid = NearCrashObservations(edit_.region, 25);
   ASSERT_GT(grid.cols(), 100);
   int harder = 0, in_danger = 0;
   for (Eigen::Index k = 0; k < grid.cols(); ++k) {
@@ -136,7 +139,15 @@ TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepT
 
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaEditTest,
                          ::testing::Values(Case{CovarianceType::kFull, 0, 0.0}, Case{CovarianceType::kFull, 0, 4.5},
-                                           Case{CovarianceType::kDiagonal, 0, 4.5}, Case{CovarianceType::kFull, 5, 4.5}));
+                                           Case{CovarianceType::kDiagonal, 0, 4.5}, Case{CovarianceType::kFull, 5, 4.5},
+                                           Case{CovarianceType::kFull, 5, 4.5, NearCrashTrigger::kRequiredDeceleration},
+                                           Case{CovarianceType::kDiagonal, 0, 4.5, NearCrashTrigger::kRequiredDeceleration}),
+                         [](const ::testing::TestParamInfo<Case>& param_info) {
+                           const Case& c = param_info.param;
+                           return std::string(c.covariance == CovarianceType::kFull ? "Full" : "Diagonal") + "Flow" +
+                                  std::to_string(c.flow_hidden) + (c.emergency_brake_mps2 > 0 ? "Emergency" : "Learned") +
+                                  (c.trigger == NearCrashTrigger::kTimeToCollision ? "Ttc" : "Drac");
+                         });
 
 TEST(AidaEdit, RefusesWhatItCannotEdit) {
   AidaLayout layout;
@@ -166,6 +177,38 @@ TEST(AidaEdit, RefusesWhatItCannotEdit) {
   NearCrashEditOptions nan_ttc = o;
   nan_ttc.region.max_ttc_s = std::nan("");
   EXPECT_THROW(nan_ttc.Validate(), std::invalid_argument);
+  NearCrashEditOptions negative_drac = o;
+  negative_drac.region.min_drac_mps2 = -1.0;
+  EXPECT_THROW(negative_drac.Validate(), std::invalid_argument);
+}
+
+TEST(AidaEdit, TheRequiredDecelerationRegionIsWhereTheLearnedBrakeNoLongerAvoidsTheContact) {
+  // DRAC = closing^2 / (2 d): the constant braking that stops the approach just at a lead holding its speed.
+  NearCrashRegion r;
+  r.trigger = NearCrashTrigger::kRequiredDeceleration;
+  r.min_drac_mps2 = 1.2;
+  EXPECT_TRUE(r.Contains(14.0, -6.0));    // 36 / 28 = 1.29 m/s^2 (TTC 2.3 s: outside the TTC region)
+  EXPECT_FALSE(r.Contains(16.0, -6.0));   // 1.125 m/s^2
+  EXPECT_FALSE(r.Contains(1.0, -1.2));    // 0.72 m/s^2 (TTC 0.8 s: inside the TTC region)
+  EXPECT_TRUE(r.Contains(0.5, -1.2));     // 1.44 m/s^2
+  EXPECT_DOUBLE_EQ(r.BoundaryGap(6.0), 15.0);
+  EXPECT_EQ(r.Describe(), "DRAC >= 1.2 m/s^2");
+  // The edit resolves min_drac 0 to the learned strongest brake's magnitude.
+  AidaLayout layout;
+  layout.num_states = 3;
+  layout.num_actions = 2;
+  layout.horizon = 4;
+  Eigen::VectorXd means(2);
+  means << -1.5, 1.0;
+  NearCrashEditOptions o;
+  o.region.trigger = NearCrashTrigger::kRequiredDeceleration;
+  const NearCrashEdit edit = EditForNearCrash(layout, Eigen::VectorXd::Zero(layout.num_parameters()), InputScaling{}, means, o);
+  EXPECT_DOUBLE_EQ(edit.region.min_drac_mps2, 1.5);
+  const Eigen::Matrix3Xd points = NearCrashObservations(edit.region, 30);
+  ASSERT_GT(points.cols(), 10);
+  for (Eigen::Index k = 0; k < points.cols(); ++k) {
+    EXPECT_GE(points(1, k) * points(1, k) / (2 * points(0, k)), 1.5 - 1e-12);
+  }
 }
 
 TEST(AidaEdit, TheRegionIsClosingWithinTheTimeToCollision) {
