@@ -89,6 +89,7 @@ void AgentController::Attach(const std::string& id) {
   v.rng = std::make_unique<std::mt19937_64>(VehicleSeed(options_.seed, id));
   v.max_accel_mps2 = limits.accel_mps2;
   v.decel_mps2 = limits.decel_mps2;
+  v.min_gap_m = limits.min_gap_m;
   v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, limits.emergency_decel_mps2);
   v.limits.decel_mps2 = options_.envelope_assumes_emergency ? v.limits.emergency_decel_mps2 : v.decel_mps2;
   traffic_.SetModes(id, options_.speed_mode, options_.lane_change_mode);
@@ -211,6 +212,10 @@ ContactParty AgentController::Party(const std::string& id) const {
     p.model = std::filesystem::path(models_[v.model].path).stem().string();
     p.decel_mps2 = v.decel_mps2;
     p.history = &v.history;
+    p.leader = v.leader;
+    p.leader_since_s = v.leader_since_s;
+    p.leader_entry_gap_m = v.leader_entry_gap_m;
+    p.min_gap_m = v.min_gap_m;
   }
   const std::optional<double> speed = traffic_.Speed(id);
   if (!speed) {
@@ -268,6 +273,8 @@ void AgentController::BeforeStep() {
     }
     if (leader.id != v.leader) {
       v.leader = leader.id;
+      v.leader_since_s = time_s;
+      v.leader_entry_gap_m = gap_m;
       v.leader_width_m = traffic_.Width(v.leader);
       v.leader_decel_mps2 = traffic_.Decel(v.leader);
     }

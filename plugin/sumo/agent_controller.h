@@ -152,6 +152,7 @@ class AgentController {
     std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
     double max_accel_mps2 = 0;             // the vType's accel
     double decel_mps2 = 0;                 // the vType's decel
+    double min_gap_m = 0;                  // the vType's minGap
     EnvelopeVehicle limits;                // the envelope's braking assumption and the vType's emergencyDecel
     AccelerationHistory history;           // the last 3 s, for contacts
     double speed_mps = 0;                  // at the start of this step
@@ -162,6 +163,7 @@ class AgentController {
     std::string leader;
     double leader_width_m = 0;             // cached while the leader stays the same
     double leader_decel_mps2 = 0;
+    double leader_since_s = 0, leader_entry_gap_m = 0;  // when the leader became the leader, and its gap then
     double leader_gap_m = 0, leader_speed_mps = 0;  // this step's, also beyond the 60 m observation range
     std::size_t leader_slot = SIZE_MAX;    // the leader's slot in vehicles_ when last found there
     features::CarFollowingObservation observation;

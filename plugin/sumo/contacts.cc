@@ -59,6 +59,9 @@ const char* ContactClassName(ContactClass c) {
 
 ContactClass ClassifyContact(const ContactParty& striker, const ContactParty& struck) {
   if (striker.speed_mps - struck.speed_mps < -kCutInSpeed_mps) return ContactClass::kCutIn;
+  if (striker.controlled && (striker.leader != struck.vehicle || striker.leader_entry_gap_m <= striker.min_gap_m)) {
+    return ContactClass::kCutIn;
+  }
   if (striker.controlled) return ContactClass::kPrimary;
   if (struck.controlled && struck.history && struck.history->size() > 0 &&
       struck.history->min_realised_mps2() < -struck.decel_mps2 - 1e-6) {
@@ -70,21 +73,24 @@ ContactClass ClassifyContact(const ContactParty& striker, const ContactParty& st
 std::string ContactCsvHeader() {
   return "time_s,class,type,striker,striker_model,struck,struck_model,striker_speed_mps,struck_speed_mps,closing_speed_mps,"
          "striker_commanded_min_mps2,striker_commanded_mean_mps2,striker_realised_min_mps2,striker_realised_mean_mps2,"
-         "striker_overridden_steps,struck_realised_min_mps2,struck_decel_mps2\n";
+         "striker_overridden_steps,struck_realised_min_mps2,struck_decel_mps2,struck_leader_since_s,struck_entry_gap_m\n";
 }
 
 std::string ContactCsvRow(const Contact& c) {
   const AccelerationHistory* s = c.striker.history;
   const AccelerationHistory* v = c.struck.history;
+  // Since when the struck vehicle has been the (model-driven) striker's leader, and the gap it came in at.
+  const bool leads = c.striker.controlled && c.striker.leader == c.struck.vehicle;
   const auto number = [](const AccelerationHistory* h, double (AccelerationHistory::*f)() const) {
     return h && h->size() > 0 ? fmt::format("{:.4f}", (h->*f)()) : std::string();
   };
-  return fmt::format("{:.1f},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{},{:.3f}\n", c.time_s, ContactClassName(c.contact_class),
+  return fmt::format("{:.1f},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{},{},{},{},{},{},{:.3f},{},{}\n", c.time_s, ContactClassName(c.contact_class),
                      c.type, c.striker.vehicle, c.striker.model, c.struck.vehicle, c.struck.model, c.striker.speed_mps, c.struck.speed_mps,
                      c.closing_speed_mps(), number(s, &AccelerationHistory::min_commanded_mps2),
                      number(s, &AccelerationHistory::mean_commanded_mps2), number(s, &AccelerationHistory::min_realised_mps2),
                      number(s, &AccelerationHistory::mean_realised_mps2), s ? std::to_string(s->overridden_steps()) : std::string(),
-                     number(v, &AccelerationHistory::min_realised_mps2), c.struck.decel_mps2);
+                     number(v, &AccelerationHistory::min_realised_mps2), c.struck.decel_mps2, leads ? fmt::format("{:.1f}", c.striker.leader_since_s) : "",
+                     leads ? fmt::format("{:.3f}", c.striker.leader_entry_gap_m) : "");
 }
 
 }  // namespace aida::sumo

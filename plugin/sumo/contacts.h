@@ -2,8 +2,17 @@
 //
 // A contact's striker is SUMO's collider (the vehicle behind in a rear-end contact), the struck vehicle its
 // victim. Its class:
-//   cut-in    - the struck vehicle was faster than the striker at contact (closing speed < -0.01 m/s): it
-//               moved into the striker's path (a lane change or a merge), the striker did not run into it;
+//   cut-in    - a lane change or a merge put them into contact, not the striker's car following: the struck
+//               vehicle was faster than the striker at contact (closing speed < -0.01 m/s: it moved into the
+//               striker's path), or the striker is model-driven and the struck vehicle was not its leader
+//               in the step before (it came in during the step of the contact), or became its leader
+//               (either of them changed lanes or merged) already at or inside the striker's minGap, the
+//               standstill gap SUMO's own drivers never accept, and stayed its leader until the contact.
+//               Measured on the merging scenario: SUMO's continuous lane changes (lanechange.duration 3 s)
+//               of model-driven cars move them beside or onto a car of the target lane, whose bumper gap is
+//               then reported as 0 (and negative once the change ends); with speed mode 0 the cooperative
+//               slowing SUMO's lane-change model asks of the cars involved is not applied, and a
+//               car-following model sees no car in the next lane;
 //   primary   - otherwise, the striker is model-driven: its own commands brought it into contact;
 //   secondary - the striker is a SUMO driver and the struck vehicle is model-driven and braked, within the
 //               last 3 s, harder than its vType's decel, which is all SUMO's followers assume a leader does
@@ -47,6 +56,10 @@ struct ContactParty {
   double decel_mps2 = 0;                             // the vType's decel
   // Controlled vehicles only: the vehicle's live history, valid during the contact callback only.
   const AccelerationHistory* history = nullptr;
+  // Controlled vehicles: the current leader, when it became the leader and the bumper gap it had then.
+  std::string leader;
+  double leader_since_s = 0, leader_entry_gap_m = 0;
+  double min_gap_m = 0;  // the vType's minGap
 };
 
 struct Contact {

@@ -259,11 +259,57 @@ TEST_F(ControllerCore, AContactIsCountedOnceWhileItLasts) {
     EXPECT_EQ(c.striker.vehicle, "a");
     EXPECT_TRUE(c.striker.controlled);
     EXPECT_EQ(c.struck.model, "sumo:wall");
+    EXPECT_EQ(c.contact_class, ContactClass::kPrimary);  // the wall was its leader from 15.5 m on
+    EXPECT_DOUBLE_EQ(c.striker.leader_entry_gap_m, 15.5);
   });
   for (int step = 0; step < 60; ++step) controller.Step();
   EXPECT_EQ(contacts, 1);
+  EXPECT_EQ(controller.summary().primary_contacts, 1);
   EXPECT_EQ(controller.summary().collisions, 1);
   EXPECT_EQ(controller.summary().controlled_collisions, 1);
+}
+
+// A vehicle that comes in ahead inside the agent's minGap (a merge) and is struck: a cut-in, not the
+// agent's car following, whatever the agent does afterwards.
+TEST_F(ControllerCore, AContactWithALeaderThatCameInInsideTheMinGapIsACutIn) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"), 2.6, /*decel=*/1.0, /*emergency=*/1.0);
+  traffic.AddType("merger", "");
+  AgentController controller(traffic, {});
+  traffic.Depart("a", "agent", 20, 10);
+  controller.Step();
+  controller.Step();
+  // 2 m ahead of a's front now; a's step into the merger's departure leaves about 1 m (minGap 2.5 m).
+  traffic.Depart("m", "merger", traffic.car("a").front_m + 4.5 + 2.0, 6);
+  std::vector<Contact> contacts;
+  controller.set_contact_callback([&](const Contact& c) { contacts.push_back(c); });
+  for (int step = 0; step < 30; ++step) controller.Step();
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_EQ(contacts[0].contact_class, ContactClass::kCutIn);
+  EXPECT_EQ(contacts[0].striker.leader, "m");
+  EXPECT_GT(contacts[0].striker.leader_entry_gap_m, 0.5);
+  EXPECT_LT(contacts[0].striker.leader_entry_gap_m, 1.5);
+  EXPECT_EQ(controller.summary().cut_in_contacts, 1);
+  EXPECT_EQ(controller.summary().primary_contacts, 0);
+}
+
+// A vehicle that comes in so close that the contact happens in the same step, before the agent ever saw it
+// as its leader: a cut-in.
+TEST_F(ControllerCore, AContactWithAVehicleThatWasNotYetTheLeaderIsACutIn) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"));
+  traffic.AddType("merger", "");
+  AgentController controller(traffic, {});
+  traffic.Depart("a", "agent", 20, 10);
+  controller.Step();
+  controller.Step();
+  traffic.Depart("m", "merger", traffic.car("a").front_m + 4.5 + 0.2, 0);  // a moves about 1 m in that step
+  std::vector<Contact> contacts;
+  controller.set_contact_callback([&](const Contact& c) { contacts.push_back(c); });
+  controller.Step();
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_EQ(contacts[0].contact_class, ContactClass::kCutIn);
+  EXPECT_EQ(contacts[0].striker.leader, "");
 }
 
 // All agents of a model are observed together (models::FleetObserver: one matrix product per layer); each

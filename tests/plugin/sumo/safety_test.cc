@@ -113,28 +113,64 @@ TEST(AccelerationHistory, KeepsTheLastThreeSeconds) {
   EXPECT_EQ(h.overridden_steps(), 1);
 }
 
+ContactParty MakeParty(const char* vehicle, const char* model, bool controlled, double speed_mps, const AccelerationHistory* history) {
+  ContactParty p;
+  p.vehicle = vehicle;
+  p.model = model;
+  p.controlled = controlled;
+  p.speed_mps = speed_mps;
+  p.decel_mps2 = 4.5;
+  p.history = history;
+  return p;
+}
+
 TEST(ClassifyContact, PrimarySecondaryCutInAndSumo) {
+  // Every model-driven striker has followed the struck vehicle since it was 10 m ahead.
+  const auto Classify = [](ContactParty striker, const ContactParty& struck) {
+    striker.leader = struck.vehicle;
+    striker.leader_entry_gap_m = 10;
+    striker.min_gap_m = 2.5;
+    return ClassifyContact(striker, struck);
+  };
   AccelerationHistory hard, gentle;
   for (int i = 0; i < 30; ++i) {
     hard.Push(-9, -9);
     gentle.Push(-1, -1);
   }
   // Strikers close in at 2 m/s.
-  const ContactParty model_car{"m", "aida", true, 12, 4.5, &gentle};
-  const ContactParty braking_model_car{"m", "aida", true, 10, 4.5, &hard};
-  const ContactParty sumo_car{"s", "sumo:car", false, 12, 4.5, nullptr};
-  const ContactParty struck_sumo_car{"s", "sumo:car", false, 10, 4.5, nullptr};
-  const ContactParty struck_model_car{"m", "aida", true, 10, 4.5, &gentle};
-  EXPECT_EQ(ClassifyContact(model_car, struck_sumo_car), ContactClass::kPrimary);
-  EXPECT_EQ(ClassifyContact(model_car, braking_model_car), ContactClass::kPrimary);
-  EXPECT_EQ(ClassifyContact(sumo_car, braking_model_car), ContactClass::kSecondary);
-  EXPECT_EQ(ClassifyContact(sumo_car, struck_model_car), ContactClass::kSumo);
-  EXPECT_EQ(ClassifyContact(sumo_car, struck_sumo_car), ContactClass::kSumo);
+  const ContactParty model_car = MakeParty("m", "aida", true, 12, &gentle);
+  const ContactParty braking_model_car = MakeParty("m", "aida", true, 10, &hard);
+  const ContactParty sumo_car = MakeParty("s", "sumo:car", false, 12, nullptr);
+  const ContactParty struck_sumo_car = MakeParty("s", "sumo:car", false, 10, nullptr);
+  const ContactParty struck_model_car = MakeParty("m", "aida", true, 10, &gentle);
+  EXPECT_EQ(Classify(model_car, struck_sumo_car), ContactClass::kPrimary);
+  EXPECT_EQ(Classify(model_car, braking_model_car), ContactClass::kPrimary);
+  EXPECT_EQ(Classify(sumo_car, braking_model_car), ContactClass::kSecondary);
+  EXPECT_EQ(Classify(sumo_car, struck_model_car), ContactClass::kSumo);
+  EXPECT_EQ(Classify(sumo_car, struck_sumo_car), ContactClass::kSumo);
   // A faster vehicle that the striker touches moved into its path; two cars at rest are no cut-in.
-  EXPECT_EQ(ClassifyContact(struck_model_car, model_car), ContactClass::kCutIn);
-  EXPECT_EQ(ClassifyContact(struck_sumo_car, sumo_car), ContactClass::kCutIn);
-  const ContactParty model_car_at_rest{"m", "aida", true, 0, 4.5, &gentle}, sumo_car_at_rest{"s", "sumo:car", false, 0, 4.5, nullptr};
-  EXPECT_EQ(ClassifyContact(model_car_at_rest, sumo_car_at_rest), ContactClass::kPrimary);
+  EXPECT_EQ(Classify(struck_model_car, model_car), ContactClass::kCutIn);
+  EXPECT_EQ(Classify(struck_sumo_car, sumo_car), ContactClass::kCutIn);
+  const ContactParty model_car_at_rest = MakeParty("m", "aida", true, 0, &gentle), sumo_car_at_rest = MakeParty("s", "sumo:car", false, 0, nullptr);
+  EXPECT_EQ(Classify(model_car_at_rest, sumo_car_at_rest), ContactClass::kPrimary);
+}
+
+// A model car whose leader came in (a lane change or merge of either) already inside its minGap, or in the
+// step of the contact, did not run into it; one whose leader came in farther away did, however long ago.
+TEST(ClassifyContact, ALeaderThatCameInsideTheMinGapOrDuringTheStepIsACutIn) {
+  AccelerationHistory gentle;
+  gentle.Push(-1, -1);
+  const ContactParty struck = MakeParty("s", "sumo:car", false, 10, nullptr);
+  ContactParty striker = MakeParty("m", "aida", true, 10.5, &gentle);
+  striker.min_gap_m = 2.0;
+  striker.leader = "s";
+  striker.leader_since_s = 100;
+  striker.leader_entry_gap_m = 2.0;  // SUMO reports 0 beyond the minGap: beside or onto it
+  EXPECT_EQ(ClassifyContact(striker, struck), ContactClass::kCutIn);
+  striker.leader_entry_gap_m = 2.01;
+  EXPECT_EQ(ClassifyContact(striker, struck), ContactClass::kPrimary);
+  striker.leader = "other";  // not its leader in the step before: it came in during the contact's step
+  EXPECT_EQ(ClassifyContact(striker, struck), ContactClass::kCutIn);
 }
 
 }  // namespace
