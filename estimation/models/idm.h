@@ -43,6 +43,12 @@ T RealisedAcceleration(const T& accel_mps2, const T& speed_mps, double step_s) {
   return accel_mps2 < floor ? floor : accel_mps2;
 }
 
+// IDM's free-road term, a = a_max [1 - (v / v0)^4]: the acceleration with no leader.
+inline double IdmFreeRoadAcceleration(double speed_mps, double v0_mps, double a_max_mps2) {
+  const double ratio2 = (speed_mps / v0_mps) * (speed_mps / v0_mps);
+  return a_max_mps2 * (1 - ratio2 * ratio2);
+}
+
 inline double IdmAcceleration(const IdmParameters& p, double speed_mps, double gap_m, double rel_speed_mps) {
   return IdmAcceleration(speed_mps, gap_m, rel_speed_mps, p.desired_speed_mps, p.time_headway_s, p.min_gap_m,
                          p.max_accel_mps2, p.comfort_decel_mps2);

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "model_io/model_file.h"
+#include "models/idm.h"
 
 namespace aida::sumo {
 namespace {
@@ -50,6 +51,7 @@ int AgentController::ModelIndex(const std::string& path, const std::string& cont
     m.path = path;
     m.factory = std::make_unique<model_io::AgentFactory>(model_io::ReadModelFile(path), path);
     m.fleet = m.factory->Make()->MakeFleetObserver();
+    m.free_road_law = options_.free_road_law && m.factory->model().model_type != "idm";
     models_.push_back(std::move(m));
   } catch (const InputError& e) {
     throw InputError({context, 0, kModelParameter}, std::string("cannot drive with this model: ") + e.what());
@@ -103,6 +105,7 @@ const ControllerSummary& AgentController::summary() const {
   for (const Model& m : models_) {
     summary_.agent_steps_by_model[m.path] = m.agent_steps;
     summary_.interventions_by_model[m.path] = m.interventions;
+    summary_.free_road_steps_by_model[m.path] = m.free_road_steps;
   }
   return summary_;
 }
@@ -142,6 +145,7 @@ void AgentController::Report(Vehicle& v, double speed_after_mps) {
   const double realised_mps2 = (speed_after_mps - v.speed_mps) / step_s_;
   ++summary_.agent_steps;
   ++models_[v.model].agent_steps;
+  models_[v.model].free_road_steps += v.free_road;
   summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
   v.history.Push(v.commanded_accel_mps2, realised_mps2);
   speed_sum_mps_ += speed_after_mps;
@@ -158,6 +162,7 @@ void AgentController::Report(Vehicle& v, double speed_after_mps) {
   s.realised_accel_mps2 = realised_mps2;
   s.bounded = v.bounded;
   s.intervened = v.intervened;
+  s.free_road = v.free_road;
   s.speed_mps = speed_after_mps;
   s.agent = v.agent.get();
   callback_(s);
@@ -177,6 +182,11 @@ const AgentController::Vehicle* AgentController::ControlledLeader(Vehicle& v) co
   if (it == index_.end()) return nullptr;
   v.leader_slot = it->second;
   return &vehicles_[it->second];
+}
+
+double AgentController::FreeRoadAcceleration(const Vehicle& v) const {
+  constexpr double kMinDesiredSpeed_mps = 0.1;  // a lane closed to the vehicle (limit 0): brake, do not divide by 0
+  return models::IdmFreeRoadAcceleration(v.speed_mps, std::max(kMinDesiredSpeed_mps, traffic_.DesiredSpeed(v.id)), v.max_accel_mps2);
 }
 
 void AgentController::Command(Vehicle& v, double accel_mps2, double time_s) {
@@ -294,7 +304,12 @@ void AgentController::BeforeStep() {
     models_[v.model].observations.push_back(v.observation);
   }
   for (Model& m : models_) m.fleet->Observe(m.members.data(), m.observations.data(), m.members.size());
-  for (Vehicle& v : vehicles_) Command(v, v.agent->SampleAcceleration(*v.rng), time_s);
+  for (Vehicle& v : vehicles_) {
+    // No leader within the observation's range (the envelope may have found one farther ahead).
+    v.free_road = models_[v.model].free_road_law && (v.leader.empty() || v.leader_gap_m > features::kNoLeadGap_m);
+    const double accel_mps2 = v.free_road ? FreeRoadAcceleration(v) : v.agent->SampleAcceleration(*v.rng);
+    Command(v, accel_mps2, time_s);
+  }
   // Phase 3: command.
   for (const Vehicle& v : vehicles_) traffic_.SetSpeed(v.id, v.commanded_mps);
 }

@@ -16,7 +16,8 @@
 // (a teleported vehicle gets a fresh agent when it reappears); beliefs and GRU state live with the vehicle.
 //
 // Each step, per controlled vehicle: speed v and leader from the traffic (the bumper gap preprocessing
-// computes; no leader within 60 m is the no-lead observation), the agent's acceleration a clipped to the vType's [-emergencyDecel, accel] (the
+// computes; no leader within 60 m is the no-lead observation, and then, for BC and AIDA, the free-road law
+// drives: ControllerOptions::free_road_law), the agent's acceleration a clipped to the vType's [-emergencyDecel, accel] (the
 // physical bounds), and setSpeed(max(0, v + a dt)) under the configured speed mode; with the envelope on,
 // that speed is first filtered by it (safety_envelope.h; the leader is then looked for as far ahead as the
 // follower's stopping distance, beyond the 60 m of the observation). The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
@@ -66,6 +67,13 @@ struct ControllerOptions {
   // interventions.
   double envelope_margin_m = -1;
   bool envelope_assumes_emergency = false;
+  // With no leader within the observation's 60 m, a learned model (BC, AIDA) is outside the data it was
+  // trained on: every training step has a lead within 60 m (DESIGN.md sec. 3), and the no-lead observation
+  // (60 m, 0, 0) reads as a lead 60 m ahead at the ego's own speed, so a car at rest stays at rest. With the
+  // free-road law on, such a step is driven by IDM's free-road term a = accel [1 - (v / v_des)^4], with the
+  // vType's accel and v_des = Traffic::DesiredSpeed (SUMO's own drivers' desired speed), while the agent
+  // still observes the step (its belief or recurrent state runs on). IDM agents keep their own free-road term.
+  bool free_road_law = true;
 };
 
 // One controlled vehicle's step, reported when the next step reads its outcome (so a vehicle's last step
@@ -80,6 +88,7 @@ struct ControlledStep {
   double commanded_accel_mps2 = 0, realised_accel_mps2 = 0;
   bool bounded = false;     // the command was clipped to the vType's [-emergencyDecel, accel]
   bool intervened = false;  // the envelope replaced the command
+  bool free_road = false;   // the free-road law drove this step, not the model (ControllerOptions::free_road_law)
   double speed_mps = 0;  // after the step
   const models::DriverAgent* agent = nullptr;  // belief and action distribution of this step
 };
@@ -104,8 +113,8 @@ struct ControllerSummary {
   long controlled_collisions = 0;  // of those, involving a controlled vehicle
   long primary_contacts = 0, secondary_contacts = 0, cut_in_contacts = 0;  // contacts.h
   double mean_controlled_speed_mps = 0;
-  // Per model file: agent steps and envelope interventions.
-  std::map<std::string, long> agent_steps_by_model, interventions_by_model;
+  // Per model file: agent steps, envelope interventions and steps driven by the free-road law.
+  std::map<std::string, long> agent_steps_by_model, interventions_by_model, free_road_steps_by_model;
 };
 
 class AgentController {
@@ -143,7 +152,8 @@ class AgentController {
     // This step's members of the fleet and their observations (capacity kept across steps).
     std::vector<models::DriverAgent*> members;
     std::vector<features::CarFollowingObservation> observations;
-    long agent_steps = 0, interventions = 0;  // per model; copied into the summary when it is read
+    bool free_road_law = false;  // the free-road law drives its vehicles without a leader (not for IDM)
+    long agent_steps = 0, interventions = 0, free_road_steps = 0;  // per model; copied into the summary when it is read
   };
   struct Vehicle {
     std::string id;
@@ -158,7 +168,7 @@ class AgentController {
     double speed_mps = 0;                  // at the start of this step
     double commanded_mps = 0, commanded_accel_mps2 = 0, sampled_accel_mps2 = 0;
     bool commanded = false;                // commanded in the previous step (its outcome is pending)
-    bool bounded = false, intervened = false;
+    bool bounded = false, intervened = false, free_road = false;
     double step_time_s = 0;                // start of the commanded step
     std::string leader;
     double leader_width_m = 0;             // cached while the leader stays the same
@@ -178,6 +188,8 @@ class AgentController {
   // v's leader when it is controlled too (its speed is then in the table), else nullptr.
   const Vehicle* ControlledLeader(Vehicle& v) const;
   double LeaderSpeed(const std::string& leader) const;  // an uncontrolled leader's, from the traffic
+  // IDM's free-road term with the vType's accel and the traffic's desired speed (ControllerOptions::free_road_law).
+  double FreeRoadAcceleration(const Vehicle& v) const;
   // The model's acceleration bounded by the vType, then through the envelope: the speed to command.
   void Command(Vehicle& v, double accel_mps2, double time_s);
   ContactParty Party(const std::string& vehicle) const;

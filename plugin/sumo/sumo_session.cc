@@ -263,6 +263,10 @@ double LibsumoTraffic::Width(const std::string& vehicle) const {
   return GuardVehicle("Vehicle::getWidth", vehicle, [&] { return libsumo::Vehicle::getWidth(vehicle); });
 }
 
+double LibsumoTraffic::DesiredSpeed(const std::string& vehicle) const {
+  return GuardVehicle("Vehicle::getAllowedSpeed", vehicle, [&] { return libsumo::Vehicle::getAllowedSpeed(vehicle); });
+}
+
 double LibsumoTraffic::Decel(const std::string& vehicle) const {
   return GuardVehicle("Vehicle::getDecel", vehicle, [&] { return libsumo::Vehicle::getDecel(vehicle); });
 }

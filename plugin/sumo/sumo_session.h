@@ -53,6 +53,7 @@ class LibsumoTraffic final : public Traffic {
   VehicleLimits Limits(const std::string& vehicle) const override;
   std::optional<double> Speed(const std::string& vehicle) const override;
   LeaderReading Leader(const std::string& vehicle, double range_m) const override;
+  double DesiredSpeed(const std::string& vehicle) const override;
   double Width(const std::string& vehicle) const override;
   double Decel(const std::string& vehicle) const override;
   void SetModes(const std::string& vehicle, int speed_mode, int lane_change_mode) override;

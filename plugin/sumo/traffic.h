@@ -67,6 +67,9 @@ class Traffic {
   virtual LeaderReading Leader(const std::string& vehicle, double range_m) const = 0;
   virtual double Width(const std::string& vehicle) const = 0;
   virtual double Decel(const std::string& vehicle) const = 0;
+  // The speed the vehicle drives at on a free road here: its lane's limit times its speed factor, at most
+  // its vType's maxSpeed (SUMO's getAllowedSpeed).
+  virtual double DesiredSpeed(const std::string& vehicle) const = 0;
 
   // SUMO's speed mode (0: the command alone; 31: SUMO's safe speed kept) and lane-change mode (< 0:
   // the simulator's default).

@@ -45,6 +45,7 @@ struct RunArgs {
   std::vector<std::string> models, sumo_options;
   double share = 0, end_s = -1, envelope_margin_m = 0.5;
   std::string envelope_braking = "decel";
+  std::string free_road = "law";
   int lane_change_mode = -1, seed = 0;
   bool fcd = false, quiet = false, dds = false;
   int dds_domain = 0;
@@ -92,6 +93,7 @@ int RunScenario(const RunArgs& a) {
   options.seed = static_cast<std::uint64_t>(a.seed);
   if (a.safety == "envelope") options.envelope_margin_m = a.envelope_margin_m;
   options.envelope_assumes_emergency = a.envelope_braking == "emergency";
+  options.free_road_law = a.free_road == "law";
   options.attach_from_id_list = a.gui;
 
   const bool screenshots = a.screenshot_every_s > 0;
@@ -204,12 +206,17 @@ int RunScenario(const RunArgs& a) {
   const sumo::ControllerSummary& s = controller.summary();
 
   nlohmann::json by_model = nlohmann::json::object(), interventions_by_model = nlohmann::json::object();
+  nlohmann::json free_road_by_model = nlohmann::json::object();
   for (const auto& [model, count] : s.vehicles_by_model) by_model[model] = count;
   for (const auto& [model, model_steps] : s.agent_steps_by_model) {
     const long n = s.interventions_by_model.at(model);  // the summary lists every model in both maps
     interventions_by_model[model] = {{"agent_steps", model_steps},
                                      {"interventions", n},
                                      {"rate", model_steps > 0 ? static_cast<double>(n) / static_cast<double>(model_steps) : 0.0}};
+    const long f = s.free_road_steps_by_model.at(model);
+    free_road_by_model[model] = {{"agent_steps", model_steps},
+                                 {"free_road_steps", f},
+                                 {"share", model_steps > 0 ? static_cast<double>(f) / static_cast<double>(model_steps) : 0.0}};
   }
   const double vehicle_km = sampled_vehicle_m / 1000;
   const auto per_million_km = [vehicle_km](long n) { return vehicle_km > 0 ? 1e6 * static_cast<double>(n) / vehicle_km : 0.0; };
@@ -238,6 +245,7 @@ int RunScenario(const RunArgs& a) {
       {"envelope", {{"margin_m", options.envelope_margin_m >= 0 ? nlohmann::json(options.envelope_margin_m) : nlohmann::json()},
                     {"assumed_braking", a.envelope_braking},
                     {"by_model", interventions_by_model}}},
+      {"free_road", {{"driver", a.free_road}, {"by_model", free_road_by_model}}},
       {"sumo_collisions_total", session.num_collisions()},
       {"arrived", arrived},
       {"throughput_veh_per_h", simulated_s > 0 ? 3600.0 * static_cast<double>(arrived) / simulated_s : 0.0},
@@ -277,6 +285,11 @@ int RunScenario(const RunArgs& a) {
       fmt::print("  envelope on {}: {} interventions in {} agent-steps ({:.3f} %)\n", model, e["interventions"].get<long>(),
                  e["agent_steps"].get<long>(), 100.0 * e["rate"].get<double>());
     }
+  }
+  for (const auto& [model, f] : free_road_by_model.items()) {
+    if (f["free_road_steps"].get<long>() == 0) continue;
+    fmt::print("  free-road law (no leader within {:.0f} m) on {}: {:.2f} % of its agent-steps\n", features::kNoLeadGap_m, model,
+               100.0 * f["share"].get<double>());
   }
   const auto mean_of = [](const nlohmann::json& d) { return d.contains("mean") ? d["mean"].get<double>() : std::nan(""); };
   fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway: model-driven {:.2f} s, SUMO {:.2f} s\n",
@@ -329,6 +342,11 @@ CommandRunner RegisterRun(CLI::App& app) {
                   "braking the envelope assumes the car can do: decel (its vType's, as Gipps and Krauss) or emergency (emergencyDecel: "
                   "later, harder, rarer interventions)")
       ->check(CLI::IsMember({"decel", "emergency"}))
+      ->capture_default_str();
+  cmd->add_option("--free-road", a->free_road,
+                  "who drives a BC or AIDA car with no leader within 60 m, outside the car following its data holds: law (IDM's free-road "
+                  "term with the vType's accel and SUMO's desired speed) or model (the model on the no-lead observation)")
+      ->check(CLI::IsMember({"law", "model"}))
       ->capture_default_str();
   cmd->add_option("--lane-change-mode", a->lane_change_mode, "SUMO lane-change mode of model-driven vehicles (-1: SUMO's default)")
       ->capture_default_str();

@@ -30,7 +30,7 @@ using Row = cli::RunSummary;
 struct StudyArgs {
   std::string config, out;
   std::vector<std::string> models, safety = {"none", "envelope"};
-  std::string envelope_braking = "decel";
+  std::string envelope_braking = "decel", free_road = "law";
   double share = 0.3, end_s = 900, envelope_margin_m = 0.5;
   int seeds = 1, first_seed = 1, jobs = 2;
   bool quiet = false;
@@ -41,6 +41,16 @@ struct Cell {
   int seed = 0;
   fs::path dir;
 };
+
+// A run of an earlier invocation with the same free-road driver (the directory names the other settings).
+bool Reusable(const fs::path& summary, const std::string& free_road) {
+  if (!fs::exists(summary)) return false;
+  try {
+    return ReadRunSummary(summary).free_road == free_road;
+  } catch (const InputError&) {
+    return false;  // an older aida-sumo's: run again
+  }
+}
 
 std::string Number(double v, int decimals) { return std::isnan(v) ? "–" : fmt::format("{:.{}f}", v, decimals); }
 
@@ -76,10 +86,10 @@ int RunStudy(const StudyArgs& a) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<cli::Job> jobs;
   for (const Cell& c : cells) {
-    if (fs::exists(c.dir / "summary.json")) continue;  // done by an earlier invocation
+    if (Reusable(c.dir / "summary.json", a.free_road)) continue;  // done by an earlier invocation
     std::vector<std::string> argv = {self, "run", "-q", "-c", a.config, "--seed", std::to_string(c.seed), "--end", fmt::format("{}", a.end_s),
                                      "--out", c.dir.string(), "--safety", c.safety, "--envelope-margin", fmt::format("{}", a.envelope_margin_m),
-                                     "--envelope-braking", a.envelope_braking};
+                                     "--envelope-braking", a.envelope_braking, "--free-road", a.free_road};
     if (!c.file.empty()) argv.insert(argv.end(), {"--share", fmt::format("{}", a.share), "--share-model", c.file});
     jobs.push_back({fmt::format("{} {} seed {}", c.name, c.safety, c.seed), {argv}, c.dir / "log.txt", nullptr});
   }
@@ -104,7 +114,7 @@ int RunStudy(const StudyArgs& a) {
   std::ostringstream csv;
   csv << "model,safety,seed,share,contacts,primary,secondary,cut_in,sumo,contacts_per_million_vehicle_km,primary_per_million_vehicle_km,"
          "intervention_rate,throughput_veh_per_h,throughput_vs_baseline,mean_speed_mps,model_headway_p10_s,model_headway_p50_s,"
-         "model_headway_p90_s,sumo_headway_p50_s,bounded_share\n";
+         "model_headway_p90_s,sumo_headway_p50_s,bounded_share,free_road_share\n";
   std::map<std::pair<std::string, std::string>, std::vector<std::pair<Row, double>>> groups;
   std::vector<std::pair<std::string, std::string>> order;
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -114,10 +124,10 @@ int RunStudy(const StudyArgs& a) {
     const double relative = baseline > 0 ? r.throughput / baseline : std::nan("");  // no arrivals yet: undefined
     // Undefined values (no arrivals, no model cars with a leader) are empty fields.
     const auto f = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); };
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
                        f(r.contacts), f(r.primary), f(r.secondary), f(r.cut_in), f(r.sumo), f(r.per_mvkm), f(r.per_mvkm_primary),
                        f(r.intervention_rate), f(r.throughput), f(relative), f(r.speed), f(r.headway_p10), f(r.headway_p50), f(r.headway_p90),
-                       f(r.sumo_headway_p50), f(r.bounded));
+                       f(r.sumo_headway_p50), f(r.bounded), f(c.file.empty() ? std::nan("") : r.free_road_share));
     const auto key = std::make_pair(c.name, c.safety);
     if (!groups.count(key)) order.push_back(key);
     groups[key].emplace_back(r, relative);
@@ -126,10 +136,10 @@ int RunStudy(const StudyArgs& a) {
   md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds). "
                     "Contacts by class (plugin/sumo/contacts.h): primary = a model car ran into its leader; secondary = a SUMO driver "
                     "struck a model car that braked harder than its decel; cut-in = a lane change or merge put them into contact (the struck vehicle was faster, or came in ahead of a model car inside its minGap or in the contact's step); "
-                    "sumo = the rest. Headways: model-driven cars, p10/p50/p90; SUMO's drivers' median beside.\n\n",
-                    a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed);
+                    "sumo = the rest. Headways: model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}).\n\n",
+                    a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed, a.free_road);
   md << "| model | safety | contacts | primary | secondary | cut-in | sumo | per 10^6 veh-km | envelope interventions | throughput veh/h "
-        "| vs no models | mean speed m/s | headway s (model) | headway p50 s (SUMO) |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "| vs no models | mean speed m/s | headway s (model) | headway p50 s (SUMO) | free-road law |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& key : order) {
     const auto& g = groups[key];
     const auto mean = [&](double Row::*f) {
@@ -139,13 +149,14 @@ int RunStudy(const StudyArgs& a) {
     };
     double relative = 0;
     for (const auto& [r, rel] : g) relative += rel / static_cast<double>(g.size());
-    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
+    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
                       Number(mean(&Row::contacts), 1), Number(mean(&Row::primary), 1), Number(mean(&Row::secondary), 1), Number(mean(&Row::cut_in), 1),
                       Number(mean(&Row::sumo), 1), Number(mean(&Row::per_mvkm), 0),
                       key.second == "envelope" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
                       Number(mean(&Row::throughput), 0), Number(100 * relative, 1) + " %", Number(mean(&Row::speed), 2),
                       Number(mean(&Row::headway_p10), 2), Number(mean(&Row::headway_p50), 2), Number(mean(&Row::headway_p90), 2),
-                      Number(mean(&Row::sumo_headway_p50), 2));
+                      Number(mean(&Row::sumo_headway_p50), 2),
+                      key.first == "none" ? std::string("-") : Number(100 * mean(&Row::free_road_share), 1) + " %");
   }
   WriteFileAtomically(fs::path(a.out) / "study.csv", [&](std::ostream& os) { os << csv.str(); });
   WriteFileAtomically(fs::path(a.out) / "study.md", [&](std::ostream& os) { os << md.str(); });
@@ -166,6 +177,9 @@ CommandRunner RegisterStudy(CLI::App& app) {
   cmd->add_option("--envelope-margin", a->envelope_margin_m, "the envelope's standstill margin, m")->check(CLI::Range(0.0, 10.0))->capture_default_str();
   cmd->add_option("--envelope-braking", a->envelope_braking, "the envelope's braking assumption: decel or emergency")
       ->check(CLI::IsMember({"decel", "emergency"}))
+      ->capture_default_str();
+  cmd->add_option("--free-road", a->free_road, "who drives a BC or AIDA car with no leader within 60 m: law or model (aida-sumo run --free-road)")
+      ->check(CLI::IsMember({"law", "model"}))
       ->capture_default_str();
   cmd->add_option("--seeds", a->seeds, "seeds per setting")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--first-seed", a->first_seed, "first SUMO/agent seed")->check(CLI::NonNegativeNumber)->capture_default_str();

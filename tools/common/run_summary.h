@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace aida::cli {
 
@@ -10,6 +11,8 @@ namespace aida::cli {
 struct RunSummary {
   double contacts = 0, primary = 0, secondary = 0, cut_in = 0, sumo = 0, per_mvkm = 0, per_mvkm_primary = 0, intervention_rate = 0,
          throughput = 0, speed = 0, headway_p10 = 0, headway_p50 = 0, headway_p90 = 0, sumo_headway_p50 = 0, bounded = 0;
+  double free_road_share = 0;  // of the agent-steps, driven by the free-road law
+  std::string free_road;       // who drove with no leader: "law" or "model"
 };
 
 // InputError naming the file when it is not a summary of this aida-sumo (one of an older version, say):

@@ -89,6 +89,8 @@ class FakeTraffic final : public Traffic {
   }
   double Width(const std::string& vehicle) const override { return Find(vehicle)->width_m; }
   double Decel(const std::string& vehicle) const override { return types_.at(Find(vehicle)->type).limits.decel_mps2; }
+  double DesiredSpeed(const std::string&) const override { return desired_speed_mps_; }
+  void set_desired_speed(double v_mps) { desired_speed_mps_ = v_mps; }
   void SetModes(const std::string& vehicle, int speed_mode, int) override { Find(vehicle)->speed_mode = speed_mode; }
   void SetSpeed(const std::string& vehicle, double speed_mps) override { Find(vehicle)->commanded_mps = speed_mps; }
 
@@ -134,7 +136,7 @@ class FakeTraffic final : public Traffic {
   }
   std::vector<Car>::const_iterator Find(const std::string& id) const { return const_cast<FakeTraffic*>(this)->Find(id); }
 
-  double length_m_, time_s_ = 0;
+  double length_m_, time_s_ = 0, desired_speed_mps_ = 20;
   std::map<std::string, Type> types_;
   std::vector<Car> cars_, pending_;
   StepChanges changes_;
@@ -240,6 +242,43 @@ TEST_F(ControllerCore, CommandsAreBoundedByTheVehicleType) {
   EXPECT_NEAR(*std::min_element(commanded.begin(), commanded.end()), -3.0, 1e-9);
   EXPECT_NEAR(*std::max_element(commanded.begin(), commanded.end()), 0.5, 1e-9);
   EXPECT_GT(controller.summary().bounded_steps, 0);
+}
+
+// With no leader within 60 m a BC car is driven by IDM's free-road term with its vType's accel and the
+// traffic's desired speed, a = accel [1 - (v / v_des)^4], while its agent observes on; with a leader, or
+// with the law off, the model drives; an IDM car keeps its own free-road term.
+TEST_F(ControllerCore, WithNoLeaderInRangeTheFreeRoadLawDrivesLearnedModels) {
+  for (const bool law : {true, false}) {
+    SCOPED_TRACE(law ? "law" : "model");
+    FakeTraffic traffic(5000);
+    traffic.set_desired_speed(20);
+    traffic.AddType("bc", Model("mlp.json"), /*accel=*/1.5);
+    traffic.AddType("idm", Model("idm.json"), /*accel=*/1.5);
+    ControllerOptions options;
+    options.free_road_law = law;
+    AgentController controller(traffic, options);
+    traffic.Depart("free", "bc", 3000, 10);
+    traffic.Depart("behind", "bc", 2950, 10);  // 45.5 m behind "free": car following
+    traffic.Depart("idm", "idm", 1000, 10);
+    controller.Step();
+    std::map<std::string, std::vector<ControlledStep>> steps;
+    controller.set_step_callback([&](const ControlledStep& s) { steps[*s.vehicle].push_back(s); });
+    for (int step = 0; step < 20; ++step) controller.Step();
+    for (const ControlledStep& s : steps["free"]) {
+      EXPECT_EQ(s.free_road, law);
+      EXPECT_TRUE(s.leader->empty());
+      // The speed at the start of the step is the previous step's end.
+      const double v0 = s.speed_mps - s.commanded_accel_mps2 * 0.1;
+      if (law) {
+        EXPECT_NEAR(s.commanded_accel_mps2, 1.5 * (1 - std::pow(v0 / 20, 4)), 1e-9);
+      }
+    }
+    for (const ControlledStep& s : steps["behind"]) EXPECT_FALSE(s.free_road);
+    for (const ControlledStep& s : steps["idm"]) EXPECT_FALSE(s.free_road);
+    const ControllerSummary& summary = controller.summary();
+    EXPECT_EQ(summary.free_road_steps_by_model.at(Model("mlp.json")), law ? static_cast<long>(steps["free"].size()) : 0);
+    EXPECT_EQ(summary.free_road_steps_by_model.at(Model("idm.json")), 0);
+  }
 }
 
 // A contact lasts several steps and is counted once, as one involving a controlled vehicle.
