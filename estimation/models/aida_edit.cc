@@ -58,6 +58,19 @@ Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) {
   return points.leftCols(kept);
 }
 
+Eigen::Matrix3Xd CloseGapObservations(const NearCrashRegion& region, double close_gap_m, int n) {
+  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
+  Eigen::Index k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double gap = close_gap_m * i / std::max(1, n - 1);
+    for (int j = 0; j < n; ++j) {
+      const double closing = region.min_closing_mps * j / std::max(1, n - 1);
+      points.col(k++) << gap, -closing, features::InverseTimeToCollision(gap, -closing, region.lead_width_m);
+    }
+  }
+  return points;
+}
+
 void NearCrashEditOptions::Validate() const {
   const NearCrashRegion& r = region;
   Require(std::isfinite(r.max_ttc_s) && r.max_ttc_s > 0, "max TTC must be a positive number of seconds");
@@ -75,6 +88,10 @@ void NearCrashEditOptions::Validate() const {
   Require(std::isfinite(variance_floor) && variance_floor > 0, "the variance floor must be positive");
   Require(std::isfinite(emergency_brake_mps2) && emergency_brake_mps2 >= 0, "the emergency brake must be >= 0 m/s^2 (0: none)");
   Require(misuse > 0 && misuse < 1, "the misuse probability must lie in (0, 1)");
+  Require(std::isfinite(close_gap_m) && close_gap_m >= 0 && close_gap_m <= r.max_gap_m, "the close gap must lie in [0, max_gap] m (0: none)");
+  Require(misuse + entry_probability < 1, "the misuse and entry probabilities must sum to less than 1");
+  Require(near_crash_bands >= 1 && near_crash_bands <= 10, "the near-crash bands must number 1 to 10");
+  Require((near_crash_bands + 1) * entry_probability < 0.5, "the entry probabilities of the added states must sum to less than 0.5");
 }
 
 Eigen::VectorXd Widen(const AidaLayout& layout, const Eigen::VectorXd& theta, const AidaLayout& wider, int action_offset) {
@@ -96,6 +113,60 @@ Eigen::VectorXd Widen(const AidaLayout& layout, const Eigen::VectorXd& theta, co
   return out;
 }
 
+std::vector<int> NearCrashEdit::added_states() const {
+  std::vector<int> states;
+  for (const AddedState& b : near_crash) states.push_back(b.state);
+  if (close_gap.state >= 0) states.push_back(close_gap.state);
+  return states;
+}
+
+namespace {
+
+// The moments of a region's grid points in the flow's base space (diagonal for a diagonal covariance,
+// floored per dimension), and q: the learned states that explain the region, its mean posterior under a
+// uniform prior, b(s|o) proportional to O(o|s).
+AddedState FitAddedState(int state, const Eigen::Matrix3Xd& physical, const AidaLayout& layout, const AidaPlan& plan,
+                         const InputScaling& scaling, double variance_floor) {
+  AddedState added;
+  added.state = state;
+  added.num_region_points = static_cast<int>(physical.cols());
+  Eigen::Matrix3Xd x(3, physical.cols());
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(layout.num_states);
+  for (Eigen::Index k = 0; k < physical.cols(); ++k) {
+    const Eigen::VectorXd o = (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd);
+    Eigen::VectorXd xk = o;
+    if (layout.has_flow()) FlowForward<double>(layout, plan.masked_flow.data(), o, xk);
+    x.col(k) = xk;
+    const Eigen::VectorXd l = ObservationLogDensities(layout, plan, o);
+    const Eigen::VectorXd posterior = (l.array() - l.maxCoeff()).exp().matrix();
+    q += posterior / posterior.sum();
+  }
+  added.escape_target = q / q.sum();
+  added.base_mean = x.rowwise().mean();
+  const Eigen::Matrix3Xd centred = x.colwise() - added.base_mean;
+  added.base_covariance = centred * centred.transpose() / static_cast<double>(x.cols());
+  if (layout.covariance == CovarianceType::kDiagonal) added.base_covariance = Eigen::Matrix3d(added.base_covariance.diagonal().asDiagonal());
+  for (int i = 0; i < 3; ++i) added.base_covariance(i, i) = std::max(added.base_covariance(i, i), variance_floor);
+  return added;
+}
+
+// Writes an added state's Gaussian into theta of `wide` (log-diagonal, then the strict lower triangle).
+void WriteGaussian(const AidaLayout& wide, const AddedState& added, Eigen::VectorXd& out) {
+  const int D = wide.obs_dim;
+  out.segment(wide.mean_offset() + static_cast<Eigen::Index>(added.state) * D, D) = added.base_mean;
+  const Eigen::Matrix3d l = added.base_covariance.llt().matrixL();
+  double* block = out.data() + wide.cholesky_offset() + static_cast<Eigen::Index>(wide.cholesky_block_of_state(added.state)) * wide.cholesky_block_size();
+  for (int i = 0; i < D; ++i) block[i] = std::log(l(i, i));
+  if (wide.covariance == CovarianceType::kFull) {
+    int m = D;
+    for (int i = 1; i < D; ++i) {
+      for (int j = 0; j < i; ++j) block[m++] = l(i, j);
+    }
+  }
+}
+
+}  // namespace
+
 NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& theta, const InputScaling& scaling,
                                const Eigen::VectorXd& action_means_mps2, const NearCrashEditOptions& options) {
   options.Validate();
@@ -105,7 +176,10 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   Require(action_means_mps2.size() == layout.num_actions, "one mean acceleration per action");
   const double strongest_brake = action_means_mps2.minCoeff();
   Require(strongest_brake < 0, "no action brakes (every action mean is >= 0)");
-  const int S = layout.num_states, A = layout.num_actions, D = layout.obs_dim;
+  const int S = layout.num_states, A = layout.num_actions;
+  const bool close_gap = options.close_gap_m > 0;
+  const int B = options.near_crash_bands;
+  const int added = B + (close_gap ? 1 : 0);
 
   AidaPlan plan;
   ComputePlan(layout, theta.data(), plan);
@@ -115,7 +189,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
     edit.region.min_drac_mps2 = -strongest_brake;
   }
   edit.layout = layout;
-  edit.layout.num_states = S + 1;
+  edit.layout.num_states = S + added;
   edit.danger_state = S;
   const bool emergency = options.emergency_brake_mps2 > 0;
   Require(!emergency || -options.emergency_brake_mps2 < strongest_brake, "the emergency brake must be stronger than every learned action");
@@ -126,38 +200,32 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   edit.action_means_mps2.tail(A) = action_means_mps2;
   const double m_min = edit.action_means_mps2.minCoeff();
 
-  // Moments of the region in the flow's base space.
-  const Eigen::Matrix3Xd physical = NearCrashObservations(edit.region, 60);
-  Require(physical.cols() >= 10, "the near-crash region holds fewer than 10 grid points");
-  Eigen::Matrix3Xd x(3, physical.cols());
-  for (Eigen::Index k = 0; k < physical.cols(); ++k) {
-    const Eigen::VectorXd o = (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd);
-    Eigen::VectorXd xk = o;
-    if (layout.has_flow()) FlowForward<double>(layout, plan.masked_flow.data(), o, xk);
-    x.col(k) = xk;
+  // The added states' Gaussians: the moments of their regions in the flow's base space. Braking out of
+  // one lands in q, the learned states nearest to its region: the danger resolved, the agent is back where
+  // it was; escaping to the preferred states instead would make a detour through s* attractive (the
+  // learned states' policies then choose E to get there).
+  const double closing_ratio = edit.region.max_closing_mps / edit.region.min_closing_mps;
+  for (int b = 0; b < B; ++b) {
+    NearCrashRegion band = edit.region;
+    band.min_closing_mps = edit.region.min_closing_mps * std::pow(closing_ratio, static_cast<double>(b) / B);
+    band.max_closing_mps = edit.region.min_closing_mps * std::pow(closing_ratio, static_cast<double>(b + 1) / B);
+    const Eigen::Matrix3Xd points = NearCrashObservations(band, 60);
+    Require(points.cols() >= 10, fmt::format("near-crash band {} ({:.3g}-{:.3g} m/s closing) holds fewer than 10 grid points", b + 1,
+                                             band.min_closing_mps, band.max_closing_mps));
+    edit.bands.push_back(band);
+    edit.near_crash.push_back(FitAddedState(S + b, points, layout, plan, scaling, options.variance_floor));
   }
-  edit.num_region_points = static_cast<int>(physical.cols());
-  edit.base_mean = x.rowwise().mean();
-  const Eigen::Matrix3Xd centred = x.colwise() - edit.base_mean;
-  edit.base_covariance = centred * centred.transpose() / static_cast<double>(x.cols());
-  if (layout.covariance == CovarianceType::kDiagonal) edit.base_covariance = Eigen::Matrix3d(edit.base_covariance.diagonal().asDiagonal());
-  for (int i = 0; i < 3; ++i) edit.base_covariance(i, i) = std::max(edit.base_covariance(i, i), options.variance_floor);
+  if (close_gap) {
+    edit.close_gap = FitAddedState(S + B, CloseGapObservations(edit.region, options.close_gap_m, 30), layout, plan, scaling, options.variance_floor);
+  }
+  const std::vector<int> states = edit.added_states();
 
   const AidaLayout& wide = edit.layout;
   Eigen::VectorXd& out = edit.parameters = Widen(layout, theta, wide, edit.action_offset);
-  const double entry_logit = std::log(options.entry_probability / (1 - options.entry_probability));
-  // Where braking out of s* lands: the learned states that explain the region, q(s) = the region's mean
-  // posterior under a uniform prior, b(s|o) proportional to O(o|s). The danger resolved, the agent is back
-  // in the learned states nearest to it; escaping to the preferred states instead would make a detour
-  // through s* attractive (the learned states' policies then choose E to get there).
-  Eigen::VectorXd escape_target = Eigen::VectorXd::Zero(S);
-  for (Eigen::Index k = 0; k < physical.cols(); ++k) {
-    const Eigen::VectorXd l = ObservationLogDensities(layout, plan, (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd));
-    const Eigen::VectorXd posterior = (l.array() - l.maxCoeff()).exp().matrix();
-    escape_target += posterior / posterior.sum();
-  }
-  escape_target /= escape_target.sum();
-  edit.escape_target = escape_target;
+  // A row's learned logits plus, per added state d, logit(s, d) = logsumexp_s' logit(s, s') + log(p_d / (1 - sum p))
+  // give T(s, d) = p_d exactly and scale the learned probabilities by 1 - sum p.
+  const auto added_logit = [](double row_logsumexp, double p, double p_sum) { return row_logsumexp + std::log(p / (1 - p_sum)); };
+  const double eps = options.entry_probability;
   const auto row_logsumexp = [&](int a, int s) {
     const Eigen::Map<const Eigen::MatrixXd> logits(theta.data() + layout.transition_offset() + static_cast<Eigen::Index>(a) * S * S, S, S);
     return LogSumExp<double>(logits.row(s).transpose());
@@ -165,41 +233,43 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   Eigen::Index learned_strongest = 0;
   action_means_mps2.minCoeff(&learned_strongest);
   edit.escape.resize(wide.num_actions);
+  constexpr double kFloor = 1e-12;  // log-probabilities are floored so the softmax stays finite
   for (int w = 0; w < wide.num_actions; ++w) {
     const int a = w - edit.action_offset;  // the learned action, or -1 for E
-    // Into s*: logit(s, s*) = logsumexp_s' logit(s, s') + log(p / (1 - p)) gives T(s, s*) = p exactly, with
-    // p = eps for learned actions; E from a learned state: p = misuse, otherwise as the learned strongest brake.
+    // Into the added states: eps from every learned state under a learned action; E from a learned state:
+    // misuse spread over the bands, eps into s_c, otherwise as the learned strongest brake.
     for (int s = 0; s < S; ++s) {
       if (a >= 0) {
-        out[TransitionIndex(wide, w, s, S)] = row_logsumexp(a, s) + entry_logit;
+        for (int d : states) out[TransitionIndex(wide, w, s, d)] = added_logit(row_logsumexp(a, s), eps, added * eps);
       } else {
-        for (int to = 0; to < S; ++to) {
-          out[TransitionIndex(wide, w, s, to)] = theta[TransitionIndex(layout, static_cast<int>(learned_strongest), s, to)];
+        const int b = static_cast<int>(learned_strongest);
+        for (int to = 0; to < S; ++to) out[TransitionIndex(wide, w, s, to)] = theta[TransitionIndex(layout, b, s, to)];
+        const double p_sum = options.misuse + (close_gap ? eps : 0.0);
+        for (const AddedState& band : edit.near_crash) {
+          out[TransitionIndex(wide, w, s, band.state)] = added_logit(row_logsumexp(b, s), options.misuse / B, p_sum);
         }
-        out[TransitionIndex(wide, w, s, S)] =
-            row_logsumexp(static_cast<int>(learned_strongest), s) + std::log(options.misuse / (1 - options.misuse));
+        if (close_gap) out[TransitionIndex(wide, w, s, edit.close_gap.state)] = added_logit(row_logsumexp(b, s), eps, p_sum);
       }
     }
-    // Escape: T[w](s*, s) = e_w q(s), T[w](s*, s*) = 1 - e_w (logits are log-probabilities; floored so the
-    // softmax stays finite for actions that do not brake).
+    // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added state.
     const double e = edit.escape[w] = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
-    constexpr double kFloor = 1e-12;
-    for (int s = 0; s < S; ++s) out[TransitionIndex(wide, w, S, s)] = std::log(std::max(e * escape_target[s], kFloor));
-    out[TransitionIndex(wide, w, S, S)] = std::log(std::max(1 - e, kFloor));
-  }
-  const Eigen::VectorXd preference_logits = theta.segment(layout.preference_offset(), S);
-  out[wide.preference_offset() + S] = preference_logits.minCoeff() - options.preference_gap_nats;
-  out[wide.initial_offset() + S] = LogSumExp<double>(theta.segment(layout.initial_offset(), S)) + entry_logit;
-  out.segment(wide.mean_offset() + static_cast<Eigen::Index>(S) * D, D) = edit.base_mean;
-  const Eigen::Matrix3d l = edit.base_covariance.llt().matrixL();
-  double* block = out.data() + wide.cholesky_offset() + static_cast<Eigen::Index>(wide.cholesky_block_of_state(S)) * wide.cholesky_block_size();
-  for (int i = 0; i < D; ++i) block[i] = std::log(l(i, i));
-  if (layout.covariance == CovarianceType::kFull) {
-    int m = D;
-    for (int i = 1; i < D; ++i) {
-      for (int j = 0; j < i; ++j) block[m++] = l(i, j);
+    std::vector<const AddedState*> escaping = {&edit.close_gap};
+    for (const AddedState& band : edit.near_crash) escaping.push_back(&band);
+    for (const AddedState* d : escaping) {
+      if (d->state < 0) continue;
+      for (int s = 0; s < S; ++s) out[TransitionIndex(wide, w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
+      for (int other : states) out[TransitionIndex(wide, w, d->state, other)] = std::log(kFloor);
+      out[TransitionIndex(wide, w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
     }
   }
+  const double least_preferred = theta.segment(layout.preference_offset(), S).minCoeff();
+  const double initial_logsumexp = LogSumExp<double>(theta.segment(layout.initial_offset(), S));
+  for (int d : states) {
+    out[wide.preference_offset() + d] = least_preferred - options.preference_gap_nats;
+    out[wide.initial_offset() + d] = added_logit(initial_logsumexp, eps, added * eps);
+  }
+  for (const AddedState& band : edit.near_crash) WriteGaussian(wide, band, out);
+  if (close_gap) WriteGaussian(wide, edit.close_gap, out);
   return edit;
 }
 

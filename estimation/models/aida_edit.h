@@ -10,8 +10,15 @@
 //   observation   O(.|s*) = N(mu*, Sigma*) in the flow's base space, the moments of the near-crash region
 //                 (closing at dv <= -min_closing with time to collision d / -dv <= max_ttc) mapped through
 //                 the learned flow;
-//   entry         T[a](s, s*) = eps for every learned s and action a (the learned rows scaled by 1 - eps:
-//                 their logits are unchanged, one logit log(eps / (1 - eps)) + logsumexp(row) is added).
+//   bands         optionally B near-crash states s*_b instead of one, each for a band of closing speed
+//                 (equal widths in log closing speed), each with its band's moments: a Gaussian over the
+//                 whole region is the widest of all states, so it also wins observations far outside the
+//                 region that the learned states explain even worse (measured: an edited AIDA kept braking
+//                 at -7 m/s^2 to a standstill after its leader pulled away at +2.4 m/s, 3.7 sd from s*'s
+//                 mean closing of 10 m/s); a band's Gaussian is narrower in dv and lets go once it opens;
+//   entry         T[a](s, s*) = eps for every learned s and action a and every added state (the learned
+//                 rows scaled by 1 - n eps for n added states: their logits are unchanged, one logit
+//                 log(eps / (1 - n eps)) + logsumexp(row) is added per added state).
 //                 With the prediction p(s*) ~ eps, the belief moves to s* exactly when
 //                 O(o|s*) eps > sum_s O(o|s) p(s): when the learned states explain o (1 / eps) times worse;
 //   escape        T[a](s*, s) = e_a q(s) over learned s and T[a](s*, s*) = 1 - e_a, with
@@ -29,6 +36,13 @@
 //                 probability misuse and otherwise as the learned strongest brake (logits copied), so an
 //                 emergency stop where none is needed is itself dangerous and the learned states' policies
 //                 keep (almost) no mass on it.
+//   close gap     optionally a second state s_c of the same kind (entry eps, escape by braking, preference and
+//                 prior as s*) for gaps below close_gap_m that are not opening and close slower than the
+//                 region's min_closing: closer than the demonstrations ever were (aida edit takes their 0.1 %
+//                 gap quantile). A crash-free dataset has no standstill this close, so the learned policy
+//                 there is its nearest states', which creep (measured on the merging scenario: 13 of 14
+//                 primary contacts of an edited AIDA were cars creeping at 0.03-0.5 m/s into a standing
+//                 leader); in s_c braking is optimal, so the car holds until the leader pulls away (dv > 0).
 // Everything else (learned transitions, preferences, prior, Gaussians, flow) keeps its learned values;
 // the learned probabilities change only by the renormalisation (factors 1 - eps and the added logit).
 #pragma once
@@ -70,6 +84,10 @@ struct NearCrashRegion {
 // points in (gap, closing speed) of which those inside are kept.
 Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n);
 
+// The close-gap region's grid: gap in [0, close_gap_m] and closing speed in [0, region.min_closing_mps],
+// n x n points.
+Eigen::Matrix3Xd CloseGapObservations(const NearCrashRegion& region, double close_gap_m, int n);
+
 struct NearCrashEditOptions {
   NearCrashRegion region;
   double entry_probability = 1e-3;  // eps
@@ -78,21 +96,33 @@ struct NearCrashEditOptions {
   double variance_floor = 0.05;     // per-dimension floor of Sigma* (base space, z-units squared)
   double emergency_brake_mps2 = 0;  // > 0: add the action E with mean -emergency_brake_mps2
   double misuse = 0.5;              // T[E](s, s*) of a learned state s
+  double close_gap_m = 0;           // > 0: add the close-gap state s_c for gaps below this
+  int near_crash_bands = 3;         // near-crash states, one per band of closing speed (equal in log closing speed)
   void Validate() const;            // throws std::invalid_argument naming the option
+};
+
+// An added state's observation model and where braking out of it lands.
+struct AddedState {
+  int state = -1;                  // its index in the edited layout (-1: not added)
+  Eigen::Vector3d base_mean;       // mu (base space)
+  Eigen::Matrix3d base_covariance;
+  Eigen::VectorXd escape_target;   // q over the learned states
+  int num_region_points = 0;       // grid points the moments were computed from
 };
 
 struct NearCrashEdit {
   NearCrashRegion region;       // the options' region with min_drac_mps2 resolved
-  AidaLayout layout;            // the learned layout with one more state (and action, with E)
+  AidaLayout layout;            // the learned layout with one or two more states (and one more action, with E)
   Eigen::VectorXd parameters;   // theta of `layout`
-  int danger_state = 0;         // s* = the learned S
+  int danger_state = 0;         // s* = the learned S (the first band's)
   int action_offset = 0;        // 1 with E (action 0), else 0: learned action a is action a + action_offset
   Eigen::VectorXd action_means_mps2;  // of `layout` (E first when added)
-  Eigen::Vector3d base_mean;    // mu* (base space)
-  Eigen::Matrix3d base_covariance;
-  Eigen::VectorXd escape;       // e_a per action
-  Eigen::VectorXd escape_target;  // q over the learned states
-  int num_region_points = 0;    // grid points the moments were computed from
+  std::vector<AddedState> near_crash;       // s*_1..s*_B (states S..S+B-1), slowest closing band first
+  std::vector<NearCrashRegion> bands;       // their regions
+  AddedState close_gap;         // s_c (state S + B) when close_gap_m > 0, else state -1
+  Eigen::VectorXd escape;       // e_a per action, out of every added state
+  // The added states' indices (the bands', then s_c when added).
+  std::vector<int> added_states() const;
 };
 
 // The edit above. `scaling` z-scores physical observations as the model's inputs; `action_means_mps2` are

@@ -240,16 +240,19 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_THAT(r.output, HasSubstr("needs an AIDA model"));
   EXPECT_FALSE(std::filesystem::exists(dir / "inspect-idm"));
 
-  // The near-crash edit: an edited model with one more state and an emergency brake, its report, and the
-  // edited model runs through evaluation like any other.
+  // The near-crash edit: an edited model with three near-crash states (bands of closing speed), a close-gap
+  // state (--data: the training gaps' 0.1 % quantile) and an emergency brake, its report, and the edited
+  // model runs through evaluation like any other.
   r = RunAida("edit --grid 8 --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/edited/aida-edited.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("4 learned states + near-crash state 4"));
+  EXPECT_THAT(r.output, HasSubstr("4 learned states + near-crash states 4-6 + close-gap state 7"));
   const model_io::ModelFile edited = model_io::ReadModelFile(dir / "edited/aida-edited.json");
-  EXPECT_EQ(edited.hyperparameters["num_states"], 5);
+  EXPECT_EQ(edited.hyperparameters["num_states"], 8);
   EXPECT_EQ(edited.discretisation.mixture.num_components(), 4);
-  EXPECT_DOUBLE_EQ(edited.discretisation.mixture.means[0], -4.5);
+  EXPECT_DOUBLE_EQ(edited.discretisation.mixture.means[0], -7.0);
   const nlohmann::json report = ReadJsonFile(dir / "edited/aida-edited_edit/edit.json");
+  EXPECT_EQ(report["near_crash_bands"].size(), 3u);
+  EXPECT_GT(report["close_gap"]["gap_m"].get<double>(), 0.0);
   EXPECT_EQ(report["learned"]["learned_parameters_changed"], 0);
   EXPECT_GT(report["near_crash_grid"]["harder_braking_points"].get<int>(), 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "edited/aida-edited_edit/policy_grid.png"));
@@ -267,6 +270,11 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   r = RunAida("edit --max-ttc -1 --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--max-ttc"));
+  for (const std::string bad : {"--close-gap -1", "--close-gap 2m", "--bands 0"}) {
+    r = RunAida("edit " + bad + " --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_THAT(r.output, HasSubstr(bad.substr(0, bad.find(' ')))) << bad << ": " << r.output;
+  }
   r = RunAida("edit --trigger distance --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--trigger"));

@@ -209,7 +209,7 @@ TEST(AidaSumoCli, GuiRunDrivesAsHeadlessAndShowsModelCars) {
   const BmpStats shot = ReadBmp(dir / "shots/t000030.1.bmp", {228, 26, 28}, 3);
   EXPECT_GT(shot.width, 1000);  // the 1280-pixel window less its frame
   EXPECT_GT(shot.height, 500);
-  EXPECT_GT(shot.colours, 3u);     // not blank
+  EXPECT_GE(shot.colours, 3u);     // not blank: background, road and the model car at least (lane marks are the background white)
   EXPECT_GT(shot.matching, 100);   // the tracked model-driven car, in its model's colour
   // GUI options without --gui are refused.
   r = RunAidaSumo(common + "--gui-zoom 200 --out " + (dir / "nogui").string());

@@ -5,7 +5,8 @@
 //                     none; learned probabilities and per-state policies: the largest change), the policy
 //                     over the near-crash grid before/after and, with --data, how often the edited belief
 //                     enters the near-crash state on the dataset and the action log-likelihood before/after
-//   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*)
+//   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*) + b(s_c);
+//                     near_crash is 1 inside the near-crash region, 2 inside the close-gap region
 //   policy_grid.png   the same as two heat maps (gnuplot) with the near-crash region's boundary
 #include <fmt/core.h>
 
@@ -33,15 +34,50 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// SUMO's default passenger-car decel: a firm brake a driver can hold, half SUMO's emergencyDecel.
-constexpr double kDefaultEmergencyBrake_mps2 = 4.5;
+// An emergency stop on a dry road (0.7 g), within SUMO's passenger-car emergencyDecel of 9 m/s^2. It was
+// SUMO's default passenger-car decel, 4.5 m/s^2, a firm brake SUMO's own drivers use: measured on the merging
+// scenario (3 models x 3 seeds, 30 % share), 7 of 9 primary contacts of seed 1 were edited followers braking
+// at -4.5 into edited leaders braking at -4.5; with 6, 7 or 8 m/s^2 the primary contacts of the seed-0
+// model fell from 7.0 to 0.3, 0.0 and 0.0 per run (closing notes of issue 16).
+constexpr double kDefaultEmergencyBrake_mps2 = 7.0;
 
 struct EditArgs {
   EditArgs() { edit.emergency_brake_mps2 = kDefaultEmergencyBrake_mps2; }
   std::string model, out, report, data;
+  std::string close_gap = "auto";  // auto | off | metres
   models::NearCrashEditOptions edit;
   int grid = 40;
 };
+
+// The close gap `--close-gap auto` takes: this quantile of the training split's gaps (closer than all but
+// 0.1 % of the demonstrated steps; a quantile, not the minimum, so one tracking glitch does not set it).
+constexpr double kCloseGapQuantile = 1e-3;
+
+double TrainingGapQuantile(const preprocess::Dataset& dataset, double q, const std::string& path) {
+  std::vector<double> gaps;
+  for (const auto& e : dataset.episodes) {
+    if (e.split != preprocess::Split::kTrain) continue;
+    for (Eigen::Index t = 0; t < e.steps.rows(); ++t) gaps.push_back(e.steps(t, preprocess::kGap));
+  }
+  if (gaps.empty()) throw InputError({path, 0, "episodes"}, "the dataset has no training steps to take the close gap from");
+  const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(gaps.size() - 1));
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(k), gaps.end());
+  return gaps[k];
+}
+
+// --close-gap given in metres: a finite number > 0.
+double ParsePositiveMetres(const std::string& text) {
+  std::size_t used = 0;
+  double v = std::nan("");
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !std::isfinite(v) || v <= 0) {
+    throw InputError({text, 0, "--close-gap"}, "expected auto, off or a gap in metres > 0");
+  }
+  return v;
+}
 
 constexpr int kHoldSteps = 10;  // steps the grid's observations are held (1 s): the filter's time to react
 
@@ -54,7 +90,17 @@ struct PolicyGrid {
   std::string image_before, image_after;  // gnuplot matrix data ("x y value" rows, blank line per gap)
   int near_crash_points = 0, harder_braking = 0;
   double mean_accel_before = 0, mean_accel_after = 0, mean_danger_belief = 0, outside_max_change = 0;
+  // The close-gap region's points of the grid (gap <= close gap, closing below min_closing), when added.
+  int close_points = 0;
+  double close_accel_before = 0, close_accel_after = 0, close_belief = 0;
 };
+
+// b(s*) + b(s_c): the belief in the added states.
+double AddedBelief(const models::NearCrashEdit& edit, const Eigen::VectorXd& belief) {
+  double b = 0;
+  for (int d : edit.added_states()) b += belief[d];
+  return b;
+}
 
 PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layout, const models::AidaPlan& before,
                         const models::NearCrashEdit& edit, const models::AidaPlan& after, const models::InputScaling& scaling,
@@ -72,9 +118,12 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
       const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
       const auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
       const double eb = ExpectedAcceleration(rb.policy, means_before), ea = ExpectedAcceleration(ra.policy, edit.action_means_mps2);
-      const double danger = ra.belief[edit.danger_state];
+      const double danger = AddedBelief(edit, ra.belief);
       const bool inside = r.Contains(gap, -closing);
-      g.csv += fmt::format("{:.4g},{:.4g},{:.5g},{},{:.5g},{:.5g},{:.4g}\n", gap, -closing, o.tau_inv_per_s, inside ? 1 : 0, eb, ea, danger);
+      // Gaps below the close gap that close slower than the region's min_closing: edited on purpose too.
+      const bool close = edit.close_gap.state >= 0 && gap <= a.edit.close_gap_m && closing < r.min_closing_mps;
+      g.csv += fmt::format("{:.4g},{:.4g},{:.5g},{},{:.5g},{:.5g},{:.4g}\n", gap, -closing, o.tau_inv_per_s, inside ? 1 : (close ? 2 : 0), eb, ea,
+                           danger);
       image_before << fmt::format("{:.4g} {:.4g} {:.5g}\n", gap, closing, eb);
       image_after << fmt::format("{:.4g} {:.4g} {:.5g}\n", gap, closing, ea);
       if (inside) {
@@ -83,6 +132,11 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
         g.mean_accel_before += eb;
         g.mean_accel_after += ea;
         g.mean_danger_belief += danger;
+      } else if (close) {
+        ++g.close_points;
+        g.close_accel_before += eb;
+        g.close_accel_after += ea;
+        g.close_belief += danger;
       } else {
         g.outside_max_change = std::max(g.outside_max_change, std::abs(ea - eb));
       }
@@ -94,6 +148,11 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
     g.mean_accel_before /= g.near_crash_points;
     g.mean_accel_after /= g.near_crash_points;
     g.mean_danger_belief /= g.near_crash_points;
+  }
+  if (g.close_points > 0) {
+    g.close_accel_before /= g.close_points;
+    g.close_accel_after /= g.close_points;
+    g.close_belief /= g.close_points;
   }
   g.image_before = image_before.str();
   g.image_after = image_after.str();
@@ -198,8 +257,9 @@ DataEffect OnData(const preprocess::Dataset& dataset, preprocess::Split split, c
   d.steps = edited_batch.num_columns();
   d.log_likelihood_before = vb.policy_log_likelihood / static_cast<double>(d.steps);
   d.log_likelihood_after = va.policy_log_likelihood / static_cast<double>(d.steps);
-  const auto danger = edited_objective.beliefs().row(edit.danger_state).head(d.steps);
-  d.danger_share = (danger.array() > 0.5).cast<double>().mean();
+  Eigen::ArrayXd danger = Eigen::ArrayXd::Zero(d.steps);
+  for (int s : edit.added_states()) danger += edited_objective.beliefs().row(s).head(d.steps).transpose().array();
+  d.danger_share = (danger > 0.5).cast<double>().mean();
   return d;
 }
 
@@ -234,6 +294,7 @@ model_io::ModelFile EditedModelFile(const model_io::ModelFile& model, const mode
 }
 
 int RunEdit(EditArgs a) {
+  if (a.close_gap != "auto" && a.close_gap != "off") a.edit.close_gap_m = ParsePositiveMetres(a.close_gap);
   try {
     a.edit.Validate();
   } catch (const std::invalid_argument& e) {
@@ -267,6 +328,9 @@ int RunEdit(EditArgs a) {
                                  d.mixture.means.minCoeff()));
   }
   const std::optional<preprocess::Dataset> dataset = a.data.empty() ? std::nullopt : std::optional(preprocess::ReadDataset(a.data));
+  if (a.close_gap == "auto" && dataset) {
+    a.edit.close_gap_m = std::min(TrainingGapQuantile(*dataset, kCloseGapQuantile, a.data), a.edit.region.max_gap_m);
+  }
 
   const models::InputScaling scaling = model_io::InputScalingOf(d);
   const models::NearCrashEdit edit = models::EditForNearCrash(layout, model.parameters, scaling, d.mixture.means, a.edit);
@@ -275,10 +339,19 @@ int RunEdit(EditArgs a) {
   models::ComputePlan(edit.layout, edit.parameters.data(), after);
   const PolicyGrid grid = EvaluateGrid(a, layout, before, edit, after, scaling, d.mixture.means);
 
-  // The near-crash state's mean observation in physical units (through the inverse flow).
-  const Eigen::VectorXd mean_z = models::InverseFlow(edit.layout, after, edit.base_mean);
-  const Eigen::Vector3d mean_physical = mean_z.cwiseProduct(scaling.sd) + scaling.mean;
-  const Eigen::VectorXd danger_policy = models::RespondToHeldObservation(edit.layout, after, mean_z, kHoldSteps).policy;
+  // Each near-crash band's state: its mean observation in physical units (through the inverse flow) and the
+  // probability of the strongest brake with that observation held.
+  nlohmann::json bands = nlohmann::json::array();
+  for (std::size_t b = 0; b < edit.near_crash.size(); ++b) {
+    const Eigen::VectorXd mean_z = models::InverseFlow(edit.layout, after, edit.near_crash[b].base_mean);
+    const Eigen::Vector3d mean_physical = mean_z.cwiseProduct(scaling.sd) + scaling.mean;
+    const Eigen::VectorXd policy = models::RespondToHeldObservation(edit.layout, after, mean_z, kHoldSteps).policy;
+    bands.push_back({{"state", edit.near_crash[b].state},
+                     {"closing_range_mps", {edit.bands[b].min_closing_mps, edit.bands[b].max_closing_mps}},
+                     {"mean_observation", {{"gap_m", mean_physical[0]}, {"rel_speed_mps", mean_physical[1]}, {"tau_inv_per_s", mean_physical[2]}}},
+                     {"region_points", edit.near_crash[b].num_region_points},
+                     {"policy_strongest_brake", policy[0]}});
+  }
   const model_io::ModelFile edited = EditedModelFile(model, edit);
 
   nlohmann::json report = {
@@ -291,12 +364,17 @@ int RunEdit(EditArgs a) {
                    {"preference_gap_nats", a.edit.preference_gap_nats}, {"max_escape", a.edit.max_escape},
                    {"variance_floor", a.edit.variance_floor}}},
       {"learned_states", layout.num_states}, {"near_crash_state", edit.danger_state},
-      {"near_crash_state_mean_observation", {{"gap_m", mean_physical[0]}, {"rel_speed_mps", mean_physical[1]}, {"tau_inv_per_s", mean_physical[2]}}},
-      {"region_points", edit.num_region_points},
+      {"close_gap", edit.close_gap.state < 0 ? nlohmann::json()
+                                             : nlohmann::json{{"state", edit.close_gap.state}, {"gap_m", a.edit.close_gap_m},
+                                                              {"source", a.close_gap == "auto" ? "0.1 % quantile of the training gaps" : "--close-gap"},
+                                                              {"grid_points", grid.close_points},
+                                                              {"mean_expected_accel_before_mps2", grid.close_accel_before},
+                                                              {"mean_expected_accel_after_mps2", grid.close_accel_after},
+                                                              {"mean_belief", grid.close_belief}}},
+      {"near_crash_bands", bands},
       {"escape_probability_per_action", std::vector<double>(edit.escape.data(), edit.escape.data() + edit.escape.size())},
       {"action_means_mps2", std::vector<double>(edit.action_means_mps2.data(), edit.action_means_mps2.data() + edit.action_means_mps2.size())},
       {"emergency_brake_action", edit.action_offset > 0 ? nlohmann::json(0) : nlohmann::json()},
-      {"near_crash_state_policy_strongest_brake", danger_policy[0]},
       {"added_parameters", edit.layout.num_parameters() - layout.num_parameters()},
       {"learned", LearnedChanges(layout, model.parameters, before, edit, after)},
       {"near_crash_grid", {{"points", grid.near_crash_points}, {"harder_braking_points", grid.harder_braking},
@@ -315,12 +393,19 @@ int RunEdit(EditArgs a) {
   RenderGrid(a.report, grid, edit.region, edit.action_means_mps2.minCoeff());
   model_io::WriteModelFile(a.out, written);
 
-  fmt::print("aida edit: {} -> {} ({} learned states + near-crash state {}; {} parameters added, {} learned parameters changed)\n",
-             a.model, a.out, layout.num_states, edit.danger_state, edit.layout.num_parameters() - layout.num_parameters(),
+  fmt::print("aida edit: {} -> {} ({} learned states + near-crash states {}-{}{}; {} parameters added, {} learned parameters changed)\n",
+             a.model, a.out, layout.num_states, edit.danger_state, edit.danger_state + static_cast<int>(edit.near_crash.size()) - 1,
+             edit.close_gap.state < 0 ? std::string() : fmt::format(" + close-gap state {}", edit.close_gap.state),
+             edit.layout.num_parameters() - layout.num_parameters(),
              report["learned"]["learned_parameters_changed"].get<long>());
-  fmt::print("  near-crash state: mean observation gap {:.2f} m, rel. speed {:.2f} m/s, 1/TTC {:.3f} 1/s; "
-             "P(strongest brake {:.2f} m/s^2) = {:.3f}\n",
-             mean_physical[0], mean_physical[1], mean_physical[2], edit.action_means_mps2[0], danger_policy[0]);
+  for (const nlohmann::json& band : bands) {
+    const nlohmann::json& m = band["mean_observation"];
+    fmt::print("  near-crash state {} (closing {:.2g}-{:.2g} m/s): mean observation gap {:.2f} m, rel. speed {:.2f} m/s, 1/TTC {:.3f} 1/s; "
+               "P(strongest brake {:.2f} m/s^2) = {:.3f}\n",
+               band["state"].get<int>(), band["closing_range_mps"][0].get<double>(), band["closing_range_mps"][1].get<double>(),
+               m["gap_m"].get<double>(), m["rel_speed_mps"].get<double>(), m["tau_inv_per_s"].get<double>(), edit.action_means_mps2[0],
+               band["policy_strongest_brake"].get<double>());
+  }
   const nlohmann::json& learned = report["learned"];
   fmt::print("  learned states: largest change of a transition probability {:.2g}, of a preference {:.2g}, of a state's policy {:.2g}"
              "; largest emergency-brake probability of a state's policy {:.2g}\n",
@@ -331,6 +416,14 @@ int RunEdit(EditArgs a) {
              grid.near_crash_points, edit.region.Describe(), kHoldSteps, grid.mean_accel_before, grid.mean_accel_after,
              grid.harder_braking, 100.0 * grid.harder_braking / std::max(1, grid.near_crash_points), grid.mean_danger_belief,
              grid.outside_max_change);
+  if (edit.close_gap.state >= 0) {
+    fmt::print("  close-gap state: gaps below {:.2f} m ({}) closing slower than {:.2g} m/s; on the grid ({} points, held {} steps) "
+               "expected accel {:.2f} -> {:.2f} m/s^2, mean b(s_c + s*) {:.2f}\n",
+               a.edit.close_gap_m, a.close_gap == "auto" ? "0.1 % quantile of the training gaps" : "--close-gap",
+               edit.region.min_closing_mps, grid.close_points, kHoldSteps, grid.close_accel_before, grid.close_accel_after, grid.close_belief);
+  } else if (a.close_gap == "auto") {
+    fmt::print("  no close-gap state: --close-gap auto takes the gap from --data\n");
+  }
   if (dataset) {
     for (const char* split : {"train", "test"}) {
       const nlohmann::json& s = report["data"][split];
@@ -370,6 +463,13 @@ CommandRunner RegisterEdit(CLI::App& app) {
   cmd->add_option("--emergency-brake", e.emergency_brake_mps2, "add an action braking at this (m/s^2, > 0; 0: only the learned actions)")
       ->capture_default_str();
   cmd->add_option("--misuse", e.misuse, "T[E](s, s*) of a learned state s: an emergency stop without need is dangerous")->capture_default_str();
+  cmd->add_option("--bands", e.near_crash_bands, "near-crash states, one per band of closing speed (equal in log closing speed)")
+      ->check(aida::cli_checks::IntegerIn(1, 10))
+      ->capture_default_str();
+  cmd->add_option("--close-gap", a->close_gap,
+                  "a second added state for gaps below this (m) that are not opening and close slower than --min-closing: the car holds "
+                  "instead of creeping; auto: the training split's 0.1 % gap quantile (needs --data), off: none")
+      ->capture_default_str();
   cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
   cmd->get_option("--max-ttc")->check(aida::cli_checks::FinitePositive());
   cmd->get_option("--min-closing")->check(aida::cli_checks::FinitePositive());

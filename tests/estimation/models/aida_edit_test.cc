@@ -17,6 +17,8 @@ struct Case {
   int flow_hidden;
   double emergency_brake_mps2;
   NearCrashTrigger trigger = NearCrashTrigger::kTimeToCollision;
+  int bands = 3;
+  double close_gap_m = 0;
 };
 
 class AidaEditTest : public ::testing::TestWithParam<Case> {
@@ -40,6 +42,8 @@ class AidaEditTest : public ::testing::TestWithParam<Case> {
     means_ << -1.2, -0.3, 0.2, 0.8;
     options_.emergency_brake_mps2 = GetParam().emergency_brake_mps2;
     options_.region.trigger = GetParam().trigger;
+    options_.near_crash_bands = GetParam().bands;
+    options_.close_gap_m = GetParam().close_gap_m;
     edit_ = EditForNearCrash(layout_, theta_, scaling_, means_, options_);
     ComputePlan(layout_, theta_.data(), before_);
     ComputePlan(edit_.layout, edit_.parameters.data(), after_);
@@ -62,7 +66,7 @@ class AidaEditTest : public ::testing::TestWithParam<Case> {
 TEST_P(AidaEditTest, EveryLearnedParameterIsKeptBitForBit) {
   const int S = layout_.num_states, D = layout_.obs_dim, off = edit_.action_offset;
   const AidaLayout& w = edit_.layout;
-  ASSERT_EQ(w.num_states, S + 1);
+  ASSERT_EQ(w.num_states, S + static_cast<int>(edit_.added_states().size()));
   ASSERT_EQ(w.num_actions, layout_.num_actions + off);
   ASSERT_EQ(edit_.parameters.size(), w.num_parameters());
   for (int a = 0; a < layout_.num_actions; ++a) {
@@ -81,28 +85,69 @@ TEST_P(AidaEditTest, EveryLearnedParameterIsKeptBitForBit) {
 }
 
 TEST_P(AidaEditTest, TheEditsProbabilitiesAreThoseSpecified) {
-  const int S = layout_.num_states, off = edit_.action_offset, star = edit_.danger_state;
-  const double eps = options_.entry_probability;
+  const int S = layout_.num_states, off = edit_.action_offset;
+  const std::vector<int> added = edit_.added_states();
+  const int bands = GetParam().bands;
+  ASSERT_EQ(static_cast<int>(added.size()), bands + (GetParam().close_gap_m > 0 ? 1 : 0));
+  ASSERT_EQ(edit_.layout.num_states, S + static_cast<int>(added.size()));
+  const double eps = options_.entry_probability, n = static_cast<double>(added.size());
+  const double m_min = edit_.action_means_mps2.minCoeff();
   for (int a = 0; a < layout_.num_actions; ++a) {
     const Eigen::MatrixXd& t = after_.transition[a + off];
     for (int s = 0; s < S; ++s) {
-      EXPECT_NEAR(t(s, star), eps, 1e-12);
-      // The learned rows are scaled by 1 - eps, nothing else.
-      for (int to = 0; to < S; ++to) EXPECT_NEAR(t(s, to), (1 - eps) * before_.transition[a](s, to), 1e-12);
+      for (int d : added) EXPECT_NEAR(t(s, d), eps, 1e-12);
+      // The learned rows are scaled by 1 - n eps, nothing else.
+      for (int to = 0; to < S; ++to) EXPECT_NEAR(t(s, to), (1 - n * eps) * before_.transition[a](s, to), 1e-12);
     }
-    // Escape in proportion to the braking (learned action a has mean means_[a]).
-    const double m_min = edit_.action_means_mps2.minCoeff();
-    EXPECT_NEAR(1 - t(star, star), options_.max_escape * std::max(0.0, means_[a] / m_min), 1e-9);
+    // Escape from every added state in proportion to the braking (learned action a has mean means_[a]),
+    // never into another added state.
+    for (int d : added) {
+      EXPECT_NEAR(1 - t(d, d), options_.max_escape * std::max(0.0, means_[a] / m_min), 1e-9);
+      for (int other : added) {
+        if (other != d) {
+          EXPECT_LT(t(d, other), 1e-9);
+        }
+      }
+    }
   }
   if (off > 0) {
     EXPECT_DOUBLE_EQ(edit_.action_means_mps2[0], -options_.emergency_brake_mps2);
-    for (int s = 0; s < S; ++s) EXPECT_NEAR(after_.transition[0](s, star), options_.misuse, 1e-12);
-    EXPECT_NEAR(1 - after_.transition[0](star, star), options_.max_escape, 1e-12);
+    for (int s = 0; s < S; ++s) {
+      for (int b = 0; b < bands; ++b) EXPECT_NEAR(after_.transition[0](s, S + b), options_.misuse / bands, 1e-12);
+      if (edit_.close_gap.state >= 0) {
+        EXPECT_NEAR(after_.transition[0](s, edit_.close_gap.state), eps, 1e-12);
+      }
+    }
+    for (int d : added) EXPECT_NEAR(1 - after_.transition[0](d, d), options_.max_escape, 1e-10);  // the floors (1e-12) into the other added states
   }
   const double least_preferred = before_.log_preference.minCoeff();
-  EXPECT_NEAR(after_.log_preference[star] - after_.log_preference.head(S).minCoeff(), -options_.preference_gap_nats, 1e-9);
+  for (int d : added) {
+    EXPECT_NEAR(after_.log_preference[d] - after_.log_preference.head(S).minCoeff(), -options_.preference_gap_nats, 1e-9);
+    EXPECT_NEAR(after_.initial[d], eps, 1e-12);
+  }
   EXPECT_NEAR(after_.log_preference.head(S).minCoeff(), least_preferred, 1e-3);
-  EXPECT_NEAR(after_.initial[star], eps, 1e-12);
+}
+
+// The bands split the near-crash region's closing speeds into B ranges of equal log width, each its
+// own state; the close-gap state holds gaps below close_gap_m that close slower than min_closing.
+TEST_P(AidaEditTest, TheBandsTileTheClosingSpeedsAndTheCloseGapHoldsTheCar) {
+  const NearCrashRegion& r = edit_.region;
+  ASSERT_EQ(static_cast<int>(edit_.bands.size()), GetParam().bands);
+  EXPECT_NEAR(edit_.bands.front().min_closing_mps, r.min_closing_mps, 1e-12);
+  EXPECT_NEAR(edit_.bands.back().max_closing_mps, r.max_closing_mps, 1e-9);
+  for (std::size_t b = 1; b < edit_.bands.size(); ++b) {
+    EXPECT_NEAR(edit_.bands[b].min_closing_mps, edit_.bands[b - 1].max_closing_mps, 1e-12);
+    EXPECT_NEAR(std::log(edit_.bands[b].max_closing_mps / edit_.bands[b].min_closing_mps),
+                std::log(edit_.bands[0].max_closing_mps / edit_.bands[0].min_closing_mps), 1e-9);
+  }
+  if (edit_.close_gap.state < 0) return;
+  // The close-gap region's mean observation, held: the belief is the close-gap state's and the strongest
+  // brake (action 0: E, or the learned strongest) is (nearly) certain.
+  const Eigen::Matrix3Xd close = CloseGapObservations(r, GetParam().close_gap_m, 10);
+  const Eigen::Vector3d z = (close.rowwise().mean() - scaling_.mean).cwiseQuotient(scaling_.sd);
+  const auto held = RespondToHeldObservation(edit_.layout, after_, z, 10);
+  EXPECT_GT(held.belief[edit_.close_gap.state], 0.5);
+  EXPECT_GT(held.policy[0], 0.95);
 }
 
 TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepTheirPolicies) {
@@ -114,14 +159,18 @@ TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepT
     const auto b = RespondToHeldObservation(layout_, before_, z, 10);
     const auto a = RespondToHeldObservation(edit_.layout, after_, z, 10);
     harder += a.policy.dot(edit_.action_means_mps2) < b.policy.dot(means_) - 0.2 ? 1 : 0;
-    in_danger += a.belief[edit_.danger_state] > 0.5 ? 1 : 0;
+    double danger = 0;
+    for (int d : edit_.added_states()) danger += a.belief[d];
+    in_danger += danger > 0.5 ? 1 : 0;
   }
   EXPECT_GE(harder, 0.9 * static_cast<double>(grid.cols()));
   EXPECT_GE(in_danger, 0.9 * static_cast<double>(grid.cols()));
-  // In s* itself the strongest brake is (nearly) certain.
-  Eigen::VectorXd q = after_.q1().row(edit_.danger_state).transpose();
-  q = (q.array() - q.maxCoeff()).exp().matrix();
-  EXPECT_GT(q[0] / q.sum(), 0.95);
+  // In every added state itself the strongest brake is (nearly) certain.
+  for (int d : edit_.added_states()) {
+    Eigen::VectorXd q = after_.q1().row(d).transpose();
+    q = (q.array() - q.maxCoeff()).exp().matrix();
+    EXPECT_GT(q[0] / q.sum(), 0.95) << "state " << d;
+  }
   // The learned states' own policies barely move, and give the emergency brake no mass.
   const int off = edit_.action_offset;
   for (int s = 0; s < layout_.num_states; ++s) {
@@ -138,15 +187,19 @@ TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepT
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaEditTest,
-                         ::testing::Values(Case{CovarianceType::kFull, 0, 0.0}, Case{CovarianceType::kFull, 0, 4.5},
-                                           Case{CovarianceType::kDiagonal, 0, 4.5}, Case{CovarianceType::kFull, 5, 4.5},
-                                           Case{CovarianceType::kFull, 5, 4.5, NearCrashTrigger::kRequiredDeceleration},
-                                           Case{CovarianceType::kDiagonal, 0, 4.5, NearCrashTrigger::kRequiredDeceleration}),
+                         ::testing::Values(Case{CovarianceType::kFull, 0, 0.0}, Case{CovarianceType::kFull, 0, 7.0},
+                                           Case{CovarianceType::kDiagonal, 0, 7.0}, Case{CovarianceType::kFull, 5, 7.0},
+                                           Case{CovarianceType::kFull, 0, 7.0, NearCrashTrigger::kTimeToCollision, 1},
+                                           Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kTimeToCollision, 3, 2.5},
+                                           Case{CovarianceType::kDiagonal, 0, 0.0, NearCrashTrigger::kTimeToCollision, 3, 2.5},
+                                           Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kRequiredDeceleration},
+                                           Case{CovarianceType::kDiagonal, 0, 7.0, NearCrashTrigger::kRequiredDeceleration}),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            const Case& c = param_info.param;
                            return std::string(c.covariance == CovarianceType::kFull ? "Full" : "Diagonal") + "Flow" +
                                   std::to_string(c.flow_hidden) + (c.emergency_brake_mps2 > 0 ? "Emergency" : "Learned") +
-                                  (c.trigger == NearCrashTrigger::kTimeToCollision ? "Ttc" : "Drac");
+                                  (c.trigger == NearCrashTrigger::kTimeToCollision ? "Ttc" : "Drac") + std::to_string(c.bands) + "Bands" +
+                                  (c.close_gap_m > 0 ? "CloseGap" : "");
                          });
 
 TEST(AidaEdit, RefusesWhatItCannotEdit) {
