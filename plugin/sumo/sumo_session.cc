@@ -255,7 +255,14 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
     if (leader.first.empty()) return LeaderReading{};
     const auto cached = min_gap_m_.find(vehicle);
     const double min_gap_m = cached != min_gap_m_.end() ? cached->second : libsumo::Vehicle::getMinGap(vehicle);
-    return LeaderReading{leader.first, leader.second + min_gap_m};
+    if (leader.second > 0) return LeaderReading{leader.first, leader.second + min_gap_m};
+    // Inside the minGap SUMO may report 0 instead of the gap: measured (1.15), a leader on the next lane
+    // (a junction's internal lane) at a bumper gap of 0.98 m read as 0, so the minGap of 2 m came back and
+    // the gap stayed 2 m while the car ran into it. There the gap from the front-bumper positions and the
+    // leader's length (exact on a straight approach) is taken when it is smaller.
+    const libsumo::TraCIPosition ego = libsumo::Vehicle::getPosition(vehicle), lead = libsumo::Vehicle::getPosition(leader.first);
+    const double from_positions_m = std::hypot(ego.x - lead.x, ego.y - lead.y) - libsumo::Vehicle::getLength(leader.first);
+    return LeaderReading{leader.first, std::min(leader.second + min_gap_m, from_positions_m)};
   });
 }
 

@@ -305,5 +305,37 @@ TEST_F(SumoController, SameSeedGivesIdenticalOutputs) {
   EXPECT_NE(a[0], a[1]);  // each vehicle has its own stream
 }
 
+// A leader whose rear is still on the previous edge, 1 m ahead of a follower whose minGap is 2.5 m: the
+// bridge reads the bumper gap the positions give. (Here SUMO's getLeader reports -1.4 m, within 0.1 m of the
+// truth; at the merging scenario's lane merge it reported 0 for a true -1.0 m, which read back as the minGap
+// made a car run into its leader under the envelope: the positions are the bridge's fallback there.)
+TEST(LibsumoTraffic, ALeaderInsideTheMinGapAcrossAnEdgeBoundaryIsReadAtItsTrueGap) {
+  testing::TempDir dir;
+  const StraightNetworkSpec spec{1, 1, 300.0, 30.0, 50.0, 100.0};
+  const fs::path net = BuildStraightNetwork(dir.path(), spec);
+  {
+    std::ofstream f(dir / "r.rou.xml");
+    f << "<routes>\n"
+         "  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
+      << fmt::format("  <route id=\"lead\" edges=\"{}\"/>\n  <route id=\"follow\" edges=\"{}\"/>\n",
+                     RouteFromStraightPosition(spec, 0, 102.0), RouteFromStraightPosition(spec, 0, 96.0))
+      << fmt::format("  <vehicle id=\"lead\" type=\"car\" route=\"lead\" depart=\"0\" departPos=\"{}\" departSpeed=\"0\"/>\n",
+                     PositionOnStraightRoad(spec, 0, 102.0).pos_m)
+      << fmt::format("  <vehicle id=\"f\" type=\"car\" route=\"follow\" depart=\"0\" departPos=\"{}\" departSpeed=\"0\" "
+                     "insertionChecks=\"none\"/>\n</routes>\n",
+                     PositionOnStraightRoad(spec, 0, 96.0).pos_m);
+  }
+  SumoSession session(Arguments(net, dir / "r.rou.xml"));
+  session.traffic().Advance();
+  for (const char* id : {"lead", "f"}) {
+    libsumo::Vehicle::setSpeedMode(id, 0);
+    libsumo::Vehicle::setSpeed(id, 0);
+  }
+  ASSERT_EQ(libsumo::Vehicle::getIDCount(), 2);
+  const LeaderReading leader = session.traffic().Leader("f", 100);
+  EXPECT_EQ(leader.id, "lead");
+  EXPECT_NEAR(leader.gap_m, 1.0, 0.01) << "SUMO's getLeader: " << libsumo::Vehicle::getLeader("f", 100).second;
+}
+
 }  // namespace
 }  // namespace aida::sumo
