@@ -19,6 +19,7 @@
 
 #include "command.h"
 #include "core/atomic_file.h"
+#include "core/code_version.h"
 #include "core/error.h"
 #include "core/interrupt.h"
 #include "core/json_file.h"
@@ -221,6 +222,7 @@ int RunScenario(const RunArgs& a) {
   const double vehicle_km = sampled_vehicle_m / 1000;
   const auto per_million_km = [vehicle_km](long n) { return vehicle_km > 0 ? 1e6 * static_cast<double>(n) / vehicle_km : 0.0; };
   nlohmann::json summary = {
+      {"code_version", CodeVersion()},
       {"sumo_arguments", args},
       {"simulated_s", simulated_s},
       {"wall_s", wall_s},

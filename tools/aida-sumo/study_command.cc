@@ -16,6 +16,7 @@
 #include "common/job_pool.h"
 #include "common/run_summary.h"
 #include "core/atomic_file.h"
+#include "core/code_version.h"
 #include "core/error.h"
 #include "core/json_file.h"
 #include "common/cli_checks.h"
@@ -42,11 +43,13 @@ struct Cell {
   fs::path dir;
 };
 
-// A run of an earlier invocation with the same free-road driver (the directory names the other settings).
+// A run of an earlier invocation by this same aida-sumo, with the same free-road driver (the directory
+// names the other settings).
 bool Reusable(const fs::path& summary, const std::string& free_road) {
   if (!fs::exists(summary)) return false;
   try {
-    return ReadRunSummary(summary).free_road == free_road;
+    const Row r = ReadRunSummary(summary);
+    return r.free_road == free_road && r.code_version == CodeVersion();
   } catch (const InputError&) {
     return false;  // an older aida-sumo's: run again
   }

@@ -40,6 +40,7 @@ RunSummary SummaryOf(const nlohmann::json& s) {
   r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;
   const nlohmann::json& free_road = s.at("free_road");
   r.free_road = free_road.at("driver").get<std::string>();
+  r.code_version = s.at("code_version").get<std::string>();
   long free_road_steps = 0;
   for (const auto& [model, e] : free_road.at("by_model").items()) free_road_steps += e.at("free_road_steps").get<long>();
   r.free_road_share = steps > 0 ? static_cast<double>(free_road_steps) / static_cast<double>(steps) : 0.0;

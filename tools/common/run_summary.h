@@ -13,6 +13,7 @@ struct RunSummary {
          throughput = 0, speed = 0, headway_p10 = 0, headway_p50 = 0, headway_p90 = 0, sumo_headway_p50 = 0, bounded = 0;
   double free_road_share = 0;  // of the agent-steps, driven by the free-road law
   std::string free_road;       // who drove with no leader: "law" or "model"
+  std::string code_version;    // of the aida-sumo that ran it
 };
 
 // InputError naming the file when it is not a summary of this aida-sumo (one of an older version, say):
