@@ -34,8 +34,10 @@ edited="$out/edited/aida-seed0-edited.json"
 "$aida" evaluate offline -q --data "$dataset" --model "$edited" --out "$out/edited" --seed 0
 "$aida" evaluate online --data "$dataset" --model "$edited" --out "$out/edited" --seed 0
 # The mixed-traffic safety table: every model (and the edited AIDA) at a 30 % share, without and with the
-# safety envelope, against SUMO alone (out/sumo/study/study.md).
+# safety envelope (assuming the vType's decel, as SUMO's drivers do, and its emergencyDecel), against SUMO
+# alone (out/sumo/study/study.md).
 "$aida_sumo" study -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --end 900 --first-seed 1 --out "$out/sumo/study" \
+  --safety none --safety envelope --safety envelope-emergency \
   --model "IDM=$models/idm/seed0/idm-seed0.json" --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" \
   --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json" \
   --model "AIDA-edited=$edited"

@@ -87,6 +87,21 @@ TEST(AidaSumoCli, StudyTabulatesEveryModelWithAndWithoutTheEnvelope) {
   EXPECT_FALSE(std::filesystem::exists(dir / "study2"));
 }
 
+// envelope-emergency: the envelope assuming the car's emergencyDecel, beside the default assumption.
+TEST(AidaSumoCli, StudyRunsTheEnvelopeUnderBothBrakingAssumptions) {
+  testing::TempDir dir;
+  testing::WriteRandomMlpModel(dir / "mlp.json", 3);
+  testing::RunResult r = RunAidaSumo("study -q -c " + kTraffic + " --share 0.5 --end 60 --safety envelope --safety envelope-emergency --model MLP=" +
+                                     (dir / "mlp.json").string() + " --out " + (dir / "study").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadJsonFile(dir / "study/runs/MLP_envelope_seed1/summary.json")["envelope"]["assumed_braking"], "decel");
+  EXPECT_EQ(ReadJsonFile(dir / "study/runs/MLP_envelope-emergency_seed1/summary.json")["envelope"]["assumed_braking"], "emergency");
+  EXPECT_THAT(ReadWholeFile(dir / "study/study.md"), HasSubstr("| MLP | envelope-emergency |"));
+  r = RunAidaSumo("study -q -c " + kTraffic + " --safety envelope-decel --model MLP=" + (dir / "mlp.json").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--safety"));
+}
+
 // Issue 19: `aida sweep`'s SUMO grid (models x shares x an aida-sumo run option) runs aida-sumo run per cell;
 // its table holds every run's own summary, and a rerun reuses them all.
 TEST(AidaSumoCli, SweepRunsTheSumoGridAndTabulatesEachRun) {

@@ -1,5 +1,5 @@
 // `aida-sumo study`: the mixed-traffic safety table of one SUMO scenario. For every model (NAME=FILE) x
-// safety (none, envelope) x seed, an `aida-sumo run` of a --share of the passenger cars driven by the model,
+// safety (none; envelope, assuming --envelope-braking; envelope-emergency, assuming emergencyDecel) x seed, an `aida-sumo run` of a --share of the passenger cars driven by the model,
 // plus the same scenario without model cars (the baseline) per seed; each run a child process (libsumo
 // allows one simulation per process), at most --jobs at once. A rerun reuses every run whose summary.json
 // exists (written atomically by the run). Outputs in --out: runs/<name>_<safety>_seed<k>/ (each run's own
@@ -91,8 +91,10 @@ int RunStudy(const StudyArgs& a) {
   for (const Cell& c : cells) {
     if (Reusable(c.dir / "summary.json", a.free_road)) continue;  // done by an earlier invocation
     std::vector<std::string> argv = {self, "run", "-q", "-c", a.config, "--seed", std::to_string(c.seed), "--end", fmt::format("{}", a.end_s),
-                                     "--out", c.dir.string(), "--safety", c.safety, "--envelope-margin", fmt::format("{}", a.envelope_margin_m),
-                                     "--envelope-braking", a.envelope_braking, "--free-road", a.free_road};
+                                     "--out", c.dir.string(), "--safety", c.safety == "none" ? "none" : "envelope",
+                                     "--envelope-margin", fmt::format("{}", a.envelope_margin_m),
+                                     "--envelope-braking", c.safety == "envelope-emergency" ? "emergency" : a.envelope_braking,
+                                     "--free-road", a.free_road};
     if (!c.file.empty()) argv.insert(argv.end(), {"--share", fmt::format("{}", a.share), "--share-model", c.file});
     jobs.push_back({fmt::format("{} {} seed {}", c.name, c.safety, c.seed), {argv}, c.dir / "log.txt", nullptr});
   }
@@ -155,7 +157,7 @@ int RunStudy(const StudyArgs& a) {
     md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
                       Number(mean(&Row::contacts), 1), Number(mean(&Row::primary), 1), Number(mean(&Row::secondary), 1), Number(mean(&Row::cut_in), 1),
                       Number(mean(&Row::sumo), 1), Number(mean(&Row::per_mvkm), 0),
-                      key.second == "envelope" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
+                      key.second != "none" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
                       Number(mean(&Row::throughput), 0), Number(100 * relative, 1) + " %", Number(mean(&Row::speed), 2),
                       Number(mean(&Row::headway_p10), 2), Number(mean(&Row::headway_p50), 2), Number(mean(&Row::headway_p90), 2),
                       Number(mean(&Row::sumo_headway_p50), 2),
@@ -176,7 +178,10 @@ CommandRunner RegisterStudy(CLI::App& app) {
   cmd->add_option("-c,--config", a->config, "SUMO configuration (.sumocfg)")->required();
   cmd->add_option("--model", a->models, "NAME=MODEL_FILE (repeatable)")->required();
   cmd->add_option("--share", a->share, "share of the passenger cars driven by the model")->capture_default_str();
-  cmd->add_option("--safety", a->safety, "safety settings to run")->check(CLI::IsMember({"none", "envelope"}))->capture_default_str();
+  cmd->add_option("--safety", a->safety,
+                  "safety settings to run: none, envelope (assuming --envelope-braking), envelope-emergency (assuming emergencyDecel)")
+      ->check(CLI::IsMember({"none", "envelope", "envelope-emergency"}))
+      ->capture_default_str();
   cmd->add_option("--envelope-margin", a->envelope_margin_m, "the envelope's standstill margin, m")->check(CLI::Range(0.0, 10.0))->capture_default_str();
   cmd->add_option("--envelope-braking", a->envelope_braking, "the envelope's braking assumption: decel or emergency")
       ->check(CLI::IsMember({"decel", "emergency"}))
