@@ -1,12 +1,14 @@
 // Model editing of a trained AIDA for near-crash observations (paper Sec. VI: "editing the AIDA's learned
 // environment dynamics model ... to properly recognize near-crash observation signals"), done directly on
-// the interpretable structure: one state s* is added and every learned parameter is kept bit for bit.
+// the interpretable structure: near-crash states s* (one per band of closing speed) and optionally a
+// close-gap state s_c are added, and every learned parameter is kept bit for bit.
 //
-// Why a new state: a crash-free dataset has no near-crash observations, so the learned Gaussians reach
+// Why new states: a crash-free dataset has no near-crash observations, so the learned Gaussians reach
 // them only with their tails and the belief lands on whichever learned state's tail is widest, whose policy
 // was learned elsewhere (the paper's Fig. 11 belief "did not further respond to increasing tau^-1").
 //
-// The edit, with S learned states, actions a with mean accelerations m_a, and m_min = min_a m_a < 0:
+// The edit, with S learned states, actions a with mean accelerations m_a, and m_min = min_a m_a < 0, for
+// one near-crash state s* (each band's state and s_c are built the same way from their own regions):
 //   observation   O(.|s*) = N(mu*, Sigma*) in the flow's base space, the moments of the near-crash region
 //                 (closing at dv <= -min_closing with time to collision d / -dv <= max_ttc) mapped through
 //                 the learned flow;
