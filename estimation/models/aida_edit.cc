@@ -219,6 +219,9 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
     edit.close_gap = FitAddedState(S + B, CloseGapObservations(edit.region, options.close_gap_m, 30), layout, plan, scaling, options.variance_floor);
   }
   const std::vector<int> states = edit.added_states();
+  std::vector<const AddedState*> added_models;  // in the order of `states`
+  for (const AddedState& band : edit.near_crash) added_models.push_back(&band);
+  if (close_gap) added_models.push_back(&edit.close_gap);
 
   const AidaLayout& wide = edit.layout;
   Eigen::VectorXd& out = edit.parameters = Widen(layout, theta, wide, edit.action_offset);
@@ -253,10 +256,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
     }
     // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added state.
     const double e = edit.escape[w] = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
-    std::vector<const AddedState*> escaping = {&edit.close_gap};
-    for (const AddedState& band : edit.near_crash) escaping.push_back(&band);
-    for (const AddedState* d : escaping) {
-      if (d->state < 0) continue;
+    for (const AddedState* d : added_models) {
       for (int s = 0; s < S; ++s) out[TransitionIndex(wide, w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
       for (int other : states) out[TransitionIndex(wide, w, d->state, other)] = std::log(kFloor);
       out[TransitionIndex(wide, w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
@@ -268,8 +268,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
     out[wide.preference_offset() + d] = least_preferred - options.preference_gap_nats;
     out[wide.initial_offset() + d] = added_logit(initial_logsumexp, eps, added * eps);
   }
-  for (const AddedState& band : edit.near_crash) WriteGaussian(wide, band, out);
-  if (close_gap) WriteGaussian(wide, edit.close_gap, out);
+  for (const AddedState* d : added_models) WriteGaussian(wide, *d, out);
   return edit;
 }
 

@@ -59,10 +59,10 @@ const char* ContactClassName(ContactClass c) {
 
 ContactClass ClassifyContact(const ContactParty& striker, const ContactParty& struck) {
   if (striker.speed_mps - struck.speed_mps < -kCutInSpeed_mps) return ContactClass::kCutIn;
-  if (striker.controlled && (striker.leader != struck.vehicle || striker.leader_entry_gap_m <= striker.min_gap_m)) {
-    return ContactClass::kCutIn;
+  if (striker.controlled) {
+    const bool came_in = striker.leader != struck.vehicle || striker.leader_entry_gap_m <= striker.min_gap_m;
+    return came_in ? ContactClass::kCutIn : ContactClass::kPrimary;
   }
-  if (striker.controlled) return ContactClass::kPrimary;
   if (struck.controlled && struck.history && struck.history->size() > 0 &&
       struck.history->min_realised_mps2() < -struck.decel_mps2 - 1e-6) {
     return ContactClass::kSecondary;

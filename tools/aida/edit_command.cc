@@ -96,9 +96,9 @@ struct PolicyGrid {
 };
 
 // b(s*) + b(s_c): the belief in the added states.
-double AddedBelief(const models::NearCrashEdit& edit, const Eigen::VectorXd& belief) {
+double AddedBelief(const std::vector<int>& added_states, const Eigen::VectorXd& belief) {
   double b = 0;
-  for (int d : edit.added_states()) b += belief[d];
+  for (int d : added_states) b += belief[d];
   return b;
 }
 
@@ -106,6 +106,7 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
                         const models::NearCrashEdit& edit, const models::AidaPlan& after, const models::InputScaling& scaling,
                         const Eigen::VectorXd& means_before) {
   const models::NearCrashRegion& r = edit.region;
+  const std::vector<int> added_states = edit.added_states();
   PolicyGrid g;
   g.csv = "gap_m,rel_speed_mps,tau_inv_per_s,near_crash,expected_accel_before_mps2,expected_accel_after_mps2,danger_belief\n";
   std::ostringstream image_before, image_after;
@@ -118,7 +119,7 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
       const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
       const auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
       const double eb = ExpectedAcceleration(rb.policy, means_before), ea = ExpectedAcceleration(ra.policy, edit.action_means_mps2);
-      const double danger = AddedBelief(edit, ra.belief);
+      const double danger = AddedBelief(added_states, ra.belief);
       const bool inside = r.Contains(gap, -closing);
       // Gaps below the close gap that close slower than the region's min_closing: edited on purpose too.
       const bool close = edit.close_gap.state >= 0 && gap <= a.edit.close_gap_m && closing < r.min_closing_mps;
