@@ -147,15 +147,23 @@ TEST_F(SlurmCluster, PaperOnSlurmEqualsLocalAndResumesAfterACancelledTask) {
   EXPECT_EQ(testing::WaitProgram(submitter), 3);
   const std::string log = ReadWholeFile(d + "/cancelled.log");
   EXPECT_THAT(log, HasSubstr("Slurm job " + task + " CANCELLED"));
-  EXPECT_THAT(log, HasSubstr("/log.txt; Slurm output: "));
   EXPECT_FALSE(fs::exists(dir_ / "cancelled/report.md"));  // the aggregation did not run (its dependency failed)
+  // The cancel can reach a task after it wrote its done.json: then its result is kept and said to be.
+  const bool cancelled_after_done = log.find("Slurm job " + task + " CANCELLED after its done.json was written") != std::string::npos;
+  if (cancelled_after_done) {
+    EXPECT_THAT(log, HasSubstr("ended CANCELLED (DependencyNeverSatisfied)"));
+  } else {
+    EXPECT_THAT(log, HasSubstr("/log.txt; Slurm output: "));
+  }
   WaitForEmptyQueue();
   r = RunAida(paper("cancelled", "slurm") + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m, std::regex("0 discretisation task\\(s\\), ([0-9]+) models task\\(s\\)"))) << r.output;
-  EXPECT_GE(std::stoi(m[1].str()), 1);
-  EXPECT_LT(std::stoi(m[1].str()), 8);
+  if (!cancelled_after_done) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("0 discretisation task\\(s\\), ([0-9]+) models task\\(s\\)"))) << r.output;
+    EXPECT_GE(std::stoi(m[1].str()), 1);
+    EXPECT_LT(std::stoi(m[1].str()), 8);
+  }
   EXPECT_EQ(ResultsOf(dir_ / "cancelled/seeds.csv"), ResultsOf(dir_ / "local/seeds.csv"));
   // Everything done: a further rerun submits nothing and aggregates in place.
   r = RunAida(paper("cancelled", "slurm") + " -q");

@@ -271,13 +271,21 @@ void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::s
     }
   }
   bar.Finish();
-  std::string failures;
+  std::string failures, ended_after_done;
   for (const SlurmArray& a : arrays) {
     for (std::size_t i = 0; i < a.jobs.size(); ++i) {
-      double wall_s = 0;
-      if (AlreadyDone(*a.jobs[i], &wall_s)) continue;
       const std::string task = fmt::format("{}_{}", a.job_id, i);
       const auto it = last.find(task);
+      double wall_s = 0;
+      if (AlreadyDone(*a.jobs[i], &wall_s)) {
+        // A task cancelled (or killed) between writing its done.json and exiting: its result is complete and
+        // kept, but Slurm counts it as failed, so the aggregation's afterok dependency never holds.
+        if (it != last.end() && it->second.state != "COMPLETED") {
+          ended_after_done += fmt::format("\n  {}: Slurm job {} {} after its done.json was written (its result is kept)",
+                                          a.jobs[i]->job.name, task, it->second.state);
+        }
+        continue;
+      }
       std::string output = a.output_pattern.string();
       output.replace(output.find("%A_%a"), 5, task);
       failures += fmt::format("\n  {}: Slurm job {} {}; log: {}; Slurm output: {}", a.jobs[i]->job.name, task,
@@ -291,7 +299,8 @@ void SlurmSubmission::Follow(const std::vector<SlurmArray>& arrays, const std::s
   if (!final_job.empty() && (f == last.end() || f->second.state != "COMPLETED")) {
     throw InputError({"slurm", 0, ""}, fmt::format("the aggregation job {} {}; its output: {}", final_job,
                                                    f == last.end() ? "is no longer known to squeue" : "ended " + f->second.state + " (" + f->second.reason + ")",
-                                                   final_output.string()));
+                                                   final_output.string()) +
+                                           (ended_after_done.empty() ? std::string() : "; rerun to aggregate:" + ended_after_done));
   }
 }
 
