@@ -7,6 +7,7 @@
 #endif
 #include <libsumo/libsumo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -38,6 +39,10 @@ auto GuardVehicle(const char* call, const std::string& vehicle, F&& f) -> declty
     throw InputError({"sumo", 0, call}, "vehicle '" + vehicle + "': " + e.what());
   }
 }
+
+// A lateral offset beyond this (m) is a lane change in progress (without the sublane model a vehicle
+// otherwise drives on its lane's centre line).
+constexpr double kStraddling_m = 1e-3;
 
 }  // namespace
 
@@ -249,21 +254,111 @@ std::optional<double> LibsumoTraffic::Speed(const std::string& vehicle) const {
   }
 }
 
+// getLeader sees only the lanes of the vehicle's own route. SUMO's drivers also keep their distance to two
+// vehicles it does not report, and a model-driven car (speed mode 0: no SUMO safety, no right of way) must
+// see them as well, or it drives into them (measured on the merging scenario: every contact left under the
+// envelope was one of the two):
+// - a car on the lane a lane change is moving it onto (with lanechange.duration the change takes seconds,
+//   and getLeader switches to the target lane's leader only halfway, often inside its minGap);
+// - at a merge its lane must yield at (a lane drop), the car on a merging lane that reaches the merge point
+//   first; it is read as a leader at the gap the two will have once merged (negative while side by side).
 LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m) const {
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
-    const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(vehicle, range_m);
-    if (leader.first.empty()) return LeaderReading{};
     const auto cached = min_gap_m_.find(vehicle);
     const double min_gap_m = cached != min_gap_m_.end() ? cached->second : libsumo::Vehicle::getMinGap(vehicle);
-    if (leader.second > 0) return LeaderReading{leader.first, leader.second + min_gap_m};
-    // Inside the minGap SUMO may report 0 instead of the gap: measured (1.15), a leader on the next lane
-    // (a junction's internal lane) at a bumper gap of 0.98 m read as 0, so the minGap of 2 m came back and
-    // the gap stayed 2 m while the car ran into it. There the gap from the front-bumper positions and the
-    // leader's length (exact on a straight approach) is taken when it is smaller.
-    const libsumo::TraCIPosition ego = libsumo::Vehicle::getPosition(vehicle), lead = libsumo::Vehicle::getPosition(leader.first);
-    const double from_positions_m = std::hypot(ego.x - lead.x, ego.y - lead.y) - libsumo::Vehicle::getLength(leader.first);
-    return LeaderReading{leader.first, std::min(leader.second + min_gap_m, from_positions_m)};
+    LeaderReading nearest = RouteLeader(vehicle, range_m, min_gap_m);
+    const auto consider = [&](const LeaderReading& r) {
+      if (!r.id.empty() && r.gap_m <= range_m && (nearest.id.empty() || r.gap_m < nearest.gap_m)) nearest = r;
+    };
+    const double lateral_m = libsumo::Vehicle::getLateralLanePosition(vehicle);
+    if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
+    const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
+    if (!lane.empty() && lane[0] != ':') consider(MergeLeader(vehicle, lane, range_m));
+    return nearest;
   });
+}
+
+LeaderReading LibsumoTraffic::StraddledLaneLeader(const std::string& vehicle, double lateral_m) const {
+  // The lane beside on the side of the offset (positive is left; lane ids are "<edge>_<index>", index 0 the
+  // rightmost). getNeighbors would be the call, but measured (1.15), it reports nothing once the change
+  // has started. Positions along lanes of one edge are compared directly.
+  const int index = libsumo::Vehicle::getLaneIndex(vehicle) + (lateral_m > 0 ? 1 : -1);
+  if (index < 0) return {};
+  const std::string lane = libsumo::Vehicle::getRoadID(vehicle) + "_" + std::to_string(index);
+  const double position_m = libsumo::Vehicle::getLanePosition(vehicle);
+  LeaderReading nearest;
+  for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(lane)) {
+    if (id == vehicle) continue;
+    const double front_m = libsumo::Vehicle::getLanePosition(id);
+    if (front_m <= position_m) continue;  // not ahead
+    const double gap_m = front_m - libsumo::Vehicle::getLength(id) - position_m;
+    if (nearest.id.empty() || gap_m < nearest.gap_m) nearest = {id, gap_m};
+  }
+  return nearest;
+}
+
+const std::vector<LibsumoTraffic::YieldMerge>& LibsumoTraffic::YieldMergesOf(const std::string& lane) const {
+  if (const auto it = yield_merges_.find(lane); it != yield_merges_.end()) return it->second;
+  if (incoming_.empty()) {
+    for (const std::string& from : libsumo::Lane::getIDList()) {
+      if (from.empty() || from[0] == ':') continue;
+      for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(from)) incoming_[link.approachedLane].emplace_back(from, link.approachedInternal);
+    }
+  }
+  const auto to_merge_m = [](const std::string& from, const std::string& via) {
+    return libsumo::Lane::getLength(from) + (via.empty() ? 0.0 : libsumo::Lane::getLength(via));
+  };
+  std::vector<YieldMerge> merges;
+  for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(lane)) {
+    if (link.hasPrio) continue;
+    YieldMerge merge{libsumo::Lane::getEdgeID(link.approachedLane), to_merge_m(lane, link.approachedInternal), {}};
+    for (const auto& [from, via] : incoming_[link.approachedLane]) {
+      if (from == lane) continue;
+      merge.foes.push_back({from, to_merge_m(from, via)});
+      if (!via.empty()) merge.foes.push_back({via, libsumo::Lane::getLength(via)});
+    }
+    if (!merge.foes.empty()) merges.push_back(std::move(merge));
+  }
+  return yield_merges_.emplace(lane, std::move(merges)).first->second;
+}
+
+LeaderReading LibsumoTraffic::MergeLeader(const std::string& vehicle, const std::string& lane, double range_m) const {
+  const std::vector<YieldMerge>& merges = YieldMergesOf(lane);
+  if (merges.empty()) return {};
+  const YieldMerge* merge = &merges.front();
+  if (merges.size() > 1) {  // the lane branches: the merge on the route
+    const std::vector<std::string> route = libsumo::Vehicle::getRoute(vehicle);
+    const std::size_t next = static_cast<std::size_t>(libsumo::Vehicle::getRouteIndex(vehicle)) + 1;
+    if (next >= route.size()) return {};
+    const auto it = std::find_if(merges.begin(), merges.end(), [&](const YieldMerge& m) { return m.merged_edge == route[next]; });
+    if (it == merges.end()) return {};
+    merge = &*it;
+  }
+  const double ego_to_merge_m = merge->to_merge_m - libsumo::Vehicle::getLanePosition(vehicle);
+  if (ego_to_merge_m > range_m) return {};
+  LeaderReading nearest;
+  for (const MergeApproach& foe : merge->foes) {
+    for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(foe.lane)) {
+      const double foe_to_merge_m = foe.to_merge_m - libsumo::Vehicle::getLanePosition(id);
+      if (foe_to_merge_m >= ego_to_merge_m) continue;  // it merges after this vehicle
+      const double gap_m = ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id);
+      if (nearest.id.empty() || gap_m < nearest.gap_m) nearest = {id, gap_m};
+    }
+  }
+  return nearest;
+}
+
+LeaderReading LibsumoTraffic::RouteLeader(const std::string& vehicle, double range_m, double min_gap_m) const {
+  const std::pair<std::string, double> leader = libsumo::Vehicle::getLeader(vehicle, range_m);
+  if (leader.first.empty()) return LeaderReading{};
+  if (leader.second > 0) return LeaderReading{leader.first, leader.second + min_gap_m};
+  // Inside the minGap SUMO may report 0 instead of the gap: measured (1.15), a leader on the next lane
+  // (a junction's internal lane) at a bumper gap of 0.98 m read as 0, so the minGap of 2 m came back and
+  // the gap stayed 2 m while the car ran into it. There the gap from the front-bumper positions and the
+  // leader's length (exact on a straight approach) is taken when it is smaller.
+  const libsumo::TraCIPosition ego = libsumo::Vehicle::getPosition(vehicle), lead = libsumo::Vehicle::getPosition(leader.first);
+  const double from_positions_m = std::hypot(ego.x - lead.x, ego.y - lead.y) - libsumo::Vehicle::getLength(leader.first);
+  return LeaderReading{leader.first, std::min(leader.second + min_gap_m, from_positions_m)};
 }
 
 double LibsumoTraffic::Width(const std::string& vehicle) const {

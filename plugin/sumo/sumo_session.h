@@ -65,7 +65,33 @@ class LibsumoTraffic final : public Traffic {
   long colliding_vehicle_steps() const { return colliding_vehicle_steps_; }
 
  private:
+  // A lane whose link into a merge has no priority, with the lanes that merge into the same lane: a vehicle
+  // there reaches the merge point (the start of the merged lane) after `to_merge_m - lane position`.
+  struct MergeApproach {
+    std::string lane;
+    double to_merge_m = 0;  // the lane's length plus the internal lane's after it (0 for an internal lane)
+  };
+  struct YieldMerge {
+    std::string merged_edge;  // the edge the link enters
+    double to_merge_m = 0;    // of the yielding lane, as MergeApproach::to_merge_m
+    std::vector<MergeApproach> foes;
+  };
+  // The nearest vehicle ahead of `vehicle` (on lane `lane`) in the order in which the vehicles reach the
+  // merge its lane yields at, when that merge is within `range_m`; the gap is the bumper gap they will have
+  // once both have merged.
+  LeaderReading MergeLeader(const std::string& vehicle, const std::string& lane, double range_m) const;
+  const std::vector<YieldMerge>& YieldMergesOf(const std::string& lane) const;
+  // While a lane change moves `vehicle` sideways (SUMO's lanechange.duration), the nearest leader on the
+  // lane it straddles, or none.
+  LeaderReading StraddledLaneLeader(const std::string& vehicle, double lateral_m) const;
+  // getLeader's leader on the route's lanes, at its bumper gap.
+  LeaderReading RouteLeader(const std::string& vehicle, double range_m, double min_gap_m) const;
+
   long colliding_vehicle_steps_ = 0;
+  // By lane id, filled on first use (the network does not change during a run).
+  mutable std::unordered_map<std::string, std::vector<YieldMerge>> yield_merges_;
+  // Every non-internal lane's links by the lane they enter: (from lane, internal lane or "").
+  mutable std::unordered_map<std::string, std::vector<std::pair<std::string, std::string>>> incoming_;
   // minGap of the vehicles whose Limits were read (the controller's), so Leader adds it back without one
   // more libsumo lookup per vehicle-step (a minGap an embedding program changes after attach is not seen);
   // arrivals are dropped in ReadChanges.

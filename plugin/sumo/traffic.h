@@ -63,7 +63,9 @@ class Traffic {
   virtual VehicleLimits Limits(const std::string& vehicle) const = 0;
   // The speed, or nothing when the vehicle no longer exists (removed behind the controller's back).
   virtual std::optional<double> Speed(const std::string& vehicle) const = 0;
-  // The nearest vehicle ahead on the route within `range_m` (bumper gap), or none.
+  // The nearest vehicle ahead within `range_m` (bumper gap), or none: on the route's lanes, and also (as the
+  // simulator's own drivers see them) on a lane a lane change is moving the vehicle onto, and ahead in the
+  // merge order at a merge the vehicle's lane yields at (see LibsumoTraffic::Leader).
   virtual LeaderReading Leader(const std::string& vehicle, double range_m) const = 0;
   virtual double Width(const std::string& vehicle) const = 0;
   virtual double Decel(const std::string& vehicle) const = 0;

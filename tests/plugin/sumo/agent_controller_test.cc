@@ -9,10 +9,12 @@
 
 #include <cmath>
 #include <fstream>
+#include <tuple>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "sumo/straight_network.h"
+#include "sumo/netconvert.h"
 #include "sumo/sumo_session.h"
 #include "test_util/model_files.h"
 #include "test_util/synthetic_road.h"
@@ -335,6 +337,104 @@ TEST(LibsumoTraffic, ALeaderInsideTheMinGapAcrossAnEdgeBoundaryIsReadAtItsTrueGa
   const LeaderReading leader = session.traffic().Leader("f", 100);
   EXPECT_EQ(leader.id, "lead");
   EXPECT_NEAR(leader.gap_m, 1.0, 0.01) << "SUMO's getLeader: " << libsumo::Vehicle::getLeader("f", 100).second;
+}
+
+
+void WriteText(const fs::path& path, const std::string& text) {
+  WriteFileAtomically(path, [&](std::ostream& out) { out << text; });
+}
+
+// Holds every vehicle present where it stands (speed mode 0, no lane changes of its own).
+void HoldAll() {
+  for (const std::string& id : libsumo::Vehicle::getIDList()) {
+    libsumo::Vehicle::setSpeedMode(id, 0);
+    libsumo::Vehicle::setLaneChangeMode(id, 0);
+    libsumo::Vehicle::setSpeed(id, 0);
+  }
+}
+
+// A lane drop built by netconvert: e1 (2 lanes) into e2 (1 lane); lane e1_0's link yields (state "m") to
+// e1_1's. Vehicles stand on e1 at the given (id, lane, position).
+fs::path WriteLaneDrop(const fs::path& dir, const std::vector<std::tuple<std::string, int, double>>& vehicles) {
+  WriteText(dir / "drop.nod.xml", "<nodes><node id=\"A\" x=\"0\" y=\"0\"/><node id=\"B\" x=\"200\" y=\"0\"/><node id=\"C\" x=\"400\" y=\"0\"/></nodes>\n");
+  WriteText(dir / "drop.edg.xml", "<edges><edge id=\"e1\" from=\"A\" to=\"B\" numLanes=\"2\" speed=\"20\"/>"
+                                            "<edge id=\"e2\" from=\"B\" to=\"C\" numLanes=\"1\" speed=\"20\"/></edges>\n");
+  WriteText(dir / "drop.con.xml", "<connections><connection from=\"e1\" to=\"e2\" fromLane=\"0\" toLane=\"0\"/>"
+                                            "<connection from=\"e1\" to=\"e2\" fromLane=\"1\" toLane=\"0\"/></connections>\n");
+  RunNetconvert({"netconvert", "--node-files", (dir / "drop.nod.xml").string(), "--edge-files", (dir / "drop.edg.xml").string(),
+                 "--connection-files", (dir / "drop.con.xml").string(), "-o", (dir / "drop.net.xml").string(), "--no-turnarounds", "true",
+                 "--offset.disable-normalization", "true", "--no-warnings", "true"},
+                dir / "drop.netconvert.log", "lane drop");
+  std::string routes = "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
+                       "  <route id=\"r\" edges=\"e1 e2\"/>\n";
+  for (const auto& [id, lane, pos_m] : vehicles) {
+    routes += fmt::format("  <vehicle id=\"{}\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"{}\" departPos=\"{}\" departSpeed=\"0\" "
+                          "insertionChecks=\"none\"/>\n", id, lane, pos_m);
+  }
+  WriteText(dir / "drop.rou.xml", routes + "</routes>\n");
+  return dir / "drop.net.xml";
+}
+
+// At a lane drop the car on the yielding lane follows the car of the priority lane that reaches the merge
+// first, at the gap they will have once merged (their position difference less its length, the internal
+// lanes being equally long); a car that merges after it is not its leader, and a car on the priority lane
+// does not follow the yielding lane (SUMO's right of way: it goes first).
+TEST(LibsumoTraffic, AtALaneDropTheYieldingCarFollowsTheCarThatMergesAheadOfIt) {
+  testing::TempDir dir;
+  const fs::path net = WriteLaneDrop(dir.path(), {{"yield", 0, 150.0}, {"ahead", 1, 160.0}, {"behind", 1, 120.0}, {"minor_ahead", 0, 185.0}});
+  SumoSession session(Arguments(net, dir / "drop.rou.xml"));
+  session.traffic().Advance();
+  HoldAll();
+  session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getIDCount(), 4);
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("yield"), "e1_0");
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("ahead"), "e1_1");
+  ASSERT_TRUE(libsumo::Vehicle::getLeader("yield", 100).first == "minor_ahead");  // getLeader sees its own lane only
+  session.traffic().Limits("yield");
+  const LeaderReading leader = session.traffic().Leader("yield", 100);
+  EXPECT_EQ(leader.id, "ahead");
+  EXPECT_NEAR(leader.gap_m, (160.0 - 150.0) - 5.0, 1e-6);
+  // Beyond the range: the merge is 46 m + the internal lane ahead.
+  EXPECT_NE(session.traffic().Leader("yield", 8.0).id, "ahead");
+  // The priority lane's car behind is not led by the yielding lane's cars.
+  EXPECT_EQ(session.traffic().Leader("behind", 100).id, "ahead");
+}
+
+// While a lane change moves a car sideways (lanechange.duration 3 s), it follows the nearest car on the
+// lane it is moving onto, although getLeader still reports its own lane's (none here).
+TEST(LibsumoTraffic, ACarChangingLanesFollowsTheTargetLanesLeader) {
+  testing::TempDir dir;
+  const StraightNetworkSpec spec{1, 2, 500.0, 30.0, 50.0};
+  const fs::path net = BuildStraightNetwork(dir.path(), spec);
+  WriteText(dir / "r.rou.xml",
+                      "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
+                      "  <route id=\"r\" edges=\"road0\"/>\n"
+                      "  <vehicle id=\"c\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
+                      "  <vehicle id=\"l\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"130\" departSpeed=\"10\"/>\n"
+                      "</routes>\n");
+  std::vector<std::string> arguments = Arguments(net, dir / "r.rou.xml");
+  arguments.insert(arguments.end(), {"--lanechange.duration", "3"});
+  SumoSession session(arguments);
+  session.traffic().Advance();
+  for (const char* id : {"c", "l"}) {
+    libsumo::Vehicle::setSpeedMode(id, 0);
+    libsumo::Vehicle::setLaneChangeMode(id, 0);
+    libsumo::Vehicle::setSpeed(id, 10);
+  }
+  session.traffic().Limits("c");
+  EXPECT_EQ(session.traffic().Leader("c", 100).id, "");
+  libsumo::Vehicle::changeLane("c", 1, 10);
+  for (int step = 0; step < 5; ++step) session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_0");  // not yet halfway
+  ASSERT_GT(libsumo::Vehicle::getLateralLanePosition("c"), 0.1);
+  ASSERT_EQ(libsumo::Vehicle::getLeader("c", 100).first, "");
+  const LeaderReading leader = session.traffic().Leader("c", 100);
+  EXPECT_EQ(leader.id, "l");
+  EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("l") - libsumo::Vehicle::getLanePosition("c") - 5.0, 1e-6);
+  // And past halfway, on the target lane, getLeader's own reading.
+  for (int step = 0; step < 20; ++step) session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_1");
+  EXPECT_EQ(session.traffic().Leader("c", 100).id, "l");
 }
 
 }  // namespace
