@@ -290,7 +290,7 @@ void AgentController::BeforeStep() {
     }
     const Vehicle* controlled_leader = ControlledLeader(v);
     v.leader_gap_m = gap_m;
-    v.leader_speed_mps = controlled_leader ? controlled_leader->speed_mps : LeaderSpeed(v.leader);
+    v.leader_speed_mps = leader.stop_line ? 0.0 : controlled_leader ? controlled_leader->speed_mps : LeaderSpeed(v.leader);
     v.observation = gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
                                                    : features::ObserveGap(gap_m, v.speed_mps, v.leader_speed_mps, v.leader_width_m);
   }

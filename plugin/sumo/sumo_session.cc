@@ -43,6 +43,10 @@ auto GuardVehicle(const char* call, const std::string& vehicle, F&& f) -> declty
 // A lateral offset beyond this (m) is a lane change in progress (without the sublane model a vehicle
 // otherwise drives on its lane's centre line).
 constexpr double kStraddling_m = 1e-3;
+// Yielding at a merge: a car due at the merge point less than this after the yielding car has crossed it
+// (and its length more) goes first; arrival times take speeds of at least kCreep_mps.
+constexpr double kYieldHeadway_s = 1.0;
+constexpr double kCreep_mps = 0.1;
 
 }  // namespace
 
@@ -262,13 +266,30 @@ std::optional<double> LibsumoTraffic::Speed(const std::string& vehicle) const {
 //   and getLeader switches to the target lane's leader only halfway, often inside its minGap);
 // - at a merge its lane must yield at (a lane drop), the car on a merging lane that reaches the merge point
 //   first; it is read as a leader at the gap the two will have once merged (negative while side by side).
+//   While a car with the right of way is due at the merge before this one could cross it, the leader is
+//   the stop line at the lane's end, standing.
 LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m) const {
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
     const auto cached = min_gap_m_.find(vehicle);
     const double min_gap_m = cached != min_gap_m_.end() ? cached->second : libsumo::Vehicle::getMinGap(vehicle);
     LeaderReading nearest = RouteLeader(vehicle, range_m, min_gap_m);
+    // Of two leaders the one that asks for the lower speed now: the highest speed from which the car could
+    // still stop behind it braking as hard as it would, sqrt(v_leader^2 + 2 decel gap) (a stop line
+    // stands). The nearer is not always it: a stop line 24 m ahead binds before a car 2 m ahead at 10 m/s
+    // only once the car is about 10 m from the line.
+    double decel_mps2 = -1;
+    const auto safe_speed_sq = [&](const LeaderReading& r) {
+      const double leader_mps = r.stop_line ? 0.0 : libsumo::Vehicle::getSpeed(r.id);
+      return leader_mps * leader_mps + 2.0 * decel_mps2 * r.gap_m;
+    };
     const auto consider = [&](const LeaderReading& r) {
-      if (!r.id.empty() && r.gap_m <= range_m && (nearest.id.empty() || r.gap_m < nearest.gap_m)) nearest = r;
+      if (r.id.empty() || r.gap_m > range_m) return;
+      if (nearest.id.empty()) {
+        nearest = r;
+        return;
+      }
+      if (decel_mps2 < 0) decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
+      if (safe_speed_sq(r) < safe_speed_sq(nearest)) nearest = r;
     };
     const double lateral_m = libsumo::Vehicle::getLateralLanePosition(vehicle);
     if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
@@ -302,7 +323,9 @@ const std::vector<LibsumoTraffic::YieldMerge>& LibsumoTraffic::YieldMergesOf(con
   if (incoming_.empty()) {
     for (const std::string& from : libsumo::Lane::getIDList()) {
       if (from.empty() || from[0] == ':') continue;
-      for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(from)) incoming_[link.approachedLane].emplace_back(from, link.approachedInternal);
+      for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(from)) {
+        incoming_[link.approachedLane].push_back({from, link.approachedInternal, link.hasPrio});
+      }
     }
   }
   const auto to_merge_m = [](const std::string& from, const std::string& via) {
@@ -311,11 +334,13 @@ const std::vector<LibsumoTraffic::YieldMerge>& LibsumoTraffic::YieldMergesOf(con
   std::vector<YieldMerge> merges;
   for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(lane)) {
     if (link.hasPrio) continue;
-    YieldMerge merge{libsumo::Lane::getEdgeID(link.approachedLane), to_merge_m(lane, link.approachedInternal), {}};
-    for (const auto& [from, via] : incoming_[link.approachedLane]) {
-      if (from == lane) continue;
-      merge.foes.push_back({from, to_merge_m(from, via)});
-      if (!via.empty()) merge.foes.push_back({via, libsumo::Lane::getLength(via)});
+    const double via_length_m = link.approachedInternal.empty() ? 0.0 : libsumo::Lane::getLength(link.approachedInternal);
+    YieldMerge merge{libsumo::Lane::getEdgeID(link.approachedLane), libsumo::Lane::getLength(lane) + via_length_m, via_length_m, {}};
+    for (const Incoming& in : incoming_[link.approachedLane]) {
+      if (in.from == lane) continue;
+      merge.foes.push_back({in.from, to_merge_m(in.from, in.via), in.has_priority});
+      // Already in the junction: past any stop line, so it goes first whatever its link.
+      if (!in.via.empty()) merge.foes.push_back({in.via, libsumo::Lane::getLength(in.via), true});
     }
     if (!merge.foes.empty()) merges.push_back(std::move(merge));
   }
@@ -336,13 +361,22 @@ LeaderReading LibsumoTraffic::MergeLeader(const std::string& vehicle, const std:
   }
   const double ego_to_merge_m = merge->to_merge_m - libsumo::Vehicle::getLanePosition(vehicle);
   if (ego_to_merge_m > range_m) return {};
+  // The stop line is the lane's end. A car that can no longer stop there at its decel goes on (as SUMO's
+  // drivers do once committed); one that can yields to a car with the right of way due at the merge before it
+  // has crossed the merge point and a headway more (each at its present speed).
+  const double to_stop_line_m = ego_to_merge_m - merge->via_length_m, speed_mps = libsumo::Vehicle::getSpeed(vehicle);
+  const bool can_stop = speed_mps * speed_mps <= 2.0 * libsumo::Vehicle::getDecel(vehicle) * to_stop_line_m;
+  const double clears_s = (ego_to_merge_m + libsumo::Vehicle::getLength(vehicle)) / std::max(speed_mps, kCreep_mps) + kYieldHeadway_s;
   LeaderReading nearest;
   for (const MergeApproach& foe : merge->foes) {
     for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(foe.lane)) {
       const double foe_to_merge_m = foe.to_merge_m - libsumo::Vehicle::getLanePosition(id);
-      if (foe_to_merge_m >= ego_to_merge_m) continue;  // it merges after this vehicle
-      const double gap_m = ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id);
-      if (nearest.id.empty() || gap_m < nearest.gap_m) nearest = {id, gap_m};
+      LeaderReading reading{id, ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id)};
+      if (foe_to_merge_m >= ego_to_merge_m) {  // it merges after this vehicle, unless this one must yield
+        if (!can_stop || !foe.has_priority || foe_to_merge_m / std::max(libsumo::Vehicle::getSpeed(id), kCreep_mps) >= clears_s) continue;
+        reading = {id, to_stop_line_m, true};
+      }
+      if (nearest.id.empty() || reading.gap_m < nearest.gap_m) nearest = reading;
     }
   }
   return nearest;

@@ -70,15 +70,21 @@ class LibsumoTraffic final : public Traffic {
   struct MergeApproach {
     std::string lane;
     double to_merge_m = 0;  // the lane's length plus the internal lane's after it (0 for an internal lane)
+    bool has_priority = false;  // its link has the right of way (a car in the junction has it too)
   };
   struct YieldMerge {
     std::string merged_edge;  // the edge the link enters
     double to_merge_m = 0;    // of the yielding lane, as MergeApproach::to_merge_m
+    double via_length_m = 0;  // the internal lane's length: the stop line is that far before the merge point
     std::vector<MergeApproach> foes;
   };
+  struct Incoming {
+    std::string from, via;  // the lane the link leaves and its internal lane ("" when none)
+    bool has_priority = false;
+  };
   // The nearest vehicle ahead of `vehicle` (on lane `lane`) in the order in which the vehicles reach the
-  // merge its lane yields at, when that merge is within `range_m`; the gap is the bumper gap they will have
-  // once both have merged.
+  // merge its lane yields at, when that merge is within `range_m`, at the bumper gap they will have once both
+  // have merged; or the stop line while a car with the right of way is due at the merge first.
   LeaderReading MergeLeader(const std::string& vehicle, const std::string& lane, double range_m) const;
   const std::vector<YieldMerge>& YieldMergesOf(const std::string& lane) const;
   // While a lane change moves `vehicle` sideways (SUMO's lanechange.duration), the nearest leader on the
@@ -90,8 +96,8 @@ class LibsumoTraffic final : public Traffic {
   long colliding_vehicle_steps_ = 0;
   // By lane id, filled on first use (the network does not change during a run).
   mutable std::unordered_map<std::string, std::vector<YieldMerge>> yield_merges_;
-  // Every non-internal lane's links by the lane they enter: (from lane, internal lane or "").
-  mutable std::unordered_map<std::string, std::vector<std::pair<std::string, std::string>>> incoming_;
+  // Every non-internal lane's links by the lane they enter.
+  mutable std::unordered_map<std::string, std::vector<Incoming>> incoming_;
   // minGap of the vehicles whose Limits were read (the controller's), so Leader adds it back without one
   // more libsumo lookup per vehicle-step (a minGap an embedding program changes after attach is not seen);
   // arrivals are dropped in ReadChanges.

@@ -27,6 +27,9 @@ struct VehicleLimits {
 struct LeaderReading {
   std::string id;    // empty when there is none within the range asked for
   double gap_m = 0;  // bumper to bumper (for SUMO: getLeader's gap plus the ego's minGap, which it excludes)
+  // The vehicle must stop `gap_m` ahead, at a stop line, to let `id` pass first: the leader is that line,
+  // standing (speed 0), not the vehicle `id`.
+  bool stop_line = false;
 };
 
 struct CollisionReading {
@@ -65,7 +68,8 @@ class Traffic {
   virtual std::optional<double> Speed(const std::string& vehicle) const = 0;
   // The nearest vehicle ahead within `range_m` (bumper gap), or none: on the route's lanes, and also (as the
   // simulator's own drivers see them) on a lane a lane change is moving the vehicle onto, and ahead in the
-  // merge order at a merge the vehicle's lane yields at (see LibsumoTraffic::Leader).
+  // merge order at a merge the vehicle's lane yields at, or that merge's stop line while a car with the right
+  // of way is due there first (see LibsumoTraffic::Leader).
   virtual LeaderReading Leader(const std::string& vehicle, double range_m) const = 0;
   virtual double Width(const std::string& vehicle) const = 0;
   virtual double Decel(const std::string& vehicle) const = 0;

@@ -400,6 +400,29 @@ TEST(LibsumoTraffic, AtALaneDropTheYieldingCarFollowsTheCarThatMergesAheadOfIt) 
   EXPECT_EQ(session.traffic().Leader("behind", 100).id, "ahead");
 }
 
+// A car with the right of way behind, due at the merge first: the yielding car's leader is the stop line at
+// its lane's end, standing; the same car slow enough to come after it is not a leader at all.
+TEST(LibsumoTraffic, AtALaneDropTheYieldingCarStopsForAFasterCarWithTheRightOfWay) {
+  testing::TempDir dir;
+  const fs::path net = WriteLaneDrop(dir.path(), {{"yield", 0, 150.0}, {"fast", 1, 120.0}});
+  SumoSession session(Arguments(net, dir / "drop.rou.xml"));
+  session.traffic().Advance();
+  HoldAll();
+  const auto drive = [&](double fast_mps) {
+    libsumo::Vehicle::setSpeed("yield", 5.0);
+    libsumo::Vehicle::setSpeed("fast", fast_mps);
+    session.traffic().Advance();
+    return session.traffic().Leader("yield", 100);
+  };
+  const LeaderReading due_first = drive(20.0);
+  EXPECT_EQ(due_first.id, "fast");
+  EXPECT_TRUE(due_first.stop_line);
+  EXPECT_NEAR(due_first.gap_m, libsumo::Lane::getLength("e1_0") - libsumo::Vehicle::getLanePosition("yield"), 1e-9);
+  // At 2 m/s it reaches the merge some 40 s from now, long after the yielding car has crossed it.
+  for (int step = 0; step < 10; ++step) drive(2.0);
+  EXPECT_EQ(drive(2.0).id, "");
+}
+
 // While a lane change moves a car sideways (lanechange.duration 3 s), it follows the nearest car on the
 // lane it is moving onto, although getLeader still reports its own lane's (none here).
 TEST(LibsumoTraffic, ACarChangingLanesFollowsTheTargetLanesLeader) {

@@ -75,10 +75,16 @@ class FakeTraffic final : public Traffic {
     if (it == cars_.end()) return std::nullopt;
     return it->speed_mps;
   }
+  // `vehicle` must stop at `line_m` to let `foe` pass (a merge's stop line, as LibsumoTraffic reads it).
+  void SetStopLine(const std::string& vehicle, const std::string& foe, double line_m) { stop_lines_[vehicle] = {foe, line_m}; }
   LeaderReading Leader(const std::string& vehicle, double range_m) const override {
     const Car& ego = *Find(vehicle);
     LeaderReading best;
     double best_gap = range_m;
+    if (const auto line = stop_lines_.find(vehicle); line != stop_lines_.end() && line->second.second - ego.front_m <= best_gap) {
+      best = {line->second.first, line->second.second - ego.front_m, true};
+      best_gap = best.gap_m;
+    }
     for (const Car& c : cars_) {
       const double gap = c.front_m - c.length_m - ego.front_m;
       if (c.id == vehicle || c.front_m <= ego.front_m || gap > best_gap) continue;
@@ -137,6 +143,7 @@ class FakeTraffic final : public Traffic {
   std::vector<Car>::const_iterator Find(const std::string& id) const { return const_cast<FakeTraffic*>(this)->Find(id); }
 
   double length_m_, time_s_ = 0, desired_speed_mps_ = 20;
+  std::map<std::string, std::pair<std::string, double>> stop_lines_;
   std::map<std::string, Type> types_;
   std::vector<Car> cars_, pending_;
   StepChanges changes_;
@@ -219,6 +226,30 @@ TEST_F(ControllerCore, AControlledLeaderIsReadFromTheTable) {
     }
   }
   EXPECT_EQ(traffic.speed_reads("lead") - reads_before, kSteps);
+}
+
+// A stop line (yielding at a merge) is a standing leader, whatever the speed of the car it yields to: the
+// observation's relative speed is minus the car's own, and the IDM agent stops before the line.
+TEST_F(ControllerCore, AStopLineIsAStandingLeader) {
+  FakeTraffic traffic(5000);
+  traffic.AddType("agent", Model("idm.json"));
+  AgentController controller(traffic, {});
+  traffic.Depart("ego", "agent", 100, 10);
+  traffic.Depart("foe", "agent", 20, 20);  // behind: not a leader on the road
+  controller.Step();
+  traffic.SetStopLine("ego", "foe", 150);
+  features::CarFollowingObservation first{};
+  bool seen = false;
+  controller.set_step_callback([&](const ControlledStep& s) {
+    if (*s.vehicle == "ego" && !seen) first = s.observation, seen = true;
+  });
+  for (int step = 0; step < 300; ++step) controller.Step();
+  ASSERT_TRUE(seen);
+  EXPECT_NEAR(first.gap_m, 50.0 - 1.0, 1.0);  // one step of 10 m/s after the line was set
+  EXPECT_NEAR(first.rel_speed_mps, -10.0, 0.5);  // leader speed 0, not the foe's 20 m/s
+  EXPECT_LT(traffic.car("ego").speed_mps, 0.05);
+  EXPECT_LE(traffic.car("ego").front_m, 150.0);
+  EXPECT_GT(traffic.car("ego").front_m, 140.0);
 }
 
 // Commands stay within the vType's [-emergencyDecel, accel]; the clip is counted.
