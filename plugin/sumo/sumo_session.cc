@@ -291,10 +291,16 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
       if (decel_mps2 < 0) decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
       if (safe_speed_sq(r) < safe_speed_sq(nearest)) nearest = r;
     };
-    const double lateral_m = libsumo::Vehicle::getLateralLanePosition(vehicle);
-    if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
-    const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
-    if (!lane.empty() && lane[0] != ':') consider(MergeLeader(vehicle, lane, range_m));
+    // Each reading only where the simulation can have it (two libsumo lookups per vehicle-step otherwise).
+    const NetworkFeatures& features = Features();
+    if (features.lane_changes_take_time) {
+      const double lateral_m = libsumo::Vehicle::getLateralLanePosition(vehicle);
+      if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
+    }
+    if (features.yield_merges) {
+      const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
+      if (!lane.empty() && lane[0] != ':') consider(MergeLeader(vehicle, lane, range_m));
+    }
     return nearest;
   });
 }
@@ -318,16 +324,37 @@ LeaderReading LibsumoTraffic::StraddledLaneLeader(const std::string& vehicle, do
   return nearest;
 }
 
-const std::vector<LibsumoTraffic::YieldMerge>& LibsumoTraffic::YieldMergesOf(const std::string& lane) const {
-  if (const auto it = yield_merges_.find(lane); it != yield_merges_.end()) return it->second;
-  if (incoming_.empty()) {
-    for (const std::string& from : libsumo::Lane::getIDList()) {
-      if (from.empty() || from[0] == ':') continue;
-      for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(from)) {
-        incoming_[link.approachedLane].push_back({from, link.approachedInternal, link.hasPrio});
-      }
+namespace {
+double NumericOption(const char* name) {
+  try {
+    return std::stod(libsumo::Simulation::getOption(name));
+  } catch (const std::exception&) {
+    return 0;  // not an option of this SUMO, or not numeric: the feature is taken as absent
+  }
+}
+}  // namespace
+
+const LibsumoTraffic::NetworkFeatures& LibsumoTraffic::Features() const {
+  if (features_) return *features_;
+  // Continuous lane changes (lanechange.duration > 0) or the sublane model put vehicles off their lane's
+  // centre line; otherwise a lane change is instantaneous and no vehicle straddles two lanes.
+  NetworkFeatures f;
+  f.lane_changes_take_time = NumericOption("lanechange.duration") > 0 || NumericOption("lateral-resolution") > 0;
+  for (const std::string& from : libsumo::Lane::getIDList()) {
+    if (from.empty() || from[0] == ':') continue;
+    for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(from)) {
+      incoming_[link.approachedLane].push_back({from, link.approachedInternal, link.hasPrio});
     }
   }
+  for (const auto& [to, links] : incoming_) {
+    f.yield_merges = f.yield_merges || (links.size() > 1 && std::any_of(links.begin(), links.end(), [](const Incoming& in) { return !in.has_priority; }));
+  }
+  features_ = f;
+  return *features_;
+}
+
+const std::vector<LibsumoTraffic::YieldMerge>& LibsumoTraffic::YieldMergesOf(const std::string& lane) const {
+  if (const auto it = yield_merges_.find(lane); it != yield_merges_.end()) return it->second;
   const auto to_merge_m = [](const std::string& from, const std::string& via) {
     return libsumo::Lane::getLength(from) + (via.empty() ? 0.0 : libsumo::Lane::getLength(via));
   };

@@ -3,6 +3,7 @@
 // server. Positions from SUMO are front bumpers; angles are degrees clockwise from north.)
 #pragma once
 
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -93,7 +94,15 @@ class LibsumoTraffic final : public Traffic {
   // getLeader's leader on the route's lanes, at its bumper gap.
   LeaderReading RouteLeader(const std::string& vehicle, double range_m, double min_gap_m) const;
 
+  // What the running simulation can have, read on the first Leader call (incoming_ with it).
+  struct NetworkFeatures {
+    bool lane_changes_take_time = false;  // lanechange.duration > 0 or the sublane model
+    bool yield_merges = false;            // some lane's link without priority enters a lane others enter too
+  };
+  const NetworkFeatures& Features() const;
+
   long colliding_vehicle_steps_ = 0;
+  mutable std::optional<NetworkFeatures> features_;
   // By lane id, filled on first use (the network does not change during a run).
   mutable std::unordered_map<std::string, std::vector<YieldMerge>> yield_merges_;
   // Every non-internal lane's links by the lane they enter.
