@@ -264,10 +264,12 @@ std::optional<double> LibsumoTraffic::Speed(const std::string& vehicle) const {
 // envelope was one of the two):
 // - a car on the lane a lane change is moving it onto (with lanechange.duration the change takes seconds,
 //   and getLeader switches to the target lane's leader only halfway, often inside its minGap);
-// - at a merge its lane must yield at (a lane drop), the car on a merging lane that reaches the merge point
-//   first; it is read as a leader at the gap the two will have once merged (negative while side by side).
-//   While a car with the right of way is due at the merge before this one could cross it, the leader is
-//   the stop line at the lane's end, standing.
+// - at a merge (a lane drop), the car on a merging lane that reaches the merge point first; it is read as a
+//   leader at the gap the two will have once merged (negative while side by side). A car with the right of
+//   way, or already in the junction, follows only those that can no longer stop before their stop line (a
+//   car waiting there would otherwise wait for it in turn). A car that must yield and can still stop
+//   follows the stop line at its lane's end, standing, while a car with the right of way is due at the
+//   merge before it could cross it.
 LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m) const {
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
     const auto cached = min_gap_m_.find(vehicle);
@@ -298,8 +300,10 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
       if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
     }
     if (features.yield_merges) {
+      merge_leaders_.clear();
       const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
-      if (!lane.empty() && lane[0] != ':') consider(MergeLeader(vehicle, lane, range_m));
+      if (!lane.empty()) AddMergeLeaders(vehicle, lane, range_m, merge_leaders_);
+      for (const LeaderReading& r : merge_leaders_) consider(r);
     }
     return nearest;
   });
@@ -353,60 +357,66 @@ const LibsumoTraffic::NetworkFeatures& LibsumoTraffic::Features() const {
   return *features_;
 }
 
-const std::vector<LibsumoTraffic::YieldMerge>& LibsumoTraffic::YieldMergesOf(const std::string& lane) const {
-  if (const auto it = yield_merges_.find(lane); it != yield_merges_.end()) return it->second;
-  const auto to_merge_m = [](const std::string& from, const std::string& via) {
-    return libsumo::Lane::getLength(from) + (via.empty() ? 0.0 : libsumo::Lane::getLength(via));
+const std::vector<LibsumoTraffic::Merge>& LibsumoTraffic::MergesOf(const std::string& lane) const {
+  if (const auto it = merges_.find(lane); it != merges_.end()) return it->second;
+  const auto approach = [](const std::string& from, const std::string& via, bool has_priority) {
+    const double via_m = via.empty() ? 0.0 : libsumo::Lane::getLength(via);
+    return MergeApproach{from, libsumo::Lane::getLength(from) + via_m, via_m, has_priority};
   };
-  std::vector<YieldMerge> merges;
+  const bool internal = !lane.empty() && lane[0] == ':';
+  std::vector<Merge> merges;
   for (const libsumo::TraCIConnection& link : libsumo::Lane::getLinks(lane)) {
-    if (link.hasPrio) continue;
-    const double via_length_m = link.approachedInternal.empty() ? 0.0 : libsumo::Lane::getLength(link.approachedInternal);
-    YieldMerge merge{libsumo::Lane::getEdgeID(link.approachedLane), libsumo::Lane::getLength(lane) + via_length_m, via_length_m, {}};
+    // In the junction the stop line is behind: the car goes on, as one with the right of way.
+    Merge merge{libsumo::Lane::getEdgeID(link.approachedLane),
+                internal ? MergeApproach{lane, libsumo::Lane::getLength(lane), -1, true} : approach(lane, link.approachedInternal, link.hasPrio),
+                {}};
     for (const Incoming& in : incoming_[link.approachedLane]) {
-      if (in.from == lane) continue;
-      merge.foes.push_back({in.from, to_merge_m(in.from, in.via), in.has_priority});
-      // Already in the junction: past any stop line, so it goes first whatever its link.
-      if (!in.via.empty()) merge.foes.push_back({in.via, libsumo::Lane::getLength(in.via), true});
+      if (in.from == lane || in.via == lane) continue;
+      merge.foes.push_back(approach(in.from, in.via, in.has_priority));
+      if (!in.via.empty()) merge.foes.push_back({in.via, libsumo::Lane::getLength(in.via), -1, true});
     }
     if (!merge.foes.empty()) merges.push_back(std::move(merge));
   }
-  return yield_merges_.emplace(lane, std::move(merges)).first->second;
+  return merges_.emplace(lane, std::move(merges)).first->second;
 }
 
-LeaderReading LibsumoTraffic::MergeLeader(const std::string& vehicle, const std::string& lane, double range_m) const {
-  const std::vector<YieldMerge>& merges = YieldMergesOf(lane);
-  if (merges.empty()) return {};
-  const YieldMerge* merge = &merges.front();
+void LibsumoTraffic::AddMergeLeaders(const std::string& vehicle, const std::string& lane, double range_m, std::vector<LeaderReading>& out) const {
+  const std::vector<Merge>& merges = MergesOf(lane);
+  if (merges.empty()) return;
+  const Merge* merge = &merges.front();
   if (merges.size() > 1) {  // the lane branches: the merge on the route
     const std::vector<std::string> route = libsumo::Vehicle::getRoute(vehicle);
     const std::size_t next = static_cast<std::size_t>(libsumo::Vehicle::getRouteIndex(vehicle)) + 1;
-    if (next >= route.size()) return {};
-    const auto it = std::find_if(merges.begin(), merges.end(), [&](const YieldMerge& m) { return m.merged_edge == route[next]; });
-    if (it == merges.end()) return {};
+    if (next >= route.size()) return;
+    const auto it = std::find_if(merges.begin(), merges.end(), [&](const Merge& m) { return m.merged_edge == route[next]; });
+    if (it == merges.end()) return;
     merge = &*it;
   }
-  const double ego_to_merge_m = merge->to_merge_m - libsumo::Vehicle::getLanePosition(vehicle);
-  if (ego_to_merge_m > range_m) return {};
-  // The stop line is the lane's end. A car that can no longer stop there at its decel goes on (as SUMO's
-  // drivers do once committed); one that can yields to a car with the right of way due at the merge before it
-  // has crossed the merge point and a headway more (each at its present speed).
-  const double to_stop_line_m = ego_to_merge_m - merge->via_length_m, speed_mps = libsumo::Vehicle::getSpeed(vehicle);
-  const bool can_stop = speed_mps * speed_mps <= 2.0 * libsumo::Vehicle::getDecel(vehicle) * to_stop_line_m;
-  const double clears_s = (ego_to_merge_m + libsumo::Vehicle::getLength(vehicle)) / std::max(speed_mps, kCreep_mps) + kYieldHeadway_s;
-  LeaderReading nearest;
+  const double ego_to_merge_m = merge->own.to_merge_m - libsumo::Vehicle::getLanePosition(vehicle);
+  if (ego_to_merge_m > range_m) return;
+  // Can a car still stop before its stop line at its decel? One that cannot goes on (as SUMO's drivers do
+  // once committed), and one that can and has no right of way yields.
+  const auto can_stop = [](const std::string& id, double to_stop_line_m) {
+    const double v_mps = libsumo::Vehicle::getSpeed(id);
+    return to_stop_line_m >= 0 && v_mps * v_mps <= 2.0 * libsumo::Vehicle::getDecel(id) * to_stop_line_m;
+  };
+  const double ego_to_stop_line_m = ego_to_merge_m - merge->own.stop_line_m;
+  const bool yields = !merge->own.has_priority && can_stop(vehicle, ego_to_stop_line_m);
+  // A yielding car lets a car with the right of way go first when that one is due at the merge before this
+  // one has crossed it and a headway more (each at its present speed).
+  const double clears_s = yields ? (ego_to_merge_m + libsumo::Vehicle::getLength(vehicle)) / std::max(libsumo::Vehicle::getSpeed(vehicle), kCreep_mps) + kYieldHeadway_s : 0.0;
   for (const MergeApproach& foe : merge->foes) {
     for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(foe.lane)) {
       const double foe_to_merge_m = foe.to_merge_m - libsumo::Vehicle::getLanePosition(id);
-      LeaderReading reading{id, ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id)};
-      if (foe_to_merge_m >= ego_to_merge_m) {  // it merges after this vehicle, unless this one must yield
-        if (!can_stop || !foe.has_priority || foe_to_merge_m / std::max(libsumo::Vehicle::getSpeed(id), kCreep_mps) >= clears_s) continue;
-        reading = {id, to_stop_line_m, true};
+      if (foe_to_merge_m < ego_to_merge_m) {  // it merges first
+        // A car with the right of way (or committed) does not wait for one that can still yield.
+        if (!yields && !foe.has_priority && can_stop(id, foe_to_merge_m - foe.stop_line_m)) continue;
+        out.push_back({id, ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id)});
+      } else if (yields && foe.has_priority && foe_to_merge_m / std::max(libsumo::Vehicle::getSpeed(id), kCreep_mps) < clears_s) {
+        out.push_back({id, ego_to_stop_line_m, true});
       }
-      if (nearest.id.empty() || reading.gap_m < nearest.gap_m) nearest = reading;
     }
   }
-  return nearest;
 }
 
 LeaderReading LibsumoTraffic::RouteLeader(const std::string& vehicle, double range_m, double min_gap_m) const {

@@ -66,28 +66,30 @@ class LibsumoTraffic final : public Traffic {
   long colliding_vehicle_steps() const { return colliding_vehicle_steps_; }
 
  private:
-  // A lane whose link into a merge has no priority, with the lanes that merge into the same lane: a vehicle
-  // there reaches the merge point (the start of the merged lane) after `to_merge_m - lane position`.
+  // A lane into a merge (a lane other lanes' links enter too), and the approaches of the others: a vehicle
+  // on an approach's lane reaches the merge point (the start of the merged lane) after `to_merge_m - lane
+  // position`.
   struct MergeApproach {
     std::string lane;
-    double to_merge_m = 0;  // the lane's length plus the internal lane's after it (0 for an internal lane)
-    bool has_priority = false;  // its link has the right of way (a car in the junction has it too)
+    double to_merge_m = 0;      // the lane's length plus the internal lane's after it
+    double stop_line_m = -1;    // the stop line's distance before the merge point (< 0: past it, in the junction)
+    bool has_priority = false;  // its link has the right of way
   };
-  struct YieldMerge {
+  struct Merge {
     std::string merged_edge;  // the edge the link enters
-    double to_merge_m = 0;    // of the yielding lane, as MergeApproach::to_merge_m
-    double via_length_m = 0;  // the internal lane's length: the stop line is that far before the merge point
+    MergeApproach own;        // the lane's own approach (`lane` unused)
     std::vector<MergeApproach> foes;
   };
   struct Incoming {
     std::string from, via;  // the lane the link leaves and its internal lane ("" when none)
     bool has_priority = false;
   };
-  // The nearest vehicle ahead of `vehicle` (on lane `lane`) in the order in which the vehicles reach the
-  // merge its lane yields at, when that merge is within `range_m`, at the bumper gap they will have once both
-  // have merged; or the stop line while a car with the right of way is due at the merge first.
-  LeaderReading MergeLeader(const std::string& vehicle, const std::string& lane, double range_m) const;
-  const std::vector<YieldMerge>& YieldMergesOf(const std::string& lane) const;
+  // Appends to `out` the leaders of `vehicle` (on lane `lane`) at the merge ahead, when it is within
+  // `range_m`: the vehicles ahead of it in the order they reach the merge point (for a car with the right of
+  // way or already in the junction, only those that can no longer stop before theirs), at the bumper gap
+  // they will have once merged; and the stop line while a car with the right of way is due there first.
+  void AddMergeLeaders(const std::string& vehicle, const std::string& lane, double range_m, std::vector<LeaderReading>& out) const;
+  const std::vector<Merge>& MergesOf(const std::string& lane) const;
   // While a lane change moves `vehicle` sideways (SUMO's lanechange.duration), the nearest leader on the
   // lane it straddles, or none.
   LeaderReading StraddledLaneLeader(const std::string& vehicle, double lateral_m) const;
@@ -104,7 +106,8 @@ class LibsumoTraffic final : public Traffic {
   long colliding_vehicle_steps_ = 0;
   mutable std::optional<NetworkFeatures> features_;
   // By lane id, filled on first use (the network does not change during a run).
-  mutable std::unordered_map<std::string, std::vector<YieldMerge>> yield_merges_;
+  mutable std::unordered_map<std::string, std::vector<Merge>> merges_;
+  mutable std::vector<LeaderReading> merge_leaders_;  // AddMergeLeaders' output, capacity reused
   // Every non-internal lane's links by the lane they enter.
   mutable std::unordered_map<std::string, std::vector<Incoming>> incoming_;
   // minGap of the vehicles whose Limits were read (the controller's), so Leader adds it back without one

@@ -423,6 +423,28 @@ TEST(LibsumoTraffic, AtALaneDropTheYieldingCarStopsForAFasterCarWithTheRightOfWa
   EXPECT_EQ(drive(2.0).id, "");
 }
 
+// A car with the right of way follows a car of the yielding lane that merges first only when that one can
+// no longer stop before its stop line (at 15 m/s, 6 m before it, with decel 4.5); standing there, it waits.
+TEST(LibsumoTraffic, AtALaneDropTheCarWithTheRightOfWayFollowsACommittedMerger) {
+  testing::TempDir dir;
+  const fs::path net = WriteLaneDrop(dir.path(), {{"merger", 0, 180.0}, {"priority", 1, 160.0}});
+  SumoSession session(Arguments(net, dir / "drop.rou.xml"));
+  session.traffic().Advance();
+  HoldAll();
+  session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getIDCount(), 2);
+  EXPECT_EQ(session.traffic().Leader("priority", 100).id, "");  // the merger stands: it yields
+  libsumo::Vehicle::setSpeed("merger", 15.0);
+  libsumo::Vehicle::setSpeed("priority", 15.0);
+  session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("merger"), "e1_0");
+  ASSERT_GT(15.0 * 15.0, 2.0 * libsumo::Vehicle::getDecel("merger") * (libsumo::Lane::getLength("e1_0") - libsumo::Vehicle::getLanePosition("merger")));
+  const LeaderReading leader = session.traffic().Leader("priority", 100);
+  EXPECT_EQ(leader.id, "merger");
+  EXPECT_FALSE(leader.stop_line);
+  EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("merger") - libsumo::Vehicle::getLanePosition("priority") - 5.0, 1e-6);
+}
+
 // While a lane change moves a car sideways (lanechange.duration 3 s), it follows the nearest car on the
 // lane it is moving onto, although getLeader still reports its own lane's (none here).
 TEST(LibsumoTraffic, ACarChangingLanesFollowsTheTargetLanesLeader) {
