@@ -279,7 +279,9 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
     // still stop behind it braking as hard as it would, sqrt(v_leader^2 + 2 decel gap) (a stop line
     // stands). The nearer is not always it: a stop line 24 m ahead binds before a car 2 m ahead at 10 m/s
     // only once the car is about 10 m from the line.
+    // Read only when there are two to compare, each once.
     double decel_mps2 = -1;
+    std::optional<double> nearest_sq;
     const auto safe_speed_sq = [&](const LeaderReading& r) {
       const double leader_mps = r.stop_line ? 0.0 : libsumo::Vehicle::getSpeed(r.id);
       return leader_mps * leader_mps + 2.0 * decel_mps2 * r.gap_m;
@@ -291,7 +293,11 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
         return;
       }
       if (decel_mps2 < 0) decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
-      if (safe_speed_sq(r) < safe_speed_sq(nearest)) nearest = r;
+      if (!nearest_sq) nearest_sq = safe_speed_sq(nearest);
+      if (const double r_sq = safe_speed_sq(r); r_sq < *nearest_sq) {
+        nearest = r;
+        nearest_sq = r_sq;
+      }
     };
     // Each reading only where the simulation can have it (two libsumo lookups per vehicle-step otherwise).
     const NetworkFeatures& features = Features();
@@ -396,21 +402,21 @@ void LibsumoTraffic::AddMergeLeaders(const std::string& vehicle, const std::stri
   if (ego_to_merge_m > range_m) return;
   // Can a car still stop before its stop line at its decel? One that cannot goes on (as SUMO's drivers do
   // once committed), and one that can and has no right of way yields.
-  const auto can_stop = [](const std::string& id, double to_stop_line_m) {
-    const double v_mps = libsumo::Vehicle::getSpeed(id);
+  const auto can_stop = [](const std::string& id, double v_mps, double to_stop_line_m) {
     return to_stop_line_m >= 0 && v_mps * v_mps <= 2.0 * libsumo::Vehicle::getDecel(id) * to_stop_line_m;
   };
   const double ego_to_stop_line_m = ego_to_merge_m - merge->own.stop_line_m;
-  const bool yields = !merge->own.has_priority && can_stop(vehicle, ego_to_stop_line_m);
+  const double ego_mps = merge->own.has_priority ? 0.0 : libsumo::Vehicle::getSpeed(vehicle);
+  const bool yields = !merge->own.has_priority && can_stop(vehicle, ego_mps, ego_to_stop_line_m);
   // A yielding car lets a car with the right of way go first when that one is due at the merge before this
   // one has crossed it and a headway more (each at its present speed).
-  const double clears_s = yields ? (ego_to_merge_m + libsumo::Vehicle::getLength(vehicle)) / std::max(libsumo::Vehicle::getSpeed(vehicle), kCreep_mps) + kYieldHeadway_s : 0.0;
+  const double clears_s = yields ? (ego_to_merge_m + libsumo::Vehicle::getLength(vehicle)) / std::max(ego_mps, kCreep_mps) + kYieldHeadway_s : 0.0;
   for (const MergeApproach& foe : merge->foes) {
     for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(foe.lane)) {
       const double foe_to_merge_m = foe.to_merge_m - libsumo::Vehicle::getLanePosition(id);
       if (foe_to_merge_m < ego_to_merge_m) {  // it merges first
         // A car with the right of way (or committed) does not wait for one that can still yield.
-        if (!yields && !foe.has_priority && can_stop(id, foe_to_merge_m - foe.stop_line_m)) continue;
+        if (!yields && !foe.has_priority && can_stop(id, libsumo::Vehicle::getSpeed(id), foe_to_merge_m - foe.stop_line_m)) continue;
         out.push_back({id, ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id)});
       } else if (yields && foe.has_priority && foe_to_merge_m / std::max(libsumo::Vehicle::getSpeed(id), kCreep_mps) < clears_s) {
         out.push_back({id, ego_to_stop_line_m, true});

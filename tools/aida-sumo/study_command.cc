@@ -1,9 +1,10 @@
 // `aida-sumo study`: the mixed-traffic safety table of one SUMO scenario. For every model (NAME=FILE) x
-// safety (none; envelope, assuming --envelope-braking; envelope-emergency, assuming emergencyDecel) x seed, an `aida-sumo run` of a --share of the passenger cars driven by the model,
-// plus the same scenario without model cars (the baseline) per seed; each run a child process (libsumo
-// allows one simulation per process), at most --jobs at once. A rerun reuses every run whose summary.json
-// exists (written atomically by the run). Outputs in --out: runs/<name>_<safety>_seed<k>/ (each run's own
-// outputs), study.csv (one row per run) and study.md (means over seeds), both printed as a table.
+// safety (none; envelope, assuming --envelope-braking; envelope-emergency, assuming emergencyDecel) x seed,
+// an `aida-sumo run` of a --share of the passenger cars driven by the model, plus the same scenario without
+// model cars (the baseline) per seed; each run a child process (libsumo allows one simulation per process),
+// at most --jobs at once. A rerun reuses every run whose summary.json exists (written atomically by the
+// run). Outputs in --out: runs/<name>_<safety>_seed<k>/ (each run's own outputs), study.csv (one row per
+// run) and study.md (means over seeds), both printed as a table.
 #include <fmt/core.h>
 
 #include <cmath>

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <tuple>
 
 #include "core/atomic_file.h"
@@ -358,9 +359,9 @@ void HoldAll() {
 fs::path WriteLaneDrop(const fs::path& dir, const std::vector<std::tuple<std::string, int, double>>& vehicles) {
   WriteText(dir / "drop.nod.xml", "<nodes><node id=\"A\" x=\"0\" y=\"0\"/><node id=\"B\" x=\"200\" y=\"0\"/><node id=\"C\" x=\"400\" y=\"0\"/></nodes>\n");
   WriteText(dir / "drop.edg.xml", "<edges><edge id=\"e1\" from=\"A\" to=\"B\" numLanes=\"2\" speed=\"20\"/>"
-                                            "<edge id=\"e2\" from=\"B\" to=\"C\" numLanes=\"1\" speed=\"20\"/></edges>\n");
+                                  "<edge id=\"e2\" from=\"B\" to=\"C\" numLanes=\"1\" speed=\"20\"/></edges>\n");
   WriteText(dir / "drop.con.xml", "<connections><connection from=\"e1\" to=\"e2\" fromLane=\"0\" toLane=\"0\"/>"
-                                            "<connection from=\"e1\" to=\"e2\" fromLane=\"1\" toLane=\"0\"/></connections>\n");
+                                  "<connection from=\"e1\" to=\"e2\" fromLane=\"1\" toLane=\"0\"/></connections>\n");
   RunNetconvert({"netconvert", "--node-files", (dir / "drop.nod.xml").string(), "--edge-files", (dir / "drop.edg.xml").string(),
                  "--connection-files", (dir / "drop.con.xml").string(), "-o", (dir / "drop.net.xml").string(), "--no-turnarounds", "true",
                  "--offset.disable-normalization", "true", "--no-warnings", "true"},
@@ -375,44 +376,50 @@ fs::path WriteLaneDrop(const fs::path& dir, const std::vector<std::tuple<std::st
   return dir / "drop.net.xml";
 }
 
+// A lane drop (WriteLaneDrop) running in SUMO, its vehicles departed and held where they stand.
+class LaneDrop : public ::testing::Test {
+ protected:
+  void Start(const std::vector<std::tuple<std::string, int, double>>& vehicles) {
+    const fs::path net = WriteLaneDrop(dir_.path(), vehicles);
+    session_.emplace(Arguments(net, dir_ / "drop.rou.xml"));
+    traffic().Advance();
+    HoldAll();
+  }
+  Traffic& traffic() { return session_->traffic(); }
+  testing::TempDir dir_;
+  std::optional<SumoSession> session_;
+};
+
 // At a lane drop the car on the yielding lane follows the car of the priority lane that reaches the merge
 // first, at the gap they will have once merged (their position difference less its length, the internal
 // lanes being equally long); a car that merges after it is not its leader, and a car on the priority lane
 // does not follow the yielding lane (SUMO's right of way: it goes first).
-TEST(LibsumoTraffic, AtALaneDropTheYieldingCarFollowsTheCarThatMergesAheadOfIt) {
-  testing::TempDir dir;
-  const fs::path net = WriteLaneDrop(dir.path(), {{"yield", 0, 150.0}, {"ahead", 1, 160.0}, {"behind", 1, 120.0}, {"minor_ahead", 0, 185.0}});
-  SumoSession session(Arguments(net, dir / "drop.rou.xml"));
-  session.traffic().Advance();
-  HoldAll();
-  session.traffic().Advance();
+TEST_F(LaneDrop, TheYieldingCarFollowsTheCarThatMergesAheadOfIt) {
+  Start({{"yield", 0, 150.0}, {"ahead", 1, 160.0}, {"behind", 1, 120.0}, {"minor_ahead", 0, 185.0}});
+  traffic().Advance();
   ASSERT_EQ(libsumo::Vehicle::getIDCount(), 4);
   ASSERT_EQ(libsumo::Vehicle::getLaneID("yield"), "e1_0");
   ASSERT_EQ(libsumo::Vehicle::getLaneID("ahead"), "e1_1");
   ASSERT_TRUE(libsumo::Vehicle::getLeader("yield", 100).first == "minor_ahead");  // getLeader sees its own lane only
-  session.traffic().Limits("yield");
-  const LeaderReading leader = session.traffic().Leader("yield", 100);
+  traffic().Limits("yield");
+  const LeaderReading leader = traffic().Leader("yield", 100);
   EXPECT_EQ(leader.id, "ahead");
   EXPECT_NEAR(leader.gap_m, (160.0 - 150.0) - 5.0, 1e-6);
   // Beyond the range: the merge is 46 m + the internal lane ahead.
-  EXPECT_NE(session.traffic().Leader("yield", 8.0).id, "ahead");
+  EXPECT_NE(traffic().Leader("yield", 8.0).id, "ahead");
   // The priority lane's car behind is not led by the yielding lane's cars.
-  EXPECT_EQ(session.traffic().Leader("behind", 100).id, "ahead");
+  EXPECT_EQ(traffic().Leader("behind", 100).id, "ahead");
 }
 
 // A car with the right of way behind, due at the merge first: the yielding car's leader is the stop line at
 // its lane's end, standing; the same car slow enough to come after it is not a leader at all.
-TEST(LibsumoTraffic, AtALaneDropTheYieldingCarStopsForAFasterCarWithTheRightOfWay) {
-  testing::TempDir dir;
-  const fs::path net = WriteLaneDrop(dir.path(), {{"yield", 0, 150.0}, {"fast", 1, 120.0}});
-  SumoSession session(Arguments(net, dir / "drop.rou.xml"));
-  session.traffic().Advance();
-  HoldAll();
+TEST_F(LaneDrop, TheYieldingCarStopsForAFasterCarWithTheRightOfWay) {
+  Start({{"yield", 0, 150.0}, {"fast", 1, 120.0}});
   const auto drive = [&](double fast_mps) {
     libsumo::Vehicle::setSpeed("yield", 5.0);
     libsumo::Vehicle::setSpeed("fast", fast_mps);
-    session.traffic().Advance();
-    return session.traffic().Leader("yield", 100);
+    traffic().Advance();
+    return traffic().Leader("yield", 100);
   };
   const LeaderReading due_first = drive(20.0);
   EXPECT_EQ(due_first.id, "fast");
@@ -425,21 +432,17 @@ TEST(LibsumoTraffic, AtALaneDropTheYieldingCarStopsForAFasterCarWithTheRightOfWa
 
 // A car with the right of way follows a car of the yielding lane that merges first only when that one can
 // no longer stop before its stop line (at 15 m/s, 6 m before it, with decel 4.5); standing there, it waits.
-TEST(LibsumoTraffic, AtALaneDropTheCarWithTheRightOfWayFollowsACommittedMerger) {
-  testing::TempDir dir;
-  const fs::path net = WriteLaneDrop(dir.path(), {{"merger", 0, 180.0}, {"priority", 1, 160.0}});
-  SumoSession session(Arguments(net, dir / "drop.rou.xml"));
-  session.traffic().Advance();
-  HoldAll();
-  session.traffic().Advance();
+TEST_F(LaneDrop, TheCarWithTheRightOfWayFollowsACommittedMerger) {
+  Start({{"merger", 0, 180.0}, {"priority", 1, 160.0}});
+  traffic().Advance();
   ASSERT_EQ(libsumo::Vehicle::getIDCount(), 2);
-  EXPECT_EQ(session.traffic().Leader("priority", 100).id, "");  // the merger stands: it yields
+  EXPECT_EQ(traffic().Leader("priority", 100).id, "");  // the merger stands: it yields
   libsumo::Vehicle::setSpeed("merger", 15.0);
   libsumo::Vehicle::setSpeed("priority", 15.0);
-  session.traffic().Advance();
+  traffic().Advance();
   ASSERT_EQ(libsumo::Vehicle::getLaneID("merger"), "e1_0");
   ASSERT_GT(15.0 * 15.0, 2.0 * libsumo::Vehicle::getDecel("merger") * (libsumo::Lane::getLength("e1_0") - libsumo::Vehicle::getLanePosition("merger")));
-  const LeaderReading leader = session.traffic().Leader("priority", 100);
+  const LeaderReading leader = traffic().Leader("priority", 100);
   EXPECT_EQ(leader.id, "merger");
   EXPECT_FALSE(leader.stop_line);
   EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("merger") - libsumo::Vehicle::getLanePosition("priority") - 5.0, 1e-6);
@@ -452,11 +455,11 @@ TEST(LibsumoTraffic, ACarChangingLanesFollowsTheTargetLanesLeader) {
   const StraightNetworkSpec spec{1, 2, 500.0, 30.0, 50.0};
   const fs::path net = BuildStraightNetwork(dir.path(), spec);
   WriteText(dir / "r.rou.xml",
-                      "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
-                      "  <route id=\"r\" edges=\"road0\"/>\n"
-                      "  <vehicle id=\"c\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
-                      "  <vehicle id=\"l\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"130\" departSpeed=\"10\"/>\n"
-                      "</routes>\n");
+            "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
+            "  <route id=\"r\" edges=\"road0\"/>\n"
+            "  <vehicle id=\"c\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
+            "  <vehicle id=\"l\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"130\" departSpeed=\"10\"/>\n"
+            "</routes>\n");
   std::vector<std::string> arguments = Arguments(net, dir / "r.rou.xml");
   arguments.insert(arguments.end(), {"--lanechange.duration", "3"});
   SumoSession session(arguments);
