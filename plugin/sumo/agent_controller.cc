@@ -197,7 +197,8 @@ void AgentController::Command(Vehicle& v, double accel_mps2, double time_s) {
   v.commanded_mps = std::max(0.0, v.speed_mps + bounded_mps2 * step_s_);
   v.intervened = false;
   if (envelope_ && !v.leader.empty()) {
-    const EnvelopeDecision d = envelope_->Filter(v.limits, {v.speed_mps, v.leader_gap_m, v.leader_speed_mps, v.leader_decel_mps2}, v.commanded_mps);
+    const EnvelopeDecision d = envelope_->Filter(v.limits, {v.speed_mps, v.leader_gap_m, v.leader_speed_mps, v.leader_decel_mps2, v.leader_merge_point_m},
+                                                 v.commanded_mps);
     if (d.intervened) {
       v.intervened = true;
       ++models_[v.model].interventions;
@@ -290,6 +291,7 @@ void AgentController::BeforeStep() {
     }
     const Vehicle* controlled_leader = ControlledLeader(v);
     v.leader_gap_m = gap_m;
+    v.leader_merge_point_m = leader.merge_point_m;
     v.leader_speed_mps = leader.stop_line ? 0.0 : controlled_leader ? controlled_leader->speed_mps : LeaderSpeed(v.leader);
     v.observation = gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
                                                    : features::ObserveGap(gap_m, v.speed_mps, v.leader_speed_mps, v.leader_width_m);

@@ -16,6 +16,7 @@ SafetyEnvelope::SafetyEnvelope(double margin_m, double step_s) : margin_m_(margi
 }
 
 double SafetyEnvelope::SafeSpeed(const EnvelopeVehicle& vehicle, const EnvelopeReading& r) const {
+  if (r.gap_m < 0 && std::isfinite(r.merge_point_m)) return SafeSpeed(vehicle, {r.speed_mps, r.merge_point_m, 0.0, r.leader_decel_mps2});
   const double dt = step_s_;
   const double b_f = vehicle.decel_mps2, b_l = std::max(r.leader_decel_mps2, b_f);
   const double v_l_next = std::max(0.0, r.leader_speed_mps - b_l * dt);

@@ -18,7 +18,17 @@
 //   v'_safe = b_f (sqrt(dt^2 + 2 C / b_f) - dt)   (0 when C <= 0).
 // A command above v'_safe is replaced by max(v'_safe, v - b_emergency dt, 0): the least braking that
 // restores the condition, or the hardest braking the vehicle can do when none can.
+//
+// A leader side by side before a merge (in merge order, gap < 0: the follower's front is ahead of its rear)
+// is not behind the follower's stopping point, whatever the leader's speed: until it is behind, the
+// follower must be able to stop before the merge point, the condition above with a standing leader at the
+// merge point (g = the follower's distance to it, v_l = 0). Measured on the merging scenario (BC-MLP,
+// seed 1, t = 562-565.5): a car with the right of way ran alongside a committed merger 3 m ahead, 0.45 m/s
+// faster, at a merged gap of -1.7 m; Gipps' condition credited the merger's stopping distance, so the
+// envelope let the car brake at 0.6 m/s^2 into the merge, where they touched.
 #pragma once
+
+#include <limits>
 
 namespace aida::sumo {
 
@@ -32,6 +42,7 @@ struct EnvelopeReading {
   double gap_m = 0;              // g, bumper to bumper (may be <= 0 in a contact)
   double leader_speed_mps = 0;   // v_l
   double leader_decel_mps2 = 4.5;  // b_l (the leader's vType decel, SUMO's own assumption about it)
+  double merge_point_m = std::numeric_limits<double>::quiet_NaN();  // a leader in merge order: distance to the merge point
 };
 
 struct EnvelopeDecision {

@@ -44,9 +44,20 @@ auto GuardVehicle(const char* call, const std::string& vehicle, F&& f) -> declty
 // otherwise drives on its lane's centre line).
 constexpr double kStraddling_m = 1e-3;
 // Yielding at a merge: a car due at the merge point less than this after the yielding car has crossed it
-// (and its length more) goes first; arrival times take speeds of at least kCreep_mps.
+// (and its length more) goes first; the other's arrival time takes a speed of at least kCreep_mps.
 constexpr double kYieldHeadway_s = 1.0;
 constexpr double kCreep_mps = 0.1;
+
+// Time to cover `distance_m` from `speed_mps` at a constant `accel_mps2` > 0: the root of
+// d = v t + a t^2 / 2. A yielding car crosses the merge accelerating, as SUMO's drivers' arrival and leave
+// times assume (MSLink); at its present speed instead, a car standing at its stop line (0.1 m/s creep)
+// needed 77 s to clear 7.6 m and yielded to every car within 77 s of the merge. Measured on the merging
+// scenario (edited AIDA, seed 1): the westbound lane drop then passed 1043 veh/h against 1408 without model
+// cars, with a queue of model and SUMO cars 1.2 km long behind it.
+double TimeToCover(double distance_m, double speed_mps, double accel_mps2) {
+  if (!(accel_mps2 > 0)) return distance_m / std::max(speed_mps, kCreep_mps);  // a vType that cannot accelerate
+  return (std::sqrt(speed_mps * speed_mps + 2.0 * accel_mps2 * distance_m) - speed_mps) / accel_mps2;
+}
 
 }  // namespace
 
@@ -258,12 +269,13 @@ std::optional<double> LibsumoTraffic::Speed(const std::string& vehicle) const {
   }
 }
 
-// getLeader sees only the lanes of the vehicle's own route. SUMO's drivers also keep their distance to two
+// getLeader sees only the lanes of the vehicle's own route. SUMO's drivers also keep their distance to
 // vehicles it does not report, and a model-driven car (speed mode 0: no SUMO safety, no right of way) must
 // see them as well, or it drives into them (measured on the merging scenario: every contact left under the
-// envelope was one of the two):
+// envelope was one of these):
 // - a car on the lane a lane change is moving it onto (with lanechange.duration the change takes seconds,
 //   and getLeader switches to the target lane's leader only halfway, often inside its minGap);
+// - a car ahead whose lane change is moving it onto this car's lane (the same halfway switch);
 // - at a merge (a lane drop), the car on a merging lane that reaches the merge point first; it is read as a
 //   leader at the gap the two will have once merged (negative while side by side). A car with the right of
 //   way, or already in the junction, follows only those that can no longer stop before their stop line (a
@@ -304,6 +316,7 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
     if (features.lane_changes_take_time) {
       const double lateral_m = libsumo::Vehicle::getLateralLanePosition(vehicle);
       if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
+      consider(ChangerIntoLaneLeader(vehicle));
     }
     if (features.yield_merges) {
       merge_leaders_.clear();
@@ -330,6 +343,41 @@ LeaderReading LibsumoTraffic::StraddledLaneLeader(const std::string& vehicle, do
     if (front_m <= position_m) continue;  // not ahead
     const double gap_m = front_m - libsumo::Vehicle::getLength(id) - position_m;
     if (nearest.id.empty() || gap_m < nearest.gap_m) nearest = {id, gap_m};
+  }
+  return nearest;
+}
+
+const std::vector<LibsumoTraffic::Straddler>& LibsumoTraffic::Straddlers() const {
+  const double now_s = libsumo::Simulation::getTime();
+  if (now_s == straddlers_time_s_) return straddlers_;
+  straddlers_time_s_ = now_s;
+  straddlers_.clear();
+  // A vehicle with a lateral offset on its lane also covers the lane on that side: the target lane before
+  // halfway, the lane it leaves after (lane ids "<edge>_<index>", index 0 the rightmost; positive is left).
+  for (const std::string& id : libsumo::Vehicle::getIDList()) {
+    const double lateral_m = libsumo::Vehicle::getLateralLanePosition(id);
+    if (std::abs(lateral_m) <= kStraddling_m) continue;
+    const int index = libsumo::Vehicle::getLaneIndex(id) + (lateral_m > 0 ? 1 : -1);
+    if (index < 0) continue;
+    straddlers_.push_back({id, libsumo::Vehicle::getRoadID(id) + "_" + std::to_string(index), libsumo::Vehicle::getLanePosition(id),
+                           libsumo::Vehicle::getLength(id)});
+  }
+  return straddlers_;
+}
+
+// Measured on the merging scenario (edited AIDA, seed 2, t = 894-895.5): a SUMO car 9 m ahead on the lane
+// beside changed onto a model car's lane in a queue. The model car, seeing no leader, drove by the free-road
+// law (+1.5 m/s^2) for 1.5 s and first read the car, past halfway, at a gap of -0.47 m.
+LeaderReading LibsumoTraffic::ChangerIntoLaneLeader(const std::string& vehicle) const {
+  const std::vector<Straddler>& straddlers = Straddlers();
+  if (straddlers.empty()) return {};
+  const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
+  const double position_m = libsumo::Vehicle::getLanePosition(vehicle);
+  LeaderReading nearest;
+  for (const Straddler& s : straddlers) {
+    if (s.other_lane != lane || s.id == vehicle || s.front_m <= position_m) continue;
+    const double gap_m = s.front_m - s.length_m - position_m;
+    if (nearest.id.empty() || gap_m < nearest.gap_m) nearest = {s.id, gap_m};
   }
   return nearest;
 }
@@ -408,16 +456,17 @@ void LibsumoTraffic::AddMergeLeaders(const std::string& vehicle, const std::stri
   const double ego_to_stop_line_m = ego_to_merge_m - merge->own.stop_line_m;
   const double ego_mps = merge->own.has_priority ? 0.0 : libsumo::Vehicle::getSpeed(vehicle);
   const bool yields = !merge->own.has_priority && can_stop(vehicle, ego_mps, ego_to_stop_line_m);
-  // A yielding car lets a car with the right of way go first when that one is due at the merge before this
-  // one has crossed it and a headway more (each at its present speed).
-  const double clears_s = yields ? (ego_to_merge_m + libsumo::Vehicle::getLength(vehicle)) / std::max(ego_mps, kCreep_mps) + kYieldHeadway_s : 0.0;
+  // A yielding car lets a car with the right of way go first when that one is due at the merge (at its
+  // present speed) before this one has crossed it (accelerating at its vType's accel) and a headway more.
+  const double clears_s =
+      yields ? TimeToCover(ego_to_merge_m + libsumo::Vehicle::getLength(vehicle), ego_mps, libsumo::Vehicle::getAccel(vehicle)) + kYieldHeadway_s : 0.0;
   for (const MergeApproach& foe : merge->foes) {
     for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(foe.lane)) {
       const double foe_to_merge_m = foe.to_merge_m - libsumo::Vehicle::getLanePosition(id);
       if (foe_to_merge_m < ego_to_merge_m) {  // it merges first
         // A car with the right of way (or committed) does not wait for one that can still yield.
         if (!yields && !foe.has_priority && can_stop(id, libsumo::Vehicle::getSpeed(id), foe_to_merge_m - foe.stop_line_m)) continue;
-        out.push_back({id, ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id)});
+        out.push_back({id, ego_to_merge_m - foe_to_merge_m - libsumo::Vehicle::getLength(id), false, ego_to_merge_m});
       } else if (yields && foe.has_priority && foe_to_merge_m / std::max(libsumo::Vehicle::getSpeed(id), kCreep_mps) < clears_s) {
         out.push_back({id, ego_to_stop_line_m, true});
       }

@@ -93,6 +93,18 @@ class LibsumoTraffic final : public Traffic {
   // While a lane change moves `vehicle` sideways (SUMO's lanechange.duration), the nearest leader on the
   // lane it straddles, or none.
   LeaderReading StraddledLaneLeader(const std::string& vehicle, double lateral_m) const;
+  // The nearest vehicle ahead that a lane change in progress puts partly onto `vehicle`'s lane from the lane
+  // beside (SUMO's followers see its shadow there; getLeader does not report it until it is past halfway),
+  // or none.
+  LeaderReading ChangerIntoLaneLeader(const std::string& vehicle) const;
+  // A vehicle off its lane's centre line (a continuous lane change), with the lane beside that it also
+  // occupies.
+  struct Straddler {
+    std::string id, other_lane;
+    double front_m = 0, length_m = 0;  // lane position of its front bumper (the same along both lanes of the edge)
+  };
+  // Every straddling vehicle of the present step: read once per step for all the step's Leader calls.
+  const std::vector<Straddler>& Straddlers() const;
   // getLeader's leader on the route's lanes, at its bumper gap.
   LeaderReading RouteLeader(const std::string& vehicle, double range_m, double min_gap_m) const;
 
@@ -108,6 +120,8 @@ class LibsumoTraffic final : public Traffic {
   // By lane id, filled on first use (the network does not change during a run).
   mutable std::unordered_map<std::string, std::vector<Merge>> merges_;
   mutable std::vector<LeaderReading> merge_leaders_;  // AddMergeLeaders' output, capacity reused
+  mutable std::vector<Straddler> straddlers_;  // Straddlers() of the step at straddlers_time_s_
+  mutable double straddlers_time_s_ = -1;
   // Every non-internal lane's links by the lane they enter.
   mutable std::unordered_map<std::string, std::vector<Incoming>> incoming_;
   // minGap of the vehicles whose Limits were read (the controller's), so Leader adds it back without one

@@ -9,6 +9,7 @@
 // vehicle and the call, except Speed, which reports it (the controller releases vanished vehicles).
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct LeaderReading {
   // The vehicle must stop `gap_m` ahead, at a stop line, to let `id` pass first: the leader is that line,
   // standing (speed 0), not the vehicle `id`.
   bool stop_line = false;
+  // A leader in merge order (a car on another lane into the same merge that gets there first; `gap_m` is
+  // the gap they will have once merged): the vehicle's distance to the merge point. NaN for any other.
+  double merge_point_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CollisionReading {

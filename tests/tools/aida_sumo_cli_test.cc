@@ -47,7 +47,28 @@ TEST(AidaSumoCli, MixedTrafficRunIsReportedAndDeterministic) {
   EXPECT_EQ(summary["collisions_involving_controlled"].get<long>(), 0);  // SUMO's safety envelope kept
   EXPECT_GT(summary["clipped_share"].get<double>(), 0.0);               // ... and it did intervene
   EXPECT_THAT(ReadWholeFile(dir / "a/controlled_fcd.csv"), HasSubstr("commanded_accel_mps2,realised_accel_mps2"));
-  EXPECT_THAT(ReadWholeFile(dir / "a/headways.csv"), HasSubstr("time_headway_s"));
+  // The headway distributions are of car following (a moving car with a leader within 60 m), recomputed
+  // here from every 1 Hz sample the CSV keeps.
+  const CsvTable headways = CsvTable::Read(dir / "a/headways.csv");
+  std::array<std::vector<double>, 2> following;  // SUMO's drivers, model-driven
+  long beyond_range = 0;
+  for (std::size_t i = 0; i < headways.num_rows(); ++i) {
+    if (headways.Number(i, headways.Column("speed_mps")) <= 1.0) continue;
+    if (headways.Number(i, headways.Column("gap_m")) > 60.0) {
+      ++beyond_range;
+      continue;
+    }
+    following[headways.Number(i, headways.Column("controlled")) == 1].push_back(headways.Number(i, headways.Column("time_headway_s")));
+  }
+  EXPECT_GT(beyond_range, 0);  // the CSV keeps leaders up to 100 m ahead
+  const nlohmann::json& reported = summary["time_headway_s"];
+  for (const auto& [key, samples] : {std::pair{"sumo", following[0]}, std::pair{"controlled", following[1]}}) {
+    ASSERT_EQ(reported[key]["samples"].get<std::size_t>(), samples.size()) << key;
+    std::vector<double> sorted = samples;
+    std::sort(sorted.begin(), sorted.end());
+    const double median_s = sorted.size() % 2 ? sorted[sorted.size() / 2] : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
+    EXPECT_NEAR(reported[key]["p50"].get<double>(), median_s, 1e-3) << key;  // the CSV rounds to 1 ms
+  }
   r = RunAidaSumo(common + (dir / "b").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ReadWholeFile(dir / "a/controlled_fcd.csv"), ReadWholeFile(dir / "b/controlled_fcd.csv"));

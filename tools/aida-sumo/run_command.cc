@@ -37,6 +37,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kSampleEverySteps = 10;  // the traffic sample (speeds, headways, distance): 1 Hz at 0.1 s
+constexpr double kHeadwayAboveSpeed_mps = 1.0;  // a time headway only for a moving car (gap / speed)
 
 struct RunArgs {
   std::string config, net, routes, additional, out, share_model, share_vclass = "passenger", speed_mode = "model", safety = "none";
@@ -193,8 +194,12 @@ int RunScenario(const RunArgs& a) {
       const sumo::LeaderReading leader = traffic.Leader(id, 100.0);
       if (leader.id.empty()) continue;
       const double gap_m = leader.gap_m;
-      const double headway_s = v > 1.0 ? gap_m / v : std::nan("");
-      if (v > 1.0) (controlled ? headway_controlled : headway_sumo).push_back(headway_s);
+      const double headway_s = v > kHeadwayAboveSpeed_mps ? gap_m / v : std::nan("");
+      // The distributions are of car following as the training data define it (a leader within the
+      // observation's 60 m, DESIGN.md sec. 3); the CSV keeps every sample. Measured (merging scenario, edited
+      // AIDA, seed 1): 44 % of the model cars' samples had their leader 60-100 m ahead, which took the
+      // median from 1.8 s to 3.8 s (SUMO's drivers 2.0 s to 2.8 s).
+      if (v > kHeadwayAboveSpeed_mps && gap_m <= features::kNoLeadGap_m) (controlled ? headway_controlled : headway_sumo).push_back(headway_s);
       if (headways.is_open()) {
         headways.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.3f}\n", t, id, controlled ? 1 : 0, v, gap_m, headway_s);
       }
@@ -252,7 +257,8 @@ int RunScenario(const RunArgs& a) {
       {"arrived", arrived},
       {"throughput_veh_per_h", simulated_s > 0 ? 3600.0 * static_cast<double>(arrived) / simulated_s : 0.0},
       {"speed_mps", {{"all", Distribution(speeds_all)}, {"controlled", Distribution(speeds_controlled)}}},
-      {"time_headway_s", {{"controlled", Distribution(headway_controlled)}, {"sumo", Distribution(headway_sumo)}}},
+      {"time_headway_s",
+       {{"controlled", Distribution(headway_controlled)}, {"sumo", Distribution(headway_sumo)}, {"leader_within_m", features::kNoLeadGap_m}, {"above_speed_mps", kHeadwayAboveSpeed_mps}}},
       {"speed_mode", options.speed_mode},
       {"seed", a.seed}};
   if (publisher) {
@@ -294,8 +300,8 @@ int RunScenario(const RunArgs& a) {
                100.0 * f["share"].get<double>());
   }
   const auto mean_of = [](const nlohmann::json& d) { return d.contains("mean") ? d["mean"].get<double>() : std::nan(""); };
-  fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway: model-driven {:.2f} s, SUMO {:.2f} s\n",
-             mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), Quantile(headway_controlled, 0.5),
+  fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway (leader within {:.0f} m): model-driven {:.2f} s, SUMO {:.2f} s\n",
+             mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), features::kNoLeadGap_m, Quantile(headway_controlled, 0.5),
              Quantile(headway_sumo, 0.5));
   if (publisher) {
     fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample), {} dropped by the writer thread; "

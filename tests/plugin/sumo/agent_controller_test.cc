@@ -405,10 +405,14 @@ TEST_F(LaneDrop, TheYieldingCarFollowsTheCarThatMergesAheadOfIt) {
   const LeaderReading leader = traffic().Leader("yield", 100);
   EXPECT_EQ(leader.id, "ahead");
   EXPECT_NEAR(leader.gap_m, (160.0 - 150.0) - 5.0, 1e-6);
+  // ... in merge order: with its distance to the merge point, the end of its lane and of the internal lane.
+  EXPECT_NEAR(leader.merge_point_m,
+              libsumo::Lane::getLength("e1_0") - 150.0 + libsumo::Lane::getLength(libsumo::Lane::getLinks("e1_0").front().approachedInternal), 1e-6);
   // Beyond the range: the merge is 46 m + the internal lane ahead.
   EXPECT_NE(traffic().Leader("yield", 8.0).id, "ahead");
   // The priority lane's car behind is not led by the yielding lane's cars.
   EXPECT_EQ(traffic().Leader("behind", 100).id, "ahead");
+  EXPECT_TRUE(std::isnan(traffic().Leader("behind", 100).merge_point_m));  // getLeader's: not in merge order
 }
 
 // A car with the right of way behind, due at the merge first: the yielding car's leader is the stop line at
@@ -428,6 +432,36 @@ TEST_F(LaneDrop, TheYieldingCarStopsForAFasterCarWithTheRightOfWay) {
   // At 2 m/s it reaches the merge some 40 s from now, long after the yielding car has crossed it.
   for (int step = 0; step < 10; ++step) drive(2.0);
   EXPECT_EQ(drive(2.0).id, "");
+}
+
+// A car standing at its stop line crosses the merge accelerating at its vType's accel: it goes before a car
+// with the right of way due after it has cleared the merge (its distance to the merge point and its length
+// more, d = a t^2 / 2) and a headway of 1 s, and waits for one due sooner. (At its standing speed it would
+// wait for every car due within 80 s.)
+TEST_F(LaneDrop, AStandingYieldingCarGoesWhenItCanClearTheMergeAccelerating) {
+  const auto to_merge_m = [](const std::string& id) {
+    const std::string lane = libsumo::Vehicle::getLaneID(id);
+    return libsumo::Lane::getLength(lane) - libsumo::Vehicle::getLanePosition(id) +
+           libsumo::Lane::getLength(libsumo::Lane::getLinks(lane).front().approachedInternal);
+  };
+  for (const double priority_at_m : {90.0, 175.0}) {
+    Start({{"yield", 0, 190.0}, {"priority", 1, priority_at_m}});
+    libsumo::Vehicle::setSpeed("priority", 10.0);
+    traffic().Advance();
+    ASSERT_EQ(libsumo::Vehicle::getSpeed("yield"), 0.0);
+    const double accel_mps2 = libsumo::Vehicle::getAccel("yield");
+    const double clears_s = std::sqrt(2.0 * (to_merge_m("yield") + 5.0) / accel_mps2) + 1.0;
+    const double due_s = to_merge_m("priority") / 10.0;
+    const LeaderReading leader = traffic().Leader("yield", 100);
+    if (priority_at_m < 100) {
+      ASSERT_GT(due_s, clears_s + 2.0);  // the set-up: clearly after
+      EXPECT_EQ(leader.id, "") << "due in " << due_s << " s, cleared in " << clears_s << " s";
+    } else {
+      ASSERT_LT(due_s, clears_s - 1.0);  // clearly before
+      EXPECT_EQ(leader.id, "priority");
+      EXPECT_TRUE(leader.stop_line);
+    }
+  }
 }
 
 // A car with the right of way follows a car of the yielding lane that merges first only when that one can
@@ -483,6 +517,43 @@ TEST(LibsumoTraffic, ACarChangingLanesFollowsTheTargetLanesLeader) {
   for (int step = 0; step < 20; ++step) session.traffic().Advance();
   ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_1");
   EXPECT_EQ(session.traffic().Leader("c", 100).id, "l");
+}
+
+// A car ahead changing onto the lane (lanechange.duration 3 s) is the leader of the car behind on that lane
+// from the start of its change, although getLeader reports it only past halfway.
+TEST(LibsumoTraffic, ACarChangingOntoTheLaneIsALeaderFromTheStartOfItsChange) {
+  testing::TempDir dir;
+  const StraightNetworkSpec spec{1, 2, 500.0, 30.0, 50.0};
+  const fs::path net = BuildStraightNetwork(dir.path(), spec);
+  WriteText(dir / "r.rou.xml",
+            "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
+            "  <route id=\"r\" edges=\"road0\"/>\n"
+            "  <vehicle id=\"f\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
+            "  <vehicle id=\"c\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"112\" departSpeed=\"10\"/>\n"
+            "</routes>\n");
+  std::vector<std::string> arguments = Arguments(net, dir / "r.rou.xml");
+  arguments.insert(arguments.end(), {"--lanechange.duration", "3"});
+  SumoSession session(arguments);
+  session.traffic().Advance();
+  for (const char* id : {"f", "c"}) {
+    libsumo::Vehicle::setSpeedMode(id, 0);
+    libsumo::Vehicle::setLaneChangeMode(id, 0);
+    libsumo::Vehicle::setSpeed(id, 10);
+  }
+  session.traffic().Limits("f");
+  EXPECT_EQ(session.traffic().Leader("f", 100).id, "");
+  libsumo::Vehicle::changeLane("c", 0, 10);
+  for (int step = 0; step < 5; ++step) session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_1");  // not yet halfway
+  ASSERT_LT(libsumo::Vehicle::getLateralLanePosition("c"), -0.1);
+  ASSERT_EQ(libsumo::Vehicle::getLeader("f", 100).first, "");
+  const LeaderReading leader = session.traffic().Leader("f", 100);
+  EXPECT_EQ(leader.id, "c");
+  EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("c") - 5.0 - libsumo::Vehicle::getLanePosition("f"), 1e-6);
+  // Past halfway, on the lane: getLeader's own reading.
+  for (int step = 0; step < 20; ++step) session.traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_0");
+  EXPECT_EQ(session.traffic().Leader("f", 100).id, "c");
 }
 
 }  // namespace

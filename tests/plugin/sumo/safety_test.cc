@@ -40,6 +40,24 @@ TEST(SafetyEnvelope, SafeSpeedIsTheLargestSpeedThatKeepsTheCondition) {
   EXPECT_EQ(envelope.SafeSpeed(kCar, {3.0, 0.4, 0.0, 4.5}), 0.0);
 }
 
+// A leader in merge order still beside the follower (merged gap < 0): the follower must be able to stop before
+// the merge point, as behind a standing car there, however fast the leader; once behind it (gap >= 0), or
+// for a leader not in merge order, Gipps' condition on the gap as before.
+TEST(SafetyEnvelope, ALeaderAlongsideBeforeAMergeBindsAtTheMergePoint) {
+  const SafetyEnvelope envelope(0.5, kDt);
+  const EnvelopeReading alongside{15.5, -1.7, 20.0, 4.5, 20.0};  // the leader 4.5 m/s faster, the merge 20 m ahead
+  const double safe = envelope.SafeSpeed(kCar, alongside);
+  EXPECT_NEAR(ConditionSlack({15.5, 20.0, 0.0, 4.5}, safe, 0.5, kCar.decel_mps2), 0.0, 1e-9);
+  EXPECT_NEAR(safe, 4.5 * (std::sqrt(kDt * kDt + 2 * (20.0 - 0.5) / 4.5) - kDt), 1e-12);  // closed form, standing leader
+  EXPECT_TRUE(envelope.Filter(kCar, alongside, 15.5).intervened);  // 15.5 m/s needs 28 m to stop at 4.5 m/s^2
+  // Far enough from the merge, no intervention.
+  EXPECT_FALSE(envelope.Filter(kCar, {15.5, -1.7, 20.0, 4.5, 40.0}, 15.5).intervened);
+  // Without a merge point the same gap is Gipps' (the leader's stopping distance counts): no intervention.
+  EXPECT_FALSE(envelope.Filter(kCar, {15.5, -1.7, 20.0, 4.5}, 15.5).intervened);
+  // Behind it: the merge point no longer matters.
+  EXPECT_EQ(envelope.SafeSpeed(kCar, {15.5, 2.0, 20.0, 4.5, 20.0}), envelope.SafeSpeed(kCar, {15.5, 2.0, 20.0, 4.5}));
+}
+
 TEST(SafetyEnvelope, PassesSafeCommandsUnchangedAndReplacesOthersByTheLeastBraking) {
   const SafetyEnvelope envelope(0.5, kDt);
   const EnvelopeReading r{15.0, 16.0, 10.0, 4.5};  // closing at 5 m/s, 16 m behind
