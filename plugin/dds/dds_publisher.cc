@@ -192,6 +192,8 @@ void StepPublisher::WriteBatch(StepBatch& batch) {
     s.action = r.action;
     s.commanded_accel_mps2 = r.commanded_accel_mps2;
     s.realised_accel_mps2 = r.realised_accel_mps2;
+    s.free_road_law = r.driver.free_road_law;
+    s.envelope_intervened = r.driver.envelope_intervened;
     auto [instance, first] = instances_.try_emplace(r.vehicle, 0);
     if (first) {
       // Registered once, the instance stays in the writer's table: otherwise Cyclone drops an instance
@@ -268,7 +270,8 @@ std::uint32_t StepPublisher::AddModel(const std::string& file, const model_io::M
 }
 
 void StepPublisher::PublishStep(const std::string& vehicle, std::uint32_t model_id, double time_s, const features::CarFollowingObservation& o,
-                                const models::DriverAgent& agent, double accel_mps2, double commanded_accel_mps2, double realised_accel_mps2) {
+                                const models::DriverAgent& agent, double accel_mps2, double commanded_accel_mps2, double realised_accel_mps2,
+                                StepDriver driver) {
   const ScopeTimer timer(simulation_thread_s_);
   StepRecord& r = filling_.records.emplace_back();
   CopyBounded(r.vehicle, sizeof r.vehicle, vehicle);
@@ -293,6 +296,7 @@ void StepPublisher::PublishStep(const std::string& vehicle, std::uint32_t model_
   }
   r.commanded_accel_mps2 = static_cast<float>(commanded_accel_mps2);
   r.realised_accel_mps2 = static_cast<float>(realised_accel_mps2);
+  r.driver = driver;
 }
 
 void StepPublisher::PublishEvent(EventKind kind, const std::string& vehicle, double time_s, const std::string& other,

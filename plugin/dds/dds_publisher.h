@@ -57,6 +57,11 @@ struct PublisherOptions {
   double step_s = 0.1;
 };
 
+// Who drove a step besides the model (AgentStep's last fields).
+struct StepDriver {
+  bool free_road_law = false, envelope_intervened = false;
+};
+
 class StepPublisher {
  public:
   // Creates the participant, topics and writers and publishes RunInfo and a RUN_START event. Throws
@@ -74,7 +79,8 @@ class StepPublisher {
   // is the component whose mean equals the commanded acceleration before clipping (`accel_mps2`), -1 for
   // agents without actions.
   void PublishStep(const std::string& vehicle, std::uint32_t model_id, double time_s, const features::CarFollowingObservation& o,
-                   const models::DriverAgent& agent, double accel_mps2, double commanded_accel_mps2, double realised_accel_mps2);
+                   const models::DriverAgent& agent, double accel_mps2, double commanded_accel_mps2, double realised_accel_mps2,
+                   StepDriver driver = {});
   // Written at once. A DETACH also retires the vehicle's step instance once its last step is sent.
   void PublishEvent(EventKind kind, const std::string& vehicle, double time_s, const std::string& other = {},
                     const std::string& detail = {});
@@ -106,6 +112,7 @@ class StepPublisher {
   struct StepRecord {
     char vehicle[65];
     bool retire = false;  // not a step: unregister the vehicle's instance
+    StepDriver driver;
     std::int16_t action = -1;
     std::uint32_t model_id = 0;
     std::int64_t sim_time_ms = 0;

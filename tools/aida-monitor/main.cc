@@ -78,7 +78,7 @@ int RunMonitor(const MonitorArgs& a) {
     steps_csv.Open(fs::path(a.record) / "steps.csv");
     events_csv.Open(fs::path(a.record) / "events.csv");
     steps_csv.stream() << "sim_time_ms,vehicle,sequence_number,model_id,gap_m,rel_speed_mps,tau_inv_per_s,speed_mps,action,"
-                          "commanded_accel_mps2,realised_accel_mps2,belief,action_probabilities\n";
+                          "commanded_accel_mps2,realised_accel_mps2,free_road_law,envelope_intervened,belief,action_probabilities\n";
     events_csv.stream() << "sim_time_ms,kind,vehicle,other,detail\n";
   }
   fmt::memory_buffer rows;
@@ -98,9 +98,9 @@ int RunMonitor(const MonitorArgs& a) {
       // Rows are formatted into one buffer, written out every 64 KiB: no allocation per sample, so the
       // recording keeps up with 1000 vehicles' steps. Floats are written as the shortest text that reads
       // back as the received value (exact, and several times faster than a fixed precision).
-      fmt::format_to(fmt::appender(rows), FMT_COMPILE("{},{},{},{},{},{},{},{},{},{},{},"), s.sim_time_ms, s.vehicle,
+      fmt::format_to(fmt::appender(rows), FMT_COMPILE("{},{},{},{},{},{},{},{},{},{},{},{:d},{:d},"), s.sim_time_ms, s.vehicle,
                      s.sequence_number, s.model_id, s.gap_m, s.rel_speed_mps, s.tau_inv_per_s, s.speed_mps, s.action, s.commanded_accel_mps2,
-                     s.realised_accel_mps2);
+                     s.realised_accel_mps2, s.free_road_law, s.envelope_intervened);
       AppendJoined(rows, s.belief);
       rows.push_back(',');
       AppendJoined(rows, s.action_probabilities);
@@ -138,7 +138,7 @@ int RunMonitor(const MonitorArgs& a) {
                have_run ? run.run_id : "?", have_run ? run.scenario : "no run info yet", have_run && !run.running ? ", ended" : "", elapsed_s,
                received, received / std::max(elapsed_s, 1e-3), lost, collisions, models.size());
     if (tty || !a.follow.empty()) {
-      fmt::print("  {:<14} {:<8} {:>6} {:>8} {:>9} {:>8} {:>8}\n", "vehicle", "model", "state", "H(b)", "action", "gap m", "v m/s");
+      fmt::print("  {:<14} {:<8} {:>6} {:>8} {:>9} {:>8} {:>8} {:<8}\n", "vehicle", "model", "state", "H(b)", "action", "gap m", "v m/s", "driver");
       int shown = 0;
       for (const auto& [id, s] : latest) {
         if (++shown > 20) break;
@@ -147,8 +147,10 @@ int RunMonitor(const MonitorArgs& a) {
         const std::string action = s.action >= 0 && m != models.end() && s.action < static_cast<int>(m->second.action_means_mps2.size())
                                        ? fmt::format("{:+.2f}", m->second.action_means_mps2[s.action])
                                        : fmt::format("{:+.2f}", s.commanded_accel_mps2);
-        fmt::print("  {:<14} {:<8} {:>6} {:>8.3f} {:>9} {:>8.2f} {:>8.2f}\n", id, type, s.belief.empty() ? "-" : std::to_string(Argmax(s.belief)),
-                   Entropy(s.belief), action, s.gap_m, s.speed_mps);
+        // Who drove: the model, the free-road law (no leader within 60 m) or the envelope (it replaced the command).
+        const char* driver = s.envelope_intervened ? "envelope" : s.free_road_law ? "law" : "model";
+        fmt::print("  {:<14} {:<8} {:>6} {:>8.3f} {:>9} {:>8.2f} {:>8.2f} {:<8}\n", id, type, s.belief.empty() ? "-" : std::to_string(Argmax(s.belief)),
+                   Entropy(s.belief), action, s.gap_m, s.speed_mps, driver);
       }
     }
     if (!a.follow.empty()) {

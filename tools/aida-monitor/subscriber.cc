@@ -148,6 +148,8 @@ int Subscriber::Poll(int timeout_ms) {
     out.action = s.action;
     out.commanded_accel_mps2 = s.commanded_accel_mps2;
     out.realised_accel_mps2 = s.realised_accel_mps2;
+    out.free_road_law = s.free_road_law;
+    out.envelope_intervened = s.envelope_intervened;
     on_step(out);
   });
   n += TakeAll<aida_dds_Event>(event_reader_, [&](const aida_dds_Event& e) {

@@ -21,6 +21,7 @@ struct StepSample {
   std::vector<float> belief, action_probabilities;
   int action = -1;
   float commanded_accel_mps2 = 0, realised_accel_mps2 = 0;
+  bool free_road_law = false, envelope_intervened = false;  // who drove the step besides the model
 };
 
 struct ModelInfo {

@@ -25,6 +25,7 @@ struct Published {
   std::int64_t sim_time_ms;
   float gap_m, commanded_accel_mps2;
   std::vector<float> action_probabilities;
+  StepDriver driver;
 };
 
 TEST(DdsPublisher, StepsModelsAndEventsArriveInOrderAndUnchanged) {
@@ -64,10 +65,11 @@ TEST(DdsPublisher, StepsModelsAndEventsArriveInOrderAndUnchanged) {
         agents[v]->Observe(o);
         const double a = agents[v]->SampleAcceleration(rng);
         const std::string vehicle = "veh" + std::to_string(v);
-        publisher.PublishStep(vehicle, id, 0.1 * (t + 1), o, *agents[v], a, a, a);
+        const StepDriver driver{(t + v) % 3 == 0, (t + v) % 5 == 0};
+        publisher.PublishStep(vehicle, id, 0.1 * (t + 1), o, *agents[v], a, a, a, driver);
         const Eigen::VectorXd& p = agents[v]->ActionProbabilities();
         published[{vehicle, static_cast<std::uint64_t>(t)}] = {100L * (t + 1), static_cast<float>(o.gap_m), static_cast<float>(a),
-                                                               std::vector<float>(p.data(), p.data() + p.size())};
+                                                               std::vector<float>(p.data(), p.data() + p.size()), driver};
       }
       publisher.Flush();
       subscriber.Poll(0);
@@ -106,6 +108,8 @@ TEST(DdsPublisher, StepsModelsAndEventsArriveInOrderAndUnchanged) {
       EXPECT_EQ(s.gap_m, it->second.gap_m);
       EXPECT_EQ(s.commanded_accel_mps2, it->second.commanded_accel_mps2);
       EXPECT_EQ(s.action_probabilities, it->second.action_probabilities);
+      EXPECT_EQ(s.free_road_law, it->second.driver.free_road_law);
+      EXPECT_EQ(s.envelope_intervened, it->second.driver.envelope_intervened);
       EXPECT_TRUE(s.belief.empty());
     }
     EXPECT_EQ(samples.back().sequence_number, static_cast<std::uint64_t>(kSteps - 1)) << vehicle;
