@@ -7,6 +7,7 @@
 // run) and study.md (means over seeds), both printed as a table.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -139,7 +140,7 @@ int RunStudy(const StudyArgs& a) {
     groups[key].emplace_back(r, relative);
   }
   std::ostringstream md;
-  md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds). "
+  md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds; throughput against the no-model run of each seed with its range over seeds). "
                     "Contacts by class (plugin/sumo/contacts.h): primary = a model car ran into its leader; secondary = a SUMO driver "
                     "struck a model car that braked harder than its decel; cut-in = a lane change or merge put them into contact (the struck vehicle was faster, or came in ahead of a model car inside its minGap or in the contact's step); "
                     "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}).\n\n",
@@ -153,13 +154,21 @@ int RunStudy(const StudyArgs& a) {
       for (const auto& [r, rel] : g) s += r.*f;
       return s / static_cast<double>(g.size());
     };
-    double relative = 0;
-    for (const auto& [r, rel] : g) relative += rel / static_cast<double>(g.size());
+    // Throughput against the no-model run of the same seed: the mean, and the range over seeds beside it
+    // (measured on the default scenario, 3 seeds: single runs spread by up to 20 points).
+    double relative = 0, lowest = HUGE_VAL, highest = -HUGE_VAL;
+    for (const auto& [r, rel] : g) {
+      relative += rel / static_cast<double>(g.size());
+      lowest = std::min(lowest, rel);
+      highest = std::max(highest, rel);
+    }
+    const std::string relative_text =
+        Number(100 * relative, 1) + " %" + (g.size() > 1 ? " (" + Number(100 * lowest, 1) + "-" + Number(100 * highest, 1) + ")" : std::string());
     md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
                       Number(mean(&Row::contacts), 1), Number(mean(&Row::primary), 1), Number(mean(&Row::secondary), 1), Number(mean(&Row::cut_in), 1),
                       Number(mean(&Row::sumo), 1), Number(mean(&Row::per_mvkm), 0),
                       key.second != "none" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
-                      Number(mean(&Row::throughput), 0), Number(100 * relative, 1) + " %", Number(mean(&Row::speed), 2),
+                      Number(mean(&Row::throughput), 0), relative_text, Number(mean(&Row::speed), 2),
                       Number(mean(&Row::headway_p10), 2), Number(mean(&Row::headway_p50), 2), Number(mean(&Row::headway_p90), 2),
                       Number(mean(&Row::sumo_headway_p50), 2),
                       key.first == "none" ? std::string("-") : Number(100 * mean(&Row::free_road_share), 1) + " %");
