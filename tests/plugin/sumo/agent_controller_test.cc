@@ -482,78 +482,74 @@ TEST_F(LaneDrop, TheCarWithTheRightOfWayFollowsACommittedMerger) {
   EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("merger") - libsumo::Vehicle::getLanePosition("priority") - 5.0, 1e-6);
 }
 
-// While a lane change moves a car sideways (lanechange.duration 3 s), it follows the nearest car on the
-// lane it is moving onto, although getLeader still reports its own lane's (none here).
-TEST(LibsumoTraffic, ACarChangingLanesFollowsTheTargetLanesLeader) {
-  testing::TempDir dir;
-  const StraightNetworkSpec spec{1, 2, 500.0, 30.0, 50.0};
-  const fs::path net = BuildStraightNetwork(dir.path(), spec);
-  WriteText(dir / "r.rou.xml",
-            "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
-            "  <route id=\"r\" edges=\"road0\"/>\n"
-            "  <vehicle id=\"c\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
-            "  <vehicle id=\"l\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"130\" departSpeed=\"10\"/>\n"
-            "</routes>\n");
-  std::vector<std::string> arguments = Arguments(net, dir / "r.rou.xml");
-  arguments.insert(arguments.end(), {"--lanechange.duration", "3"});
-  SumoSession session(arguments);
-  session.traffic().Advance();
-  for (const char* id : {"c", "l"}) {
-    libsumo::Vehicle::setSpeedMode(id, 0);
-    libsumo::Vehicle::setLaneChangeMode(id, 0);
-    libsumo::Vehicle::setSpeed(id, 10);
+// Two cars at 10 m/s on a straight two-lane road with 3 s lane changes (lanechange.duration), held to their
+// speed (speed mode 0, no lane changes of their own): `first` at 100 m on lane 0, `second` on lane 1.
+class LaneChange : public ::testing::Test {
+ protected:
+  void Start(const std::string& first, const std::string& second, double second_at_m) {
+    const fs::path net = BuildStraightNetwork(dir_.path(), StraightNetworkSpec{1, 2, 500.0, 30.0, 50.0});
+    WriteText(dir_ / "r.rou.xml",
+              fmt::format("<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
+                          "  <route id=\"r\" edges=\"road0\"/>\n"
+                          "  <vehicle id=\"{}\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
+                          "  <vehicle id=\"{}\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"{}\" departSpeed=\"10\"/>\n"
+                          "</routes>\n",
+                          first, second, second_at_m));
+    std::vector<std::string> arguments = Arguments(net, dir_ / "r.rou.xml");
+    arguments.insert(arguments.end(), {"--lanechange.duration", "3"});
+    session_.emplace(arguments);
+    traffic().Advance();
+    for (const std::string& id : {first, second}) {
+      libsumo::Vehicle::setSpeedMode(id, 0);
+      libsumo::Vehicle::setLaneChangeMode(id, 0);
+      libsumo::Vehicle::setSpeed(id, 10);
+    }
+    traffic().Limits(first);
   }
-  session.traffic().Limits("c");
-  EXPECT_EQ(session.traffic().Leader("c", 100).id, "");
+  void Advance(int steps) {
+    for (int step = 0; step < steps; ++step) traffic().Advance();
+  }
+  Traffic& traffic() { return session_->traffic(); }
+  testing::TempDir dir_;
+  std::optional<SumoSession> session_;
+};
+
+// While a lane change moves a car sideways, it follows the nearest car on the lane it is moving onto,
+// although getLeader still reports its own lane's (none here).
+TEST_F(LaneChange, ACarChangingLanesFollowsTheTargetLanesLeader) {
+  Start("c", "l", 130.0);
+  EXPECT_EQ(traffic().Leader("c", 100).id, "");
   libsumo::Vehicle::changeLane("c", 1, 10);
-  for (int step = 0; step < 5; ++step) session.traffic().Advance();
+  Advance(5);
   ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_0");  // not yet halfway
   ASSERT_GT(libsumo::Vehicle::getLateralLanePosition("c"), 0.1);
   ASSERT_EQ(libsumo::Vehicle::getLeader("c", 100).first, "");
-  const LeaderReading leader = session.traffic().Leader("c", 100);
+  const LeaderReading leader = traffic().Leader("c", 100);
   EXPECT_EQ(leader.id, "l");
   EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("l") - libsumo::Vehicle::getLanePosition("c") - 5.0, 1e-6);
   // And past halfway, on the target lane, getLeader's own reading.
-  for (int step = 0; step < 20; ++step) session.traffic().Advance();
+  Advance(20);
   ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_1");
-  EXPECT_EQ(session.traffic().Leader("c", 100).id, "l");
+  EXPECT_EQ(traffic().Leader("c", 100).id, "l");
 }
 
-// A car ahead changing onto the lane (lanechange.duration 3 s) is the leader of the car behind on that lane
-// from the start of its change, although getLeader reports it only past halfway.
-TEST(LibsumoTraffic, ACarChangingOntoTheLaneIsALeaderFromTheStartOfItsChange) {
-  testing::TempDir dir;
-  const StraightNetworkSpec spec{1, 2, 500.0, 30.0, 50.0};
-  const fs::path net = BuildStraightNetwork(dir.path(), spec);
-  WriteText(dir / "r.rou.xml",
-            "<routes>\n  <vType id=\"car\" length=\"5\" width=\"1.8\" minGap=\"2.5\" sigma=\"0\" speedDev=\"0\"/>\n"
-            "  <route id=\"r\" edges=\"road0\"/>\n"
-            "  <vehicle id=\"f\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"0\" departPos=\"100\" departSpeed=\"10\"/>\n"
-            "  <vehicle id=\"c\" type=\"car\" route=\"r\" depart=\"0\" departLane=\"1\" departPos=\"112\" departSpeed=\"10\"/>\n"
-            "</routes>\n");
-  std::vector<std::string> arguments = Arguments(net, dir / "r.rou.xml");
-  arguments.insert(arguments.end(), {"--lanechange.duration", "3"});
-  SumoSession session(arguments);
-  session.traffic().Advance();
-  for (const char* id : {"f", "c"}) {
-    libsumo::Vehicle::setSpeedMode(id, 0);
-    libsumo::Vehicle::setLaneChangeMode(id, 0);
-    libsumo::Vehicle::setSpeed(id, 10);
-  }
-  session.traffic().Limits("f");
-  EXPECT_EQ(session.traffic().Leader("f", 100).id, "");
+// A car ahead changing onto the lane is the leader of the car behind on that lane from the start of its
+// change, although getLeader reports it only past halfway.
+TEST_F(LaneChange, ACarChangingOntoTheLaneIsALeaderFromTheStartOfItsChange) {
+  Start("f", "c", 112.0);
+  EXPECT_EQ(traffic().Leader("f", 100).id, "");
   libsumo::Vehicle::changeLane("c", 0, 10);
-  for (int step = 0; step < 5; ++step) session.traffic().Advance();
+  Advance(5);
   ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_1");  // not yet halfway
   ASSERT_LT(libsumo::Vehicle::getLateralLanePosition("c"), -0.1);
   ASSERT_EQ(libsumo::Vehicle::getLeader("f", 100).first, "");
-  const LeaderReading leader = session.traffic().Leader("f", 100);
+  const LeaderReading leader = traffic().Leader("f", 100);
   EXPECT_EQ(leader.id, "c");
   EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("c") - 5.0 - libsumo::Vehicle::getLanePosition("f"), 1e-6);
   // Past halfway, on the lane: getLeader's own reading.
-  for (int step = 0; step < 20; ++step) session.traffic().Advance();
+  Advance(20);
   ASSERT_EQ(libsumo::Vehicle::getLaneID("c"), "road0_0");
-  EXPECT_EQ(session.traffic().Leader("f", 100).id, "c");
+  EXPECT_EQ(traffic().Leader("f", 100).id, "c");
 }
 
 }  // namespace
