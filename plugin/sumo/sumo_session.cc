@@ -314,9 +314,11 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
     // Each reading only where the simulation can have it (two libsumo lookups per vehicle-step otherwise).
     const NetworkFeatures& features = Features();
     if (features.lane_changes_take_time) {
-      const double lateral_m = libsumo::Vehicle::getLateralLanePosition(vehicle);
-      if (std::abs(lateral_m) > kStraddling_m) consider(StraddledLaneLeader(vehicle, lateral_m));
-      consider(ChangerIntoLaneLeader(vehicle));
+      const std::vector<Straddler>& straddlers = Straddlers();
+      for (const Straddler& s : straddlers) {
+        if (s.id == vehicle) consider(StraddledLaneLeader(s));
+      }
+      consider(ChangerIntoLaneLeader(vehicle, straddlers));
     }
     if (features.yield_merges) {
       merge_leaders_.clear();
@@ -328,20 +330,16 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
   });
 }
 
-LeaderReading LibsumoTraffic::StraddledLaneLeader(const std::string& vehicle, double lateral_m) const {
-  // The lane beside on the side of the offset (positive is left; lane ids are "<edge>_<index>", index 0 the
-  // rightmost). getNeighbors would be the call, but measured (1.15), it reports nothing once the change
-  // has started. Positions along lanes of one edge are compared directly.
-  const int index = libsumo::Vehicle::getLaneIndex(vehicle) + (lateral_m > 0 ? 1 : -1);
-  if (index < 0) return {};
-  const std::string lane = libsumo::Vehicle::getRoadID(vehicle) + "_" + std::to_string(index);
-  const double position_m = libsumo::Vehicle::getLanePosition(vehicle);
+LeaderReading LibsumoTraffic::StraddledLaneLeader(const Straddler& self) const {
+  // The vehicles on the lane beside that the car covers. getNeighbors would be the call, but measured
+  // (1.15), it reports nothing once the change has started. Positions along lanes of one edge are compared
+  // directly.
   LeaderReading nearest;
-  for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(lane)) {
-    if (id == vehicle) continue;
+  for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(self.other_lane)) {
+    if (id == self.id) continue;
     const double front_m = libsumo::Vehicle::getLanePosition(id);
-    if (front_m <= position_m) continue;  // not ahead
-    const double gap_m = front_m - libsumo::Vehicle::getLength(id) - position_m;
+    if (front_m <= self.front_m) continue;  // not ahead
+    const double gap_m = front_m - libsumo::Vehicle::getLength(id) - self.front_m;
     if (nearest.id.empty() || gap_m < nearest.gap_m) nearest = {id, gap_m};
   }
   return nearest;
@@ -368,8 +366,7 @@ const std::vector<LibsumoTraffic::Straddler>& LibsumoTraffic::Straddlers() const
 // Measured on the merging scenario (edited AIDA, seed 2, t = 894-895.5): a SUMO car 9 m ahead on the lane
 // beside changed onto a model car's lane in a queue. The model car, seeing no leader, drove by the free-road
 // law (+1.5 m/s^2) for 1.5 s and first read the car, past halfway, at a gap of -0.47 m.
-LeaderReading LibsumoTraffic::ChangerIntoLaneLeader(const std::string& vehicle) const {
-  const std::vector<Straddler>& straddlers = Straddlers();
+LeaderReading LibsumoTraffic::ChangerIntoLaneLeader(const std::string& vehicle, const std::vector<Straddler>& straddlers) const {
   if (straddlers.empty()) return {};
   const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
   const double position_m = libsumo::Vehicle::getLanePosition(vehicle);

@@ -90,21 +90,22 @@ class LibsumoTraffic final : public Traffic {
   // they will have once merged; and the stop line while a car with the right of way is due there first.
   void AddMergeLeaders(const std::string& vehicle, const std::string& lane, double range_m, std::vector<LeaderReading>& out) const;
   const std::vector<Merge>& MergesOf(const std::string& lane) const;
-  // While a lane change moves `vehicle` sideways (SUMO's lanechange.duration), the nearest leader on the
-  // lane it straddles, or none.
-  LeaderReading StraddledLaneLeader(const std::string& vehicle, double lateral_m) const;
-  // The nearest vehicle ahead that a lane change in progress puts partly onto `vehicle`'s lane from the lane
-  // beside (SUMO's followers see its shadow there; getLeader does not report it until it is past halfway),
-  // or none.
-  LeaderReading ChangerIntoLaneLeader(const std::string& vehicle) const;
   // A vehicle off its lane's centre line (a continuous lane change), with the lane beside that it also
   // occupies.
   struct Straddler {
     std::string id, other_lane;
     double front_m = 0, length_m = 0;  // lane position of its front bumper (the same along both lanes of the edge)
   };
-  // Every straddling vehicle of the present step: read once per step for all the step's Leader calls.
+  // Every straddling vehicle of the present step: read once per step for all the step's Leader calls (the
+  // car's own straddling and the cars changing onto its lane both come from it).
   const std::vector<Straddler>& Straddlers() const;
+  // While a lane change moves a car (`self`) sideways (SUMO's lanechange.duration), the nearest leader on
+  // the lane it straddles, or none.
+  LeaderReading StraddledLaneLeader(const Straddler& self) const;
+  // The nearest of `straddlers` ahead that a lane change in progress puts partly onto `vehicle`'s lane from
+  // the lane beside (SUMO's followers see its shadow there; getLeader does not report it until it is past
+  // halfway), or none.
+  LeaderReading ChangerIntoLaneLeader(const std::string& vehicle, const std::vector<Straddler>& straddlers) const;
   // getLeader's leader on the route's lanes, at its bumper gap.
   LeaderReading RouteLeader(const std::string& vehicle, double range_m, double min_gap_m) const;
 
