@@ -39,7 +39,7 @@ target_link_libraries(aida_sumo_safety PRIVATE aida::core fmt::fmt aida::compile
 # Trained agents drive simulated vehicles: the co-simulation core (no SUMO: it sees the simulation through
 # sumo/traffic.h, so it is unit tested on a scripted road), then the closed loop on SUMO through the bridge
 # (replayed leads; aida-sumo and the embedding API).
-add_library(aida_sumo_core sumo/agent_controller.cc)
+add_library(aida_sumo_core sumo/agent_controller.cc sumo/envelope_audit.cc)
 add_library(aida::sumo_core ALIAS aida_sumo_core)
 target_include_directories(aida_sumo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aida_sumo_core PUBLIC aida::model_io aida::features aida::sumo_safety PRIVATE aida::core fmt::fmt aida::compile_options)

@@ -28,6 +28,7 @@
 #include "gui_view.h"
 #include "streaming.h"
 #include "sumo/agent_controller.h"
+#include "sumo/envelope_audit.h"
 #include "sumo/sumo_session.h"
 #include "common/cli_checks.h"
 
@@ -68,6 +69,10 @@ nlohmann::json Distribution(const std::vector<double>& v) {
   if (v.empty()) return {{"samples", 0}};
   return {{"samples", v.size()}, {"mean", std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size())},
           {"p10", Quantile(v, 0.1)}, {"p50", Quantile(v, 0.5)}, {"p90", Quantile(v, 0.9)}};
+}
+
+nlohmann::json Tally(const sumo::EnvelopeTally& t) {
+  return {{"vehicle_steps", t.vehicle_steps}, {"above_safe_speed", t.above}, {"share", t.share()}};
 }
 
 int RunScenario(const RunArgs& a) {
@@ -170,12 +175,18 @@ int RunScenario(const RunArgs& a) {
   const long total_s = a.end_s > 0 ? static_cast<long>(a.end_s - begin_s) : 0;
   Progress progress("aida-sumo", total_s, "simulated s", !a.quiet);
   std::vector<double> speeds_all, speeds_controlled, headway_controlled, headway_sumo;
+  // The envelope's condition applied to every driver's own speeds, at the 1 Hz sample (with --safety none
+  // too): the reference for the intervention rate.
+  sumo::EnvelopeAudit audit(a.envelope_margin_m, controller.step_s(), options.envelope_assumes_emergency);
+  bool audit_pending = false;
   double sampled_vehicle_m = 0;  // distance driven by all vehicles, from the 1 Hz speed samples
   long arrived = 0, steps = 0, vehicle_steps = 0;
   const auto start = std::chrono::steady_clock::now();
   while (session.min_expected_vehicles() > 0 && (a.end_s < 0 || session.time_s() < a.end_s - 1e-9)) {
     ThrowIfInterrupted();  // SIGINT/SIGTERM: unwinds through the writers, which remove their temporary files
     controller.Step();
+    if (audit_pending) audit.After(session.traffic());
+    audit_pending = false;
     if (publisher) publisher->Flush();
     if (gui) gui->AfterStep(session.time_s());
     ++steps;
@@ -204,6 +215,8 @@ int RunScenario(const RunArgs& a) {
         headways.stream() << fmt::format("{:.1f},{},{},{:.3f},{:.3f},{:.3f}\n", t, id, controlled ? 1 : 0, v, gap_m, headway_s);
       }
     }
+    audit.Before(traffic, [&controller](const std::string& id) { return controller.controls(id); });
+    audit_pending = true;
     if (total_s > 0) progress.Update(std::min(total_s, static_cast<long>(t - begin_s)), fmt::format("{} vehicles", session.VehicleCount()));
   }
   progress.Finish();
@@ -251,7 +264,12 @@ int RunScenario(const RunArgs& a) {
       {"safety", a.safety},
       {"envelope", {{"margin_m", options.envelope_margin_m >= 0 ? nlohmann::json(options.envelope_margin_m) : nlohmann::json()},
                     {"assumed_braking", a.envelope_braking},
-                    {"by_model", interventions_by_model}}},
+                    {"by_model", interventions_by_model},
+                    // Every driver's own next speed against the same condition, sampled at 1 Hz.
+                    {"audit", {{"margin_m", a.envelope_margin_m},
+                               {"sample_every_s", kSampleEverySteps * controller.step_s()},
+                               {"controlled", Tally(audit.controlled())},
+                               {"sumo", Tally(audit.sumo())}}}}},
       {"free_road", {{"driver", a.free_road}, {"by_model", free_road_by_model}}},
       {"sumo_collisions_total", session.num_collisions()},
       {"arrived", arrived},
@@ -294,6 +312,9 @@ int RunScenario(const RunArgs& a) {
                  e["agent_steps"].get<long>(), 100.0 * e["rate"].get<double>());
     }
   }
+  fmt::print("  envelope's condition ({} braking, 1 Hz sample): it would replace the driver's own speed on {:.2f} % of model-driven and "
+             "{:.2f} % of SUMO drivers' steps\n",
+             a.envelope_braking, 100.0 * audit.controlled().share(), 100.0 * audit.sumo().share());
   for (const auto& [model, f] : free_road_by_model.items()) {
     if (f["free_road_steps"].get<long>() == 0) continue;
     fmt::print("  free-road law (no leader within {:.0f} m) on {}: {:.2f} % of its agent-steps\n", features::kNoLeadGap_m, model,

@@ -52,6 +52,10 @@ RunSummary SummaryOf(const nlohmann::json& s) {
   r.headway_p90 = Value(Member(headways, "controlled"), "p90");
   r.sumo_headway_p50 = Value(Member(headways, "sumo"), "p50");
   r.bounded = Value(s, "bounded_share");
+  const nlohmann::json& audit = Member(s.at("envelope"), "audit");
+  const auto share = [](const nlohmann::json& tally) { return Value(tally, "vehicle_steps") > 0 ? Value(tally, "share") : std::nan(""); };
+  r.above_envelope_model = share(Member(audit, "controlled"));
+  r.above_envelope_sumo = share(Member(audit, "sumo"));
   return r;
 }
 

@@ -12,6 +12,9 @@ struct RunSummary {
   double contacts = 0, primary = 0, secondary = 0, cut_in = 0, sumo = 0, per_mvkm = 0, per_mvkm_primary = 0, intervention_rate = 0,
          throughput = 0, speed = 0, headway_p10 = 0, headway_p50 = 0, headway_p90 = 0, sumo_headway_p50 = 0, bounded = 0;
   double free_road_share = 0;  // of the agent-steps, driven by the free-road law
+  // The envelope's condition against the drivers' own next speeds (1 Hz sample): the share of model-driven
+  // and of SUMO drivers' steps it would have replaced (NaN without such steps).
+  double above_envelope_model = 0, above_envelope_sumo = 0;
   std::string free_road;       // who drove with no leader: "law" or "model"
   std::string code_version;    // of the aida-sumo that ran it
 };

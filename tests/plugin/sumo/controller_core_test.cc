@@ -1,7 +1,7 @@
 // The controller core without SUMO: AgentController on a scripted one-lane road (FakeTraffic) checks
 // attach, release on arrival and on vanishing, a model-driven leader read from the controller's own table,
 // the physical bounds, contacts counted once, and the fleet path (all agents of a model observed together)
-// against one agent at a time.
+// against one agent at a time; and the envelope audit of every driver's own speeds.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +12,7 @@
 #include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
 #include "sumo/agent_controller.h"
+#include "sumo/envelope_audit.h"
 #include "sumo/traffic.h"
 #include "test_util/model_files.h"
 #include "test_util/synthetic_road.h"
@@ -405,6 +406,44 @@ TEST_F(ControllerCore, TheFleetPathEqualsOneAgentAtATime) {
   });
   for (int step = 0; step < 50; ++step) controller.Step();
   EXPECT_EQ(compared, 6 * 49);
+}
+
+// The audit judges each driver's realised next speed against v'_safe of the step's readings. With a
+// standing leader at gap g the closed form is v'_safe = b (sqrt(dt^2 + 2 (g - margin) / b) - dt).
+TEST(EnvelopeAudit, CountsTheDriversWhoseOwnNextSpeedIsAboveTheSafeSpeed) {
+  constexpr double kMargin_m = 0.5, kDt_s = 0.1, kDecel = 4.5;
+  FakeTraffic traffic(5000);
+  traffic.AddType("car", "", 2.6, kDecel, 9.0);
+  traffic.Depart("wall", "car", 1000, 0);
+  traffic.Depart("fast", "car", 1000 - 4.5 - 10, 15);  // 10 m behind the standing car
+  traffic.Depart("slow", "car", 1000 - 4.5 - 10 - 4.5 - 30, 12);  // 30 m behind "fast"
+  traffic.Depart("free", "car", 100, 15);           // nothing within its lookahead
+  traffic.Depart("gone", "car", 50, 15);
+  traffic.Advance();
+  const double safe_mps = kDecel * (std::sqrt(kDt_s * kDt_s + 2 * (10 - kMargin_m) / kDecel) - kDt_s);
+  ASSERT_LT(safe_mps, 15);
+  EnvelopeAudit audit(kMargin_m, kDt_s, false);
+  audit.Before(traffic, [](const std::string& id) { return id == "fast"; });
+  // "fast" brakes to just above its safe speed, "slow" (behind a car going 15 m/s - 1e-6 above it) keeps
+  // its speed, which is safe; "gone" leaves before the step ends.
+  traffic.SetSpeed("fast", safe_mps + 1e-6);
+  traffic.SetSpeed("wall", 0);
+  traffic.Vanish("gone");
+  traffic.Advance();
+  audit.After(traffic);
+  EXPECT_EQ(audit.controlled().vehicle_steps, 1);
+  EXPECT_EQ(audit.controlled().above, 1);
+  EXPECT_EQ(audit.sumo().vehicle_steps, 3);  // wall, slow, free
+  EXPECT_EQ(audit.sumo().above, 0);
+  // Just within the condition, the same driver is not counted.
+  audit.Before(traffic, [](const std::string& id) { return id == "fast"; });
+  const double gap_m = traffic.car("wall").front_m - 4.5 - traffic.car("fast").front_m;
+  traffic.SetSpeed("fast", kDecel * (std::sqrt(kDt_s * kDt_s + 2 * (gap_m - kMargin_m) / kDecel) - kDt_s) - 1e-6);
+  traffic.Advance();
+  audit.After(traffic);
+  EXPECT_EQ(audit.controlled().vehicle_steps, 2);
+  EXPECT_EQ(audit.controlled().above, 1);
+  EXPECT_DOUBLE_EQ(audit.controlled().share(), 0.5);
 }
 
 }  // namespace
