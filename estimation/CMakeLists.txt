@@ -76,7 +76,7 @@ target_link_libraries(aida_model_io PUBLIC aida::models aida::core PRIVATE fmt::
 
 # Training: optimisers and trainers (the Ceres fits are in aida::ceres_fits above).
 add_library(aida_training training/training_data.cc training/bc_mlp_trainer.cc
-                          training/aida_trainer.cc)
+                          training/aida_trainer.cc training/aida_demonstration_edit.cc)
 add_library(aida::training ALIAS aida_training)
 target_link_libraries(aida_training PUBLIC aida::model_io aida::preprocess aida::ceres_fits PRIVATE fmt::fmt aida::compile_options)
 

@@ -38,6 +38,7 @@ aida_add_test(generator_test SOURCES plugin/recorder/generator_test.cc LIBS aida
 aida_add_test(models_test SOURCES estimation/models/action_gmm_test.cc estimation/models/idm_test.cc
               estimation/models/mlp_test.cc estimation/models/bc_rnn_test.cc LIBS aida::training Ceres::ceres)
 aida_add_test(training_test SOURCES estimation/training/trainer_test.cc estimation/training/aida_trainer_test.cc
+              estimation/training/aida_demonstration_edit_test.cc
               LIBS aida::training aida::test_util)
 aida_add_test(model_io_test SOURCES estimation/model_io/model_file_test.cc LIBS aida::model_io)
 aida_add_test(agent_test SOURCES estimation/models/agent_test.cc LIBS aida::models aida::test_util)

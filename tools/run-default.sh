@@ -33,6 +33,12 @@ edited="$out/edited/aida-seed0-edited.json"
 "$aida" edit --model "$models/aida/seed0/aida-seed0.json" --data "$dataset" --out "$edited"
 "$aida" evaluate offline -q --data "$dataset" --model "$edited" --out "$out/edited" --seed 0
 "$aida" evaluate online --data "$dataset" --model "$edited" --out "$out/edited" --seed 0
+# The second way of editing: the same added states, their dynamics and preferences learned from synthetic
+# near-crash demonstrations by fine-tuning only them (estimation/training/aida_demonstration_edit.h).
+demonstrated="$out/edited/aida-seed0-demonstrated.json"
+"$aida" edit --method demonstration --model "$models/aida/seed0/aida-seed0.json" --data "$dataset" --out "$demonstrated"
+"$aida" evaluate offline -q --data "$dataset" --model "$demonstrated" --out "$out/edited/demonstrated" --seed 0
+"$aida" evaluate online --data "$dataset" --model "$demonstrated" --out "$out/edited/demonstrated" --seed 0
 # The mixed-traffic safety table: every model (and the edited AIDA) at a 30 % share, without and with the
 # safety envelope (assuming the vType's decel, as SUMO's drivers do, and its emergencyDecel), against SUMO
 # alone (out/sumo/study/study.md).
@@ -40,7 +46,7 @@ edited="$out/edited/aida-seed0-edited.json"
   --safety none --safety envelope --safety envelope-emergency \
   --model "IDM=$models/idm/seed0/idm-seed0.json" --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" \
   --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json" \
-  --model "AIDA-edited=$edited"
+  --model "AIDA-edited=$edited" --model "AIDA-demonstrated=$demonstrated"
 # The report with the SUMO study's table (every run is done: this only aggregates again).
 "$aida" paper --data "$dataset" --out "$out/paper" --seeds "$seeds" --sumo-study "$out/sumo/study"
 # The second embedded scenario: stop-and-go waves behind a lane drop, mixed drivers, tracking noise

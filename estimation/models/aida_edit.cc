@@ -20,12 +20,6 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-// Index of transition logit (from, to) of action a in theta.
-Eigen::Index TransitionIndex(const AidaLayout& layout, int a, int from, int to) {
-  const Eigen::Index S = layout.num_states;
-  return layout.transition_offset() + a * S * S + to * S + from;  // column-major per action
-}
-
 }  // namespace
 
 double NearCrashRegion::BoundaryGap(double closing_mps) const {
@@ -100,7 +94,7 @@ Eigen::VectorXd Widen(const AidaLayout& layout, const Eigen::VectorXd& theta, co
   for (int a = 0; a < A; ++a) {
     for (int to = 0; to < S; ++to) {
       for (int from = 0; from < S; ++from) {
-        out[TransitionIndex(wider, a + action_offset, from, to)] = theta[TransitionIndex(layout, a, from, to)];
+        out[wider.transition_index(a + action_offset, from, to)] = theta[layout.transition_index(a, from, to)];
       }
     }
   }
@@ -185,6 +179,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   ComputePlan(layout, theta.data(), plan);
   NearCrashEdit edit;
   edit.region = options.region;
+  edit.close_gap_m = options.close_gap_m;
   if (edit.region.trigger == NearCrashTrigger::kRequiredDeceleration && edit.region.min_drac_mps2 == 0) {
     edit.region.min_drac_mps2 = -strongest_brake;
   }
@@ -243,23 +238,23 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
     // misuse spread over the bands, eps into s_c, otherwise as the learned strongest brake.
     for (int s = 0; s < S; ++s) {
       if (a >= 0) {
-        for (int d : states) out[TransitionIndex(wide, w, s, d)] = added_logit(row_logsumexp(a, s), eps, added * eps);
+        for (int d : states) out[wide.transition_index(w, s, d)] = added_logit(row_logsumexp(a, s), eps, added * eps);
       } else {
         const int b = static_cast<int>(learned_strongest);
-        for (int to = 0; to < S; ++to) out[TransitionIndex(wide, w, s, to)] = theta[TransitionIndex(layout, b, s, to)];
+        for (int to = 0; to < S; ++to) out[wide.transition_index(w, s, to)] = theta[layout.transition_index(b, s, to)];
         const double p_sum = options.misuse + (close_gap ? eps : 0.0);
         for (const AddedState& band : edit.near_crash) {
-          out[TransitionIndex(wide, w, s, band.state)] = added_logit(row_logsumexp(b, s), options.misuse / B, p_sum);
+          out[wide.transition_index(w, s, band.state)] = added_logit(row_logsumexp(b, s), options.misuse / B, p_sum);
         }
-        if (close_gap) out[TransitionIndex(wide, w, s, edit.close_gap.state)] = added_logit(row_logsumexp(b, s), eps, p_sum);
+        if (close_gap) out[wide.transition_index(w, s, edit.close_gap.state)] = added_logit(row_logsumexp(b, s), eps, p_sum);
       }
     }
     // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added state.
     const double e = edit.escape[w] = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
     for (const AddedState* d : added_models) {
-      for (int s = 0; s < S; ++s) out[TransitionIndex(wide, w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
-      for (int other : states) out[TransitionIndex(wide, w, d->state, other)] = std::log(kFloor);
-      out[TransitionIndex(wide, w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
+      for (int s = 0; s < S; ++s) out[wide.transition_index(w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
+      for (int other : states) out[wide.transition_index(w, d->state, other)] = std::log(kFloor);
+      out[wide.transition_index(w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
     }
   }
   const double least_preferred = theta.segment(layout.preference_offset(), S).minCoeff();

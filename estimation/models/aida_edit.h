@@ -122,6 +122,7 @@ struct NearCrashEdit {
   std::vector<AddedState> near_crash;       // s*_1..s*_B (states S..S+B-1), slowest closing band first
   std::vector<NearCrashRegion> bands;       // their regions
   AddedState close_gap;         // s_c (state S + B) when close_gap_m > 0, else state -1
+  double close_gap_m = 0;       // its gap bound (the options')
   Eigen::VectorXd escape;       // e_a per action, out of every added state
   // The added states' indices (the bands', then s_c when added).
   std::vector<int> added_states() const;

@@ -35,6 +35,11 @@ struct AidaLayout {
 
   Eigen::Index transition_offset() const { return 0; }
   Eigen::Index num_transition() const { return static_cast<Eigen::Index>(num_actions) * num_states * num_states; }
+  // Index of the transition logit (from, to) of action a (column-major per action).
+  Eigen::Index transition_index(int a, int from, int to) const {
+    const Eigen::Index S = num_states;
+    return transition_offset() + a * S * S + to * S + from;
+  }
   Eigen::Index preference_offset() const { return transition_offset() + num_transition(); }
   Eigen::Index initial_offset() const { return preference_offset() + num_states; }
   Eigen::Index mean_offset() const { return initial_offset() + num_states; }

@@ -26,6 +26,7 @@
 #include "models/aida_edit.h"
 #include "models/aida_inspection.h"
 #include "models/aida_objective.h"
+#include "training/aida_demonstration_edit.h"
 #include "training/aida_trainer.h"
 #include "common/cli_checks.h"
 
@@ -45,7 +46,9 @@ struct EditArgs {
   EditArgs() { edit.emergency_brake_mps2 = kDefaultEmergencyBrake_mps2; }
   std::string model, out, report, data;
   std::string close_gap = "auto";  // auto | off | metres
+  std::string method = "direct";   // direct | demonstration (training/aida_demonstration_edit.h)
   models::NearCrashEditOptions edit;
+  training::DemonstrationEditOptions demonstration;
   int grid = 40;
 };
 
@@ -271,6 +274,26 @@ nlohmann::json ToJson(const DataEffect& d) {
           {"share_of_steps_in_near_crash_state", d.danger_share}};
 }
 
+// Per action, the probability of leaving the added states for a learned state, T[w](d, learned) summed,
+// averaged over the added states d: the direct edit's e_w, or what the demonstrations taught.
+std::vector<double> EscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
+  const std::vector<int> added = edit.added_states();
+  std::vector<double> escape(edit.layout.num_actions, 0.0);
+  for (int w = 0; w < edit.layout.num_actions; ++w) {
+    for (int d : added) escape[w] += after.transition[w].row(d).head(learned_states).sum() / static_cast<double>(added.size());
+  }
+  return escape;
+}
+
+// The training split's AIDA sequences, labelled with `model`'s discretisation.
+std::vector<models::AidaSequence> TrainingSequences(const preprocess::Dataset& dataset, const model_io::ModelFile& model) {
+  std::vector<const preprocess::Episode*> episodes;
+  for (const auto& e : dataset.episodes) {
+    if (e.split == preprocess::Split::kTrain) episodes.push_back(&e);
+  }
+  return training::AidaSequences(training::MakeTrainingEpisodes(episodes, model.discretisation), model.discretisation.normalisation);
+}
+
 // The edited model file: the learned one with the edit's layout and parameters and, with an emergency brake,
 // its discretisation extended by that component (first, as the mixture sorts by mean; weight 1e-6 so the
 // data's labels stay those of the learned components; the widest learned variance).
@@ -302,6 +325,15 @@ int RunEdit(EditArgs a) {
     throw InputError({"", 0, "options"}, e.what());
   }
   if (a.grid < 2) throw InputError({"", 0, "--grid"}, "the grid needs at least 2 points per axis");
+  const bool by_demonstration = a.method == "demonstration";
+  if (by_demonstration) {
+    try {
+      a.demonstration.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw InputError({"", 0, "demonstration options"}, e.what());
+    }
+    if (a.data.empty()) throw InputError({"", 0, "--data"}, "--method demonstration fine-tunes on the training episodes: give --data");
+  }
   if (fs::path(a.out).extension() != ".json") throw InputError({a.out, 0, "--out"}, "the edited model file must end in .json");
   if (fs::absolute(a.out) == fs::absolute(a.model)) throw InputError({a.out, 0, "--out"}, "would overwrite the model being edited");
   if (a.report.empty()) a.report = (fs::path(a.out).parent_path() / (fs::path(a.out).stem().string() + "_edit")).string();
@@ -334,7 +366,29 @@ int RunEdit(EditArgs a) {
   }
 
   const models::InputScaling scaling = model_io::InputScalingOf(d);
-  const models::NearCrashEdit edit = models::EditForNearCrash(layout, model.parameters, scaling, d.mixture.means, a.edit);
+  models::NearCrashEdit edit = models::EditForNearCrash(layout, model.parameters, scaling, d.mixture.means, a.edit);
+  nlohmann::json demonstration_report;
+  if (by_demonstration) {
+    const auto& hp = model.hyperparameters;
+    const models::AidaObjectiveWeights weights{hp.value("lambda", training::kDefaultLambda), hp.value("prediction_steps", 0),
+                                               hp.value("prediction_weight", 0.0)};
+    const training::DemonstrationEditResult r = training::EditByDemonstration(
+        layout, model.parameters, edit, scaling, TrainingSequences(*dataset, EditedModelFile(model, edit)), weights, a.demonstration);
+    edit.parameters = r.parameters;
+    demonstration_report = {{"demonstrations", r.demonstrations},
+                            {"demonstration_steps", r.demonstration_steps},
+                            {"tuned_parameters", r.tuned_parameters},
+                            {"epochs", a.demonstration.epochs},
+                            {"grid", a.demonstration.grid},
+                            {"hold_steps", a.demonstration.hold_steps},
+                            {"initial_escape", a.demonstration.initial_escape},
+                            {"learning_rate", a.demonstration.learning_rate},
+                            {"seed", a.demonstration.seed},
+                            {"lambda", weights.lambda},
+                            {"train_loss_first_epoch", r.train.train_loss.front()},
+                            {"train_loss_last_epoch", r.train.train_loss.back()},
+                            {"wall_s", r.train.wall_s}};
+  }
   models::AidaPlan before, after;
   models::ComputePlan(layout, model.parameters.data(), before);
   models::ComputePlan(edit.layout, edit.parameters.data(), after);
@@ -373,7 +427,9 @@ int RunEdit(EditArgs a) {
                                                               {"mean_expected_accel_after_mps2", grid.close_accel_after},
                                                               {"mean_belief", grid.close_belief}}},
       {"near_crash_bands", bands},
-      {"escape_probability_per_action", std::vector<double>(edit.escape.data(), edit.escape.data() + edit.escape.size())},
+      {"method", a.method},
+      {"demonstration", demonstration_report},
+      {"escape_probability_per_action", EscapePerAction(layout.num_states, edit, after)},
       {"action_means_mps2", std::vector<double>(edit.action_means_mps2.data(), edit.action_means_mps2.data() + edit.action_means_mps2.size())},
       {"emergency_brake_action", edit.action_offset > 0 ? nlohmann::json(0) : nlohmann::json()},
       {"added_parameters", edit.layout.num_parameters() - layout.num_parameters()},
@@ -394,6 +450,14 @@ int RunEdit(EditArgs a) {
   RenderGrid(a.report, grid, edit.region, edit.action_means_mps2.minCoeff());
   model_io::WriteModelFile(a.out, written);
 
+  if (by_demonstration) {
+    fmt::print("aida edit by demonstration: {} synthetic near-crash demonstrations ({} steps) with the training episodes; {} added "
+               "parameters tuned over {} epochs from an uninformed start (loss {:.4f} -> {:.4f} per step, {:.1f} s)\n",
+               demonstration_report["demonstrations"].get<int>(), demonstration_report["demonstration_steps"].get<int>(),
+               demonstration_report["tuned_parameters"].get<int>(), a.demonstration.epochs,
+               demonstration_report["train_loss_first_epoch"].get<double>(), demonstration_report["train_loss_last_epoch"].get<double>(),
+               demonstration_report["wall_s"].get<double>());
+  }
   fmt::print("aida edit: {} -> {} ({} learned states + near-crash states {}-{}{}; {} parameters added, {} learned parameters changed)\n",
              a.model, a.out, layout.num_states, edit.danger_state, edit.danger_state + static_cast<int>(edit.near_crash.size()) - 1,
              edit.close_gap.state < 0 ? std::string() : fmt::format(" + close-gap state {}", edit.close_gap.state),
@@ -446,6 +510,18 @@ CommandRunner RegisterEdit(CLI::App& app) {
   cmd->add_option("--out,-o", a->out, "edited model file (.json)")->required();
   cmd->add_option("--report", a->report, "folder of edit.json, policy_grid.csv/png (default: <out stem>_edit beside --out)");
   cmd->add_option("--data", a->data, "dataset: how often the edited belief enters the near-crash state, log-likelihood before/after");
+  cmd->add_option("--method", a->method,
+                  "direct (the added states' dynamics and preferences set from the structure) or demonstration (learned from "
+                  "synthetic near-crash demonstrations by fine-tuning only them; needs --data)")
+      ->check(CLI::IsMember({"direct", "demonstration"}))
+      ->capture_default_str();
+  training::DemonstrationEditOptions& dm = a->demonstration;
+  cmd->add_option("--demo-epochs", dm.epochs, "demonstration: fine-tuning epochs")->check(aida::cli_checks::IntegerIn(1, 100000))->capture_default_str();
+  cmd->add_option("--demo-grid", dm.grid, "demonstration: start points per axis of each added state's region")
+      ->check(aida::cli_checks::IntegerIn(2, 100))
+      ->capture_default_str();
+  cmd->add_option("--demo-hold", dm.hold_steps, "demonstration: steps held after the closing stops")->capture_default_str();
+  cmd->add_option("--demo-seed", dm.seed, "demonstration: seed of the fine-tuning's batches")->capture_default_str();
   models::NearCrashEditOptions& e = a->edit;
   cmd->add_option("--trigger", e.region.trigger,
                   "near-crash region: ttc (time to collision <= --max-ttc) or drac (the deceleration that avoids the contact "
