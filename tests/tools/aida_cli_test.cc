@@ -278,7 +278,24 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   r = RunAida("edit --trigger distance --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--trigger"));
+  // Editing by demonstration fine-tunes on the training episodes: without --data it is refused.
+  r = RunAida("edit --method demonstration --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.output, HasSubstr("--data"));
+  r = RunAida("edit --method demonstration --demo-epochs 0 --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/edit-bad/x.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--demo-epochs"));
   EXPECT_FALSE(std::filesystem::exists(dir / "edit-bad"));
+  // By demonstration: the same added states, the learned parameters kept, what was tuned in the report.
+  r = RunAida("edit --method demonstration --demo-epochs 5 --grid 8 --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d +
+              "/demonstrated/aida-demonstrated.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("4 learned states + near-crash states 4-6 + close-gap state 7"));
+  const nlohmann::json demonstrated = ReadJsonFile(dir / "demonstrated/aida-demonstrated_edit/edit.json");
+  EXPECT_EQ(demonstrated["method"], "demonstration");
+  EXPECT_EQ(demonstrated["learned"]["learned_parameters_changed"], 0);
+  EXPECT_GT(demonstrated["demonstration"]["demonstrations"].get<int>(), 0);
+  EXPECT_GT(demonstrated["demonstration"]["tuned_parameters"].get<int>(), 0);
   // The required-deceleration trigger, resolved to the learned strongest brake, is what the report states.
   r = RunAida("edit --grid 8 --trigger drac --model " + d + "/aida.json --out " + d + "/edited-drac/aida-drac.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
