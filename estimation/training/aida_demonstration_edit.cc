@@ -89,9 +89,12 @@ std::vector<models::AidaSequence> NearCrashDemonstrations(const models::NearCras
           gap_m -= 0.5 * (closing_mps + next_mps) * kStep_s;
           closing_mps = next_mps;
         }
+        // Standing closer than the close gap, the demonstrator keeps the brake on (the speed stays 0) until
+        // the leader pulls away, as the direct edit's close-gap state makes it; farther back it holds.
+        const bool keeps_braking = edit.close_gap.state >= 0 && gap_m <= edit.close_gap_m;
         for (int k = 0; k < options.hold_steps; ++k) {
           observations.push_back(observe(gap_m, 0.0));
-          s.actions.push_back(hold);
+          s.actions.push_back(keeps_braking ? 0 : hold);
         }
         s.observations.resize(3, static_cast<Eigen::Index>(observations.size()));
         for (std::size_t k = 0; k < observations.size(); ++k) s.observations.col(static_cast<Eigen::Index>(k)) = observations[k];

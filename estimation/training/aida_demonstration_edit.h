@@ -26,8 +26,10 @@
 // tau^-1 = InverseTimeToCollision(d, -c, W) matter): from a start (d_0, c_0) on a grid over an added state's
 // region that the strongest action can still resolve (c_0^2 / (2 |m_0|) < d_0 - min_gap), the demonstrator
 // brakes with action 0 (E, or the learned strongest brake), c' = max(0, c - |m_0| dt), d' = d - (c + c') dt / 2,
-// until the closing stops; then holds for `hold_steps` steps at c = 0 with the learned action whose mean is
-// nearest 0. Each step is labelled with its action.
+// until the closing stops; then holds for `hold_steps` steps at c = 0: with the learned action whose mean is
+// nearest 0, or, standing closer than the close gap, with the brake still on (action 0: the speed stays 0; the
+// direct edit's close-gap state holds the car the same way until its leader pulls away, because a learned
+// policy there creeps). Each step is labelled with its action.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 // `aida edit`: model editing of a trained AIDA for near-crash observations (paper Sec. VI; the edit itself
-// is models/aida_edit.h). Writes the edited model and, beside it (--report, default <out stem>_edit/):
+// is models/aida_edit.h, or with --method demonstration training/aida_demonstration_edit.h). Writes the edited model and, beside it (--report, default <out stem>_edit/):
 //   edit.json         the options, the near-crash state (its mean observation in physical units, its
 //                     escape probability per action), what changed and by how much (learned parameters:
 //                     none; learned probabilities and per-state policies: the largest change), the policy
@@ -374,6 +374,9 @@ int RunEdit(EditArgs a) {
                                                hp.value("prediction_weight", 0.0)};
     const training::DemonstrationEditResult r = training::EditByDemonstration(
         layout, model.parameters, edit, scaling, TrainingSequences(*dataset, EditedModelFile(model, edit)), weights, a.demonstration);
+    if (!r.parameters.allFinite()) {
+      throw InputError({a.model, 0, "--method demonstration"}, "the fine-tuning diverged (non-finite parameters); nothing written");
+    }
     edit.parameters = r.parameters;
     demonstration_report = {{"demonstrations", r.demonstrations},
                             {"demonstration_steps", r.demonstration_steps},

@@ -70,8 +70,8 @@ class DemonstrationEdit : public ::testing::Test {
 };
 
 // Braking at |m_0| = 7 m/s^2: the closing speed falls by 0.7 m/s per step to 0 and the gap by the
-// trapezoid of the closing speeds; then the hold action (mean nearest 0, here learned 0.05 m/s^2) at a
-// constant gap and no closing.
+// trapezoid of the closing speeds; then the hold action (mean nearest 0, here learned 0.05 m/s^2), or the
+// brake closer than the close gap (2.5 m), at a constant gap and no closing.
 TEST_F(DemonstrationEdit, DemonstrationsBrakeWithTheStrongestActionUntilTheClosingStopsThenHold) {
   const auto demonstrations = NearCrashDemonstrations(edit_, scaling_, options_);
   ASSERT_GT(demonstrations.size(), 20u);
@@ -94,12 +94,12 @@ TEST_F(DemonstrationEdit, DemonstrationsBrakeWithTheStrongestActionUntilTheClosi
         EXPECT_NEAR(-next[1], c_next, 1e-9);
         EXPECT_NEAR(next[0], o[0] - 0.05 * (c + c_next), 1e-9);
       } else {
-        EXPECT_EQ(s.actions[t], hold);
+        EXPECT_EQ(s.actions[t], o[0] <= 2.5 ? 0 : hold) << "gap " << o[0];  // the brake stays on closer than the close gap
         EXPECT_NEAR(next[1], 0.0, 1e-12);
         EXPECT_NEAR(next[0], o[0], 1e-9);
       }
     }
-    EXPECT_EQ(s.actions.back(), hold);
+    EXPECT_EQ(s.actions.back(), Physical(s.observations.col(T - 1))[0] <= 2.5 ? 0 : hold);
   }
 }
 
