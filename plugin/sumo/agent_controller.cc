@@ -275,7 +275,7 @@ void AgentController::BeforeStep() {
     // The envelope needs the leader as far as the follower's stopping distance, which may exceed 60 m.
     const double lookahead_m =
         envelope_ ? std::max(features::kNoLeadGap_m, envelope_->LookaheadDistance(v.limits, v.speed_mps, v.max_accel_mps2)) : features::kNoLeadGap_m;
-    const LeaderReading leader = traffic_.Leader(v.id, lookahead_m);
+    const LeaderReading leader = traffic_.Leader(v.id, lookahead_m, v.min_gap_m);
     const double gap_m = leader.gap_m;
     if (leader.id.empty() || gap_m > lookahead_m) {
       v.leader.clear();

@@ -18,7 +18,7 @@ void EnvelopeAudit::Before(const Traffic& traffic, const std::function<bool(cons
     EnvelopeVehicle vehicle;
     vehicle.emergency_decel_mps2 = std::max(limits.decel_mps2, limits.emergency_decel_mps2);
     vehicle.decel_mps2 = assume_emergency_ ? vehicle.emergency_decel_mps2 : limits.decel_mps2;
-    const LeaderReading leader = traffic.Leader(id, envelope_.LookaheadDistance(vehicle, *speed, limits.accel_mps2));
+    const LeaderReading leader = traffic.Leader(id, envelope_.LookaheadDistance(vehicle, *speed, limits.accel_mps2), limits.min_gap_m);
     if (!leader.id.empty()) {
       EnvelopeReading r{*speed, leader.gap_m, 0.0, vehicle.decel_mps2, leader.merge_point_m};
       if (!leader.stop_line) {

@@ -256,7 +256,6 @@ VehicleLimits LibsumoTraffic::Limits(const std::string& vehicle) const {
     l.accel_mps2 = libsumo::Vehicle::getAccel(vehicle);
     l.decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
     l.emergency_decel_mps2 = libsumo::Vehicle::getEmergencyDecel(vehicle);
-    min_gap_m_[vehicle] = l.min_gap_m;
     return l;
   });
 }
@@ -283,9 +282,14 @@ std::optional<double> LibsumoTraffic::Speed(const std::string& vehicle) const {
 //   follows the stop line at its lane's end, standing, while a car with the right of way is due at the
 //   merge before it could cross it.
 LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m) const {
+  return Leader(vehicle, range_m, GuardVehicle("Vehicle::getMinGap", vehicle, [&] { return libsumo::Vehicle::getMinGap(vehicle); }));
+}
+
+// The controller passes the minGap it read at attach. It was kept in a hash map by vehicle id, whose lookup
+// was the controller's largest self time in `aida-sumo bench` (perf; its nodes are out of cache after
+// SUMO's step).
+LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m, double min_gap_m) const {
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
-    const auto cached = min_gap_m_.find(vehicle);
-    const double min_gap_m = cached != min_gap_m_.end() ? cached->second : libsumo::Vehicle::getMinGap(vehicle);
     LeaderReading nearest = RouteLeader(vehicle, range_m, min_gap_m);
     // Of two leaders the one that asks for the lower speed now: the highest speed from which the car could
     // still stop behind it braking as hard as it would, sqrt(v_leader^2 + 2 decel gap) (a stop line
@@ -523,7 +527,6 @@ void LibsumoTraffic::ReadChanges(StepChanges& out) const {
   out.clear();
   Guard("step changes", [&] {
     out.arrived = libsumo::Simulation::getArrivedIDList();
-    for (const std::string& id : out.arrived) min_gap_m_.erase(id);
     out.starting_teleport = libsumo::Simulation::getStartingTeleportIDList();
     out.ending_teleport = libsumo::Simulation::getEndingTeleportIDList();
     out.departed = libsumo::Simulation::getDepartedIDList();

@@ -54,6 +54,7 @@ class LibsumoTraffic final : public Traffic {
   VehicleLimits Limits(const std::string& vehicle) const override;
   std::optional<double> Speed(const std::string& vehicle) const override;
   LeaderReading Leader(const std::string& vehicle, double range_m) const override;
+  LeaderReading Leader(const std::string& vehicle, double range_m, double min_gap_m) const override;
   double DesiredSpeed(const std::string& vehicle) const override;
   double Width(const std::string& vehicle) const override;
   double Decel(const std::string& vehicle) const override;
@@ -125,10 +126,6 @@ class LibsumoTraffic final : public Traffic {
   mutable double straddlers_time_s_ = -1;
   // Every non-internal lane's links by the lane they enter.
   mutable std::unordered_map<std::string, std::vector<Incoming>> incoming_;
-  // minGap of the vehicles whose Limits were read (the controller's), so Leader adds it back without one
-  // more libsumo lookup per vehicle-step (a minGap an embedding program changes after attach is not seen);
-  // arrivals are dropped in ReadChanges.
-  mutable std::unordered_map<std::string, double> min_gap_m_;
 };
 
 // An in-process SUMO simulation; destroying it closes the simulation. Throws InputError (field "sumo")

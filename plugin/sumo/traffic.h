@@ -75,6 +75,9 @@ class Traffic {
   // merge order at a merge the vehicle's lane yields at, or that merge's stop line while a car with the right
   // of way is due there first (see LibsumoTraffic::Leader).
   virtual LeaderReading Leader(const std::string& vehicle, double range_m) const = 0;
+  // The same for a caller that knows the vehicle's minGap (VehicleLimits::min_gap_m): an implementation that
+  // converts the simulator's gap with it need not look it up.
+  virtual LeaderReading Leader(const std::string& vehicle, double range_m, double /*min_gap_m*/) const { return Leader(vehicle, range_m); }
   virtual double Width(const std::string& vehicle) const = 0;
   virtual double Decel(const std::string& vehicle) const = 0;
   // The speed the vehicle drives at on a free road here: its lane's limit times its speed factor, at most
