@@ -38,7 +38,6 @@ class EnvelopeAudit {
 
   const EnvelopeTally& controlled() const { return controlled_; }
   const EnvelopeTally& sumo() const { return sumo_; }
-  const SafetyEnvelope& envelope() const { return envelope_; }
 
  private:
   struct Pending {

@@ -47,6 +47,13 @@ TEST(AidaSumoCli, MixedTrafficRunIsReportedAndDeterministic) {
   EXPECT_EQ(summary["collisions_involving_controlled"].get<long>(), 0);  // SUMO's safety envelope kept
   EXPECT_GT(summary["clipped_share"].get<double>(), 0.0);               // ... and it did intervene
   EXPECT_THAT(ReadWholeFile(dir / "a/controlled_fcd.csv"), HasSubstr("commanded_accel_mps2,realised_accel_mps2"));
+  // The envelope's condition is audited on both kinds of drivers (also without --safety envelope).
+  for (const char* drivers : {"controlled", "sumo"}) {
+    const nlohmann::json& tally = summary["envelope"]["audit"][drivers];
+    EXPECT_GT(tally["vehicle_steps"].get<long>(), 50) << drivers;
+    EXPECT_LE(tally["above_safe_speed"].get<long>(), tally["vehicle_steps"].get<long>()) << drivers;
+  }
+  EXPECT_THAT(r.output, HasSubstr("envelope's condition"));
   // The headway distributions are of car following (a moving car with a leader within 60 m), recomputed
   // here from every 1 Hz sample the CSV keeps.
   const CsvTable headways = CsvTable::Read(dir / "a/headways.csv");
