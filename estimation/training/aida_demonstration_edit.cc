@@ -30,7 +30,10 @@ std::vector<Region> RegionsOf(const models::NearCrashEdit& edit) {
   std::vector<Region> regions;
   for (std::size_t b = 0; b < edit.near_crash.size(); ++b) {
     const models::NearCrashRegion& r = edit.bands[b];
-    regions.push_back({&edit.near_crash[b], r.min_gap_m, r.max_gap_m, r.min_closing_mps, r.max_closing_mps, &r});
+    // The grid spans the gaps the band holds: up to its boundary at its fastest closing (a band of slow
+    // closing reaches only a few metres; over the whole gap range its grid kept 2 of 64 starts).
+    regions.push_back({&edit.near_crash[b], r.min_gap_m, std::min(r.max_gap_m, r.BoundaryGap(r.max_closing_mps)), r.min_closing_mps,
+                       r.max_closing_mps, &r});
   }
   if (edit.close_gap.state >= 0) {
     const models::NearCrashRegion& r = edit.region;

@@ -76,6 +76,13 @@ TEST_F(DemonstrationEdit, DemonstrationsBrakeWithTheStrongestActionUntilTheClosi
   const auto demonstrations = NearCrashDemonstrations(edit_, scaling_, options_);
   ASSERT_GT(demonstrations.size(), 20u);
   const int hold = 1 + 2;  // learned action 2 (0.05 m/s^2) after E
+  // Every band gets starts from its grid, also the slow-closing band, which holds gaps of a few metres only.
+  std::vector<int> per_band(edit_.bands.size(), 0);
+  for (const models::AidaSequence& s : demonstrations) {
+    const Eigen::Vector3d first = Physical(s.observations.col(0));
+    for (std::size_t b = 0; b < edit_.bands.size(); ++b) per_band[b] += edit_.bands[b].Contains(first[0], first[1]) ? 1 : 0;
+  }
+  for (std::size_t b = 0; b < per_band.size(); ++b) EXPECT_GE(per_band[b], options_.grid) << "band " << b;
   for (const models::AidaSequence& s : demonstrations) {
     const int T = s.num_steps();
     ASSERT_GT(T, options_.hold_steps);
