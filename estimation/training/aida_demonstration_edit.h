@@ -23,8 +23,9 @@
 // and T[E](s, .) = the learned strongest brake's row with eps into each added state.
 //
 // A demonstration (time step dt = 0.1 s; lead at constant speed, so only the gap d, the closing speed c and
-// tau^-1 = InverseTimeToCollision(d, -c, W) matter): from a start (d_0, c_0) on a grid over an added state's
-// region that the strongest action can still resolve (c_0^2 / (2 |m_0|) < d_0 - min_gap), the demonstrator
+// tau^-1 = InverseTimeToCollision(d, -c, W) matter): from a start (d_0, c_0) at a cell centre of a grid x grid
+// grid over an added state's region (the gaps it holds, up to its boundary at its fastest closing, by its
+// closing speeds) that the strongest action can still resolve (c_0^2 / (2 |m_0|) < d_0 - min_gap), the demonstrator
 // brakes with action 0 (E, or the learned strongest brake), c' = max(0, c - |m_0| dt), d' = d - (c + c') dt / 2,
 // until the closing stops; then holds for `hold_steps` steps at c = 0: with the learned action whose mean is
 // nearest 0, or, standing closer than the close gap, with the brake still on (action 0: the speed stays 0; the
