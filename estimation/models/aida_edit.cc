@@ -230,8 +230,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   };
   Eigen::Index learned_strongest = 0;
   action_means_mps2.minCoeff(&learned_strongest);
-  edit.escape.resize(wide.num_actions);
-  constexpr double kFloor = 1e-12;  // log-probabilities are floored so the softmax stays finite
+  constexpr double kFloor = kAddedProbabilityFloor;
   for (int w = 0; w < wide.num_actions; ++w) {
     const int a = w - edit.action_offset;  // the learned action, or -1 for E
     // Into the added states: eps from every learned state under a learned action; E from a learned state:
@@ -250,7 +249,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
       }
     }
     // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added state.
-    const double e = edit.escape[w] = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
+    const double e = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
     for (const AddedState* d : added_models) {
       for (int s = 0; s < S; ++s) out[wide.transition_index(w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
       for (int other : states) out[wide.transition_index(w, d->state, other)] = std::log(kFloor);

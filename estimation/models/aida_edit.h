@@ -103,6 +103,10 @@ struct NearCrashEditOptions {
   void Validate() const;            // throws std::invalid_argument naming the option
 };
 
+// The least probability the edit writes into a transition row (logits log(1e-12), not -inf, so the softmax
+// stays finite); also the demonstration edit's (training/aida_demonstration_edit.h).
+inline constexpr double kAddedProbabilityFloor = 1e-12;
+
 // An added state's observation model and where braking out of it lands.
 struct AddedState {
   int state = -1;                  // its index in the edited layout (-1: not added)
@@ -123,7 +127,6 @@ struct NearCrashEdit {
   std::vector<NearCrashRegion> bands;       // their regions
   AddedState close_gap;         // s_c (state S + B) when close_gap_m > 0, else state -1
   double close_gap_m = 0;       // its gap bound (the options')
-  Eigen::VectorXd escape;       // e_a per action, out of every added state
   // The added states' indices (the bands', then s_c when added).
   std::vector<int> added_states() const;
 };

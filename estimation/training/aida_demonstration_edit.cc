@@ -17,7 +17,7 @@ void Require(bool ok, const std::string& what) {
 
 constexpr double kStep_s = 0.1;
 constexpr double kLeadSpeed_mps = 10;  // any: the observation sees only gap, closing and tau^-1
-constexpr double kLogFloor = -27.631021115928547;  // log(1e-12), as the direct edit floors its probabilities
+const double kLogFloor = std::log(models::kAddedProbabilityFloor);  // as the direct edit floors its probabilities
 
 // The added states' models with the bound of their region: the near-crash bands', then s_c's.
 struct Region {

@@ -28,6 +28,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -175,7 +176,7 @@ class AgentController {
     double leader_decel_mps2 = 0;
     double leader_since_s = 0, leader_entry_gap_m = 0;  // when the leader became the leader, and its gap then
     double leader_gap_m = 0, leader_speed_mps = 0;  // this step's, also beyond the 60 m observation range
-    double leader_merge_point_m = 0;                // this step's LeaderReading::merge_point_m
+    double leader_merge_point_m = std::numeric_limits<double>::quiet_NaN();  // this step's LeaderReading::merge_point_m
     std::size_t leader_slot = SIZE_MAX;    // the leader's slot in vehicles_ when last found there
     features::CarFollowingObservation observation;
   };

@@ -401,7 +401,6 @@ TEST_F(LaneDrop, TheYieldingCarFollowsTheCarThatMergesAheadOfIt) {
   ASSERT_EQ(libsumo::Vehicle::getLaneID("yield"), "e1_0");
   ASSERT_EQ(libsumo::Vehicle::getLaneID("ahead"), "e1_1");
   ASSERT_TRUE(libsumo::Vehicle::getLeader("yield", 100).first == "minor_ahead");  // getLeader sees its own lane only
-  traffic().Limits("yield");
   const LeaderReading leader = traffic().Leader("yield", 100);
   EXPECT_EQ(leader.id, "ahead");
   EXPECT_NEAR(leader.gap_m, (160.0 - 150.0) - 5.0, 1e-6);
@@ -504,7 +503,6 @@ class LaneChange : public ::testing::Test {
       libsumo::Vehicle::setLaneChangeMode(id, 0);
       libsumo::Vehicle::setSpeed(id, 10);
     }
-    traffic().Limits(first);
   }
   void Advance(int steps) {
     for (int step = 0; step < steps; ++step) traffic().Advance();
