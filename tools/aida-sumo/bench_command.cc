@@ -1,10 +1,11 @@
 // `aida-sumo bench`: the cost of model-driven vehicles in SUMO. A 4-lane straight highway of 500 m edges
 // (as imported highways are split; SUMO's own step then includes edge transitions and route look-ahead)
 // with N vehicles (default 1000) in dense traffic at 0.1 s steps, lane changes by SUMO's LC2013 in every
-// variant, run in this process once with SUMO's built-in IDM and
-// once per agent (our IDM with the same parameters, and the AIDA / BC-RNN model files given) driving every
-// vehicle; repetitions interleaved. Each variant's ratio is the median over repetitions of its run's time
-// over the built-in run's of the same repetition (paired), with the fastest run's ratio beside it.
+// variant, run once with SUMO's built-in IDM and once per agent (our IDM with the same parameters, and the
+// AIDA / BC-RNN model files given) driving every vehicle. In a repetition every variant's simulation runs in
+// a process of its own and the variants take turns every --block-steps steps (lockstep_child.h), so they
+// share the machine's speed of the moment. Each variant's ratio is the median over repetitions of its time
+// over the built-in run's of the same repetition (paired), with the fastest repetitions' ratio beside it.
 // Targets (issue 17): IDM agent <= 1.15x, AIDA <= 1.35x, BC-RNN <= 1.6x.
 #include <fmt/core.h>
 
@@ -22,6 +23,7 @@
 #include "sumo/straight_network.h"
 #include "sumo/sumo_session.h"
 #include "common/cli_checks.h"
+#include "lockstep_child.h"
 
 namespace aida::sumo_cli {
 namespace {
@@ -29,7 +31,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BenchArgs {
-  int vehicles = 1000, steps = 300, repetitions = 7;
+  int vehicles = 1000, steps = 300, repetitions = 7, block_steps = 10;
   std::string aida, bc_rnn, out, work = "/tmp/aida-sumo-bench";
   bool dds = false;
 };
@@ -70,37 +72,71 @@ fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std:
   return path;
 }
 
-// Wall time per vehicle-step of `steps` steps (after one insertion step), in microseconds: in total and
-// within libsumo's step (the rest is the controller: reading SUMO, the agents, commanding, publishing).
-// With `publisher`, every agent step is published on DDS.
+// One variant's simulation (made in its own process, see lockstep_child.h): the insertion step untimed, then
+// blocks of steps timed whole (reading SUMO, the agents, commanding, SUMO's step, publishing) and within
+// SUMO's own step; the vehicle count that normalises them is read outside the timed part. With `dds`, every
+// agent step is published on DDS (domain 0).
+class BenchRun final : public SteppedRun {
+ public:
+  BenchRun(const fs::path& net, const fs::path& routes, bool controlled, bool dds) : session_(SessionArgs(net, routes)) {
+    session_.Step();
+    if (controlled) controller_ = std::make_unique<sumo::AgentController>(session_.traffic(), sumo::ControllerOptions{});
+    if (controller_ && dds) {
+      publisher_ = std::make_unique<dds::StepPublisher>(dds::PublisherOptions{0, "aida-sumo-bench", "bench highway", 1, 0.1});
+      StreamController(*controller_, *publisher_);
+    }
+  }
+
+  BlockCost Advance(int steps) override {
+    using Clock = std::chrono::steady_clock;
+    BlockCost cost;
+    Clock::duration timed{}, in_step{};
+    for (int s = 0; s < steps; ++s) {
+      cost.vehicle_steps += session_.VehicleCount();
+      const auto start = Clock::now();
+      if (controller_) controller_->BeforeStep();
+      const auto step_start = Clock::now();
+      session_.Step();
+      const auto step_end = Clock::now();
+      if (controller_) controller_->AfterStep();
+      if (publisher_) publisher_->Flush();
+      timed += Clock::now() - start;
+      in_step += step_end - step_start;
+    }
+    cost.timed_us = 1e6 * std::chrono::duration<double>(timed).count();
+    cost.sumo_step_us = 1e6 * std::chrono::duration<double>(in_step).count();
+    return Counted(cost);
+  }
+
+  BlockCost Finish() override {
+    if (publisher_) publisher_->WaitUntilWritten();
+    return Counted({});
+  }
+
+ private:
+  static std::vector<std::string> SessionArgs(const fs::path& net, const fs::path& routes) {
+    std::vector<std::string> args = sumo::PinnedSumoOptions(1);
+    args.insert(args.end(), {"-n", net.string(), "-r", routes.string()});
+    return args;
+  }
+  BlockCost Counted(BlockCost cost) const {
+    if (publisher_) {
+      cost.samples = publisher_->samples();
+      cost.dropped_samples = publisher_->dropped_samples();
+      cost.payload_bytes = static_cast<long>(publisher_->payload_bytes());
+    }
+    return cost;
+  }
+
+  sumo::SumoSession session_;
+  std::unique_ptr<sumo::AgentController> controller_;
+  std::unique_ptr<dds::StepPublisher> publisher_;
+};
+
+// Per vehicle-step of a repetition, in microseconds: in total and within SUMO's step.
 struct RunTime {
   double total_us = 0, sumo_step_us = 0;
 };
-
-RunTime TimeRun(const fs::path& net, const fs::path& routes, bool controlled, int steps, dds::StepPublisher* publisher = nullptr) {
-  std::vector<std::string> args = sumo::PinnedSumoOptions(1);
-  args.insert(args.end(), {"-n", net.string(), "-r", routes.string()});
-  sumo::SumoSession session(args);
-  session.Step();
-  std::unique_ptr<sumo::AgentController> controller;
-  if (controlled) controller = std::make_unique<sumo::AgentController>(session.traffic(), sumo::ControllerOptions{});
-  if (controller && publisher) StreamController(*controller, *publisher);
-  using Clock = std::chrono::steady_clock;
-  long vehicle_steps = 0;
-  Clock::duration in_step{};
-  const auto start = Clock::now();
-  for (int s = 0; s < steps; ++s) {
-    vehicle_steps += session.VehicleCount();
-    if (controller) controller->BeforeStep();
-    const auto step_start = Clock::now();
-    session.Step();
-    in_step += Clock::now() - step_start;
-    if (controller) controller->AfterStep();
-    if (publisher) publisher->Flush();
-  }
-  const double n = static_cast<double>(std::max(1L, vehicle_steps));
-  return {1e6 * std::chrono::duration<double>(Clock::now() - start).count() / n, 1e6 * std::chrono::duration<double>(in_step).count() / n};
-}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -128,21 +164,50 @@ int RunBench(const BenchArgs& a) {
   if (!a.aida.empty()) variants.push_back({"aida", fs::absolute(a.aida).string(), 1.35, {}, {}});
   if (!a.bc_rnn.empty()) variants.push_back({"bc-rnn", fs::absolute(a.bc_rnn).string(), 1.6, {}, {}});
   // Publishing every AIDA step (a monitor may subscribe: aida-monitor -q, same domain 0).
-  std::unique_ptr<dds::StepPublisher> publisher;
-  if (a.dds && !a.aida.empty()) {
-    variants.push_back({"aida+dds", fs::absolute(a.aida).string(), 1.10, {}, {}, true});
-    publisher = std::make_unique<dds::StepPublisher>(dds::PublisherOptions{0, "aida-sumo-bench", "bench highway", 1, 0.1});
-  }
+  if (a.dds && !a.aida.empty()) variants.push_back({"aida+dds", fs::absolute(a.aida).string(), 1.10, {}, {}, true});
   for (Variant& v : variants) v.routes = WriteRoutes(work, v.name, v.model, a.vehicles, road, front_m);
-  fmt::print("aida-sumo bench: {} vehicles on {} lanes ({:.1f} km in {:.0f} m edges), {} steps of 0.1 s, {} repetitions (interleaved)\n",
-             a.vehicles, kLanes, road.length_m / 1000, kSegment_m, a.steps, a.repetitions);
+  fmt::print("aida-sumo bench: {} vehicles on {} lanes ({:.1f} km in {:.0f} m edges), {} steps of 0.1 s, {} repetitions; the variants "
+             "take turns every {} steps\n",
+             a.vehicles, kLanes, road.length_m / 1000, kSegment_m, a.steps, a.repetitions, a.block_steps);
+  BlockCost dds_totals;  // the publisher's counters, summed over repetitions
   for (int r = 0; r < a.repetitions; ++r) {
-    for (Variant& v : variants) v.runs.push_back(TimeRun(net, v.routes, !v.model.empty(), a.steps, v.dds ? publisher.get() : nullptr));
+    // A repetition: every variant's simulation made afresh in its own process, then stepped a block at a
+    // time, the variants in turn (each going first in turn).
+    std::fflush(nullptr);
+    std::vector<std::unique_ptr<LockstepChild>> runs;
+    for (const Variant& v : variants) {
+      runs.push_back(std::make_unique<LockstepChild>(
+          v.name, [&net, &v] { return std::make_unique<BenchRun>(net, v.routes, !v.model.empty(), v.dds); }));
+    }
+    for (auto& run : runs) run->WaitReady();
+    const std::size_t n = runs.size();
+    std::vector<BlockCost> sum(n);
+    for (int done = 0, block = 0; done < a.steps; ++block) {
+      const int steps = std::min(a.block_steps, a.steps - done);
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t i = (j + static_cast<std::size_t>(block)) % n;
+        const BlockCost c = runs[i]->Advance(steps);
+        sum[i].timed_us += c.timed_us;
+        sum[i].sumo_step_us += c.sumo_step_us;
+        sum[i].vehicle_steps += c.vehicle_steps;
+      }
+      done += steps;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const BlockCost last = runs[i]->Finish();
+      if (variants[i].dds) {
+        dds_totals.samples += last.samples;
+        dds_totals.dropped_samples += last.dropped_samples;
+        dds_totals.payload_bytes += last.payload_bytes;
+      }
+      const double vehicle_steps = static_cast<double>(std::max(1L, sum[i].vehicle_steps));
+      variants[i].runs.push_back({sum[i].timed_us / vehicle_steps, sum[i].sumo_step_us / vehicle_steps});
+    }
     fmt::print("  repetition {}/{} done\n", r + 1, a.repetitions);
   }
   // The target is judged on the median paired ratio: the VM's speed changes by up to 2x within seconds
-  // (other guests), and a repetition's runs follow each other, so their ratio cancels most of it. The ratio
-  // of the fastest runs (interference only ever adds time) is printed and kept in the JSON beside it.
+  // (other guests), and a repetition's runs take turns every few tens of milliseconds, so their ratio cancels
+  // it. The ratio of the fastest repetitions (interference only ever adds time) is printed and kept beside it.
   const auto reference_of = [&](const Variant& v) -> const Variant& {
     return v.dds ? *std::find_if(variants.begin(), variants.end(), [](const Variant& x) { return x.name == "aida"; }) : variants[0];
   };
@@ -171,16 +236,15 @@ int RunBench(const BenchArgs& a) {
                        {"best_sumo_step_us", best.sumo_step_us}, {"median_us_per_vehicle_step", Median(total)}, {"runs_us", total},
                        {"paired_ratios", ratios}, {"ratio", ratio}, {"fastest_ratio", fastest_ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met}});
   }
-  if (publisher) {
-    publisher->WaitUntilWritten();
+  if (variants.back().dds) {
     // One sample per vehicle-step: samples per second of simulation wall time (fastest run).
     fmt::print("  aida+dds: ratio to aida without DDS; {} samples written ({:.0f} per second), {} dropped by the writer thread, {:.0f} payload "
                "bytes per sample\n",
-               publisher->samples(), 1e6 / fastest(variants.back()).total_us, publisher->dropped_samples(),
-               static_cast<double>(publisher->payload_bytes()) / static_cast<double>(std::max(1L, publisher->samples())));
+               dds_totals.samples, 1e6 / fastest(variants.back()).total_us, dds_totals.dropped_samples,
+               static_cast<double>(dds_totals.payload_bytes) / static_cast<double>(std::max(1L, dds_totals.samples)));
   }
   if (!a.out.empty()) {
-    WriteJsonFile(a.out, {{"vehicles", a.vehicles}, {"steps", a.steps}, {"repetitions", a.repetitions}, {"results", results}}, 1);
+    WriteJsonFile(a.out, {{"vehicles", a.vehicles}, {"steps", a.steps}, {"repetitions", a.repetitions}, {"block_steps", a.block_steps}, {"results", results}}, 1);
   }
   return all_met ? kExitOk : kExitFailure;
 }
@@ -193,6 +257,7 @@ CommandRunner RegisterBench(CLI::App& app) {
   cmd->add_option("--vehicles", a->vehicles, "vehicles on the highway")->capture_default_str();
   cmd->add_option("--steps", a->steps, "timed steps per run")->capture_default_str();
   cmd->add_option("--repetitions", a->repetitions, "runs per variant (median)")->capture_default_str();
+  cmd->add_option("--block-steps", a->block_steps, "steps a variant runs before the next takes its turn")->capture_default_str();
   cmd->add_option("--aida", a->aida, "AIDA model file");
   cmd->add_option("--bc-rnn", a->bc_rnn, "BC-RNN model file");
   cmd->add_option("--out,-o", a->out, "results JSON");
@@ -200,6 +265,7 @@ CommandRunner RegisterBench(CLI::App& app) {
   cmd->add_option("--work", a->work, "scratch directory for the network and routes")->capture_default_str();
   cmd->get_option("--steps")->check(aida::cli_checks::IntegerIn(1));
   cmd->get_option("--repetitions")->check(aida::cli_checks::IntegerIn(1, 1000));
+  cmd->get_option("--block-steps")->check(aida::cli_checks::IntegerIn(1));
   return [a] { return RunBench(*a); };
 }
 
