@@ -66,6 +66,8 @@ aida_add_test(full_disk_test SOURCES tools/full_disk_test.cc LIBS aida::core aid
 target_compile_definitions(full_disk_test PRIVATE AIDA_BINARY="$<TARGET_FILE:aida>" AIDA_SUMO_BINARY="$<TARGET_FILE:aida-sumo>"
                            AIDA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(full_disk_test aida aida-sumo)
+aida_add_test(lockstep_child_test SOURCES tools/lockstep_child_test.cc ${PROJECT_SOURCE_DIR}/tools/aida-sumo/lockstep_child.cc LIBS aida::core GTest::gmock)
+target_include_directories(lockstep_child_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/aida-sumo)
 aida_add_test(sequence_loss_test SOURCES tools/sequence_loss_test.cc LIBS aida::core)
 target_include_directories(sequence_loss_test PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 aida_add_test(dds_streaming_test SOURCES tools/dds_streaming_test.cc LIBS aida::core aida::model_io aida::test_util LABELS integration

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,7 @@
 namespace aida {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
@@ -181,6 +183,38 @@ TEST(AidaSumoCli, BadModelFailsAtStartAndWritesNothing) {
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
   }
   EXPECT_FALSE(fs::exists(dir / "out/summary.json"));
+}
+
+// The bench times each variant in its own process, the variants in turn: every repetition pairs each model's
+// time with the built-in run's. A model that a variant's process cannot load stops the bench with an error
+// that names the variant and the file, and no results file.
+TEST(AidaSumoCli, BenchPairsEveryVariantWithTheBuiltInRunAndNamesAFailingOne) {
+  testing::TempDir dir;
+  testing::WriteRandomMlpModel(dir / "m.json", 3);
+  const std::string common = "bench --vehicles 40 --steps 20 --repetitions 2 --block-steps 5 --work " + (dir / "work").string() +
+                             " --aida " + (dir / "m.json").string();
+  testing::RunResult r = RunAidaSumo(common + " --out " + (dir / "bench.json").string());
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.output;  // 1: a target missed
+  const nlohmann::json bench = ReadJsonFile(dir / "bench.json");
+  EXPECT_EQ(bench["block_steps"].get<int>(), 5);
+  ASSERT_EQ(bench["results"].size(), 3u);
+  for (const nlohmann::json& v : bench["results"]) {
+    const std::string name = v["variant"].get<std::string>();
+    ASSERT_EQ(v["paired_ratios"].size(), 2u) << name;
+    for (const nlohmann::json& ratio : v["paired_ratios"]) {
+      EXPECT_TRUE(std::isfinite(ratio.get<double>()) && ratio.get<double>() > 0) << name;
+      if (name == "sumo-idm") {
+        EXPECT_EQ(ratio.get<double>(), 1.0);
+      }
+    }
+    EXPECT_GT(v["best_us_per_vehicle_step"].get<double>(), 0) << name;
+    EXPECT_LE(v["best_sumo_step_us"].get<double>(), v["best_us_per_vehicle_step"].get<double>()) << name;
+  }
+  std::ofstream(dir / "broken.json") << "{\"format_version\": 99}";
+  r = RunAidaSumo(common + " --bc-rnn " + (dir / "broken.json").string() + " --out " + (dir / "broken-bench.json").string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, AllOf(HasSubstr("bc-rnn: "), HasSubstr("broken.json")));
+  EXPECT_FALSE(fs::exists(dir / "broken-bench.json"));
 }
 
 // The rows of a CSV without its header, sorted (the order of vehicles within a step follows attach order).
