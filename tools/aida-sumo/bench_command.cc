@@ -74,8 +74,10 @@ fs::path WriteRoutes(const fs::path& dir, const std::string& variant, const std:
 
 // One variant's simulation (made in its own process, see lockstep_child.h): the insertion step untimed, then
 // blocks of steps timed whole (reading SUMO, the agents, commanding, SUMO's step, publishing) and within
-// SUMO's own step; the vehicle count that normalises them is read outside the timed part. With `dds`, every
-// agent step is published on DDS (domain 0).
+// SUMO's own step; the vehicle count that normalises them is read outside the timed part. A block's first
+// step is not timed: it pays for the caches the other variants' processes took in their turns (at 1000
+// vehicles it costs about twice a later step), which a simulation running alone does not. With `dds`,
+// every agent step is published on DDS (domain 0).
 class BenchRun final : public SteppedRun {
  public:
   BenchRun(const fs::path& net, const fs::path& routes, bool controlled, bool dds) : session_(SessionArgs(net, routes)) {
@@ -92,7 +94,8 @@ class BenchRun final : public SteppedRun {
     BlockCost cost;
     Clock::duration timed{}, in_step{};
     for (int s = 0; s < steps; ++s) {
-      cost.vehicle_steps += session_.VehicleCount();
+      const bool timed_step = s > 0;
+      if (timed_step) cost.vehicle_steps += session_.VehicleCount();
       const auto start = Clock::now();
       if (controller_) controller_->BeforeStep();
       const auto step_start = Clock::now();
@@ -100,6 +103,7 @@ class BenchRun final : public SteppedRun {
       const auto step_end = Clock::now();
       if (controller_) controller_->AfterStep();
       if (publisher_) publisher_->Flush();
+      if (!timed_step) continue;
       timed += Clock::now() - start;
       in_step += step_end - step_start;
     }
@@ -257,7 +261,7 @@ CommandRunner RegisterBench(CLI::App& app) {
   cmd->add_option("--vehicles", a->vehicles, "vehicles on the highway")->capture_default_str();
   cmd->add_option("--steps", a->steps, "timed steps per run")->capture_default_str();
   cmd->add_option("--repetitions", a->repetitions, "runs per variant (median)")->capture_default_str();
-  cmd->add_option("--block-steps", a->block_steps, "steps a variant runs before the next takes its turn")->capture_default_str();
+  cmd->add_option("--block-steps", a->block_steps, "steps a variant runs before the next takes its turn (the first untimed)")->capture_default_str();
   cmd->add_option("--aida", a->aida, "AIDA model file");
   cmd->add_option("--bc-rnn", a->bc_rnn, "BC-RNN model file");
   cmd->add_option("--out,-o", a->out, "results JSON");
@@ -265,7 +269,7 @@ CommandRunner RegisterBench(CLI::App& app) {
   cmd->add_option("--work", a->work, "scratch directory for the network and routes")->capture_default_str();
   cmd->get_option("--steps")->check(aida::cli_checks::IntegerIn(1));
   cmd->get_option("--repetitions")->check(aida::cli_checks::IntegerIn(1, 1000));
-  cmd->get_option("--block-steps")->check(aida::cli_checks::IntegerIn(1));
+  cmd->get_option("--block-steps")->check(aida::cli_checks::IntegerIn(2));  // the first step of a block is untimed
   return [a] { return RunBench(*a); };
 }
 
