@@ -16,6 +16,7 @@
 
 #include "command.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/json_file.h"
 #include "model_io/model_file.h"
 #include "streaming.h"
@@ -187,6 +188,7 @@ int RunBench(const BenchArgs& a) {
     const std::size_t n = runs.size();
     std::vector<BlockCost> sum(n);
     for (int done = 0, block = 0; done < a.steps; ++block) {
+      ThrowIfInterrupted();  // Ctrl-C: the children die with their handles
       const int steps = std::min(a.block_steps, a.steps - done);
       for (std::size_t j = 0; j < n; ++j) {
         const std::size_t i = (j + static_cast<std::size_t>(block)) % n;
