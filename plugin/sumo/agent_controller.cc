@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -256,7 +257,13 @@ void AgentController::RecordContact(const std::string& collider, const std::stri
   if (contact_callback_) contact_callback_(c);
 }
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+}  // namespace
+
 void AgentController::BeforeStep() {
+  const auto read_start = Clock::now();
   const double time_s = traffic_.time_s();
   // Phase 1: read every vehicle's speed from SUMO and report the outcome of the previous step; then the
   // leaders (a controlled leader's speed comes from this table: one simulator lookup less per vehicle).
@@ -297,6 +304,7 @@ void AgentController::BeforeStep() {
                                                    : features::ObserveGap(gap_m, v.speed_mps, v.leader_speed_mps, v.leader_width_m);
   }
   // Phase 2: the agents of each model observe together; then every agent acts.
+  const auto agents_start = Clock::now();
   for (Model& m : models_) {
     m.members.clear();
     m.observations.clear();
@@ -313,10 +321,16 @@ void AgentController::BeforeStep() {
     Command(v, accel_mps2, time_s);
   }
   // Phase 3: command.
+  const auto command_start = Clock::now();
   for (const Vehicle& v : vehicles_) traffic_.SetSpeed(v.id, v.commanded_mps);
+  const auto end = Clock::now();
+  times_.read_s += Seconds(agents_start - read_start);
+  times_.agents_s += Seconds(command_start - agents_start);
+  times_.command_s += Seconds(end - command_start);
 }
 
 void AgentController::AfterStep() {
+  const auto start = Clock::now();
   traffic_.ReadChanges(changes_);
   // Contacts first, while their parties are still attached: with a collision action that removes or
   // teleports them, SUMO lists them as arrived or teleporting in the same step. Counted once, when they
@@ -338,10 +352,11 @@ void AgentController::AfterStep() {
       Attach(id);
       if (!index_.count(id)) not_driven_.insert(id);
     }
-    return;
+  } else {
+    for (const std::string& id : changes_.departed) Attach(id);
+    for (const std::string& id : changes_.ending_teleport) Attach(id);
   }
-  for (const std::string& id : changes_.departed) Attach(id);
-  for (const std::string& id : changes_.ending_teleport) Attach(id);
+  times_.after_step_s += Seconds(Clock::now() - start);
 }
 
 void AgentController::Step() {

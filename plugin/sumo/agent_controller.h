@@ -118,6 +118,15 @@ struct ControllerSummary {
   std::map<std::string, long> agent_steps_by_model, interventions_by_model, free_road_steps_by_model;
 };
 
+// Wall time the controller spent by phase, summed over steps, in seconds (`aida-sumo bench` reports it per
+// vehicle-step). Reading includes reporting the previous step to the step callback.
+struct ControllerTimes {
+  double read_s = 0;        // BeforeStep: speeds and leaders from the traffic
+  double agents_s = 0;      // BeforeStep: the agents observe and act; limits, envelope, free-road law
+  double command_s = 0;     // BeforeStep: the speed commands to the traffic
+  double after_step_s = 0;  // AfterStep: contacts, arrivals, teleports, departures
+};
+
 class AgentController {
  public:
   // Loads every model named by the options and by the vTypes of `traffic`; InputError naming the vType and
@@ -138,6 +147,7 @@ class AgentController {
   // The loaded models: file and contents, in the order they were first needed.
   std::vector<std::pair<std::string, const model_io::ModelFile*>> models() const;
   const ControllerSummary& summary() const;
+  const ControllerTimes& times() const { return times_; }
   std::size_t num_controlled() const { return vehicles_.size(); }
   // True when `vehicle` is driven by an agent now.
   bool controls(const std::string& vehicle) const { return index_.count(vehicle) > 0; }
@@ -213,6 +223,7 @@ class AgentController {
   std::optional<SafetyEnvelope> envelope_;
   mutable ControllerSummary summary_;  // the per-model maps are filled from models_ by summary()
   double speed_sum_mps_ = 0;
+  ControllerTimes times_;
 };
 
 }  // namespace aida::sumo

@@ -10,6 +10,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +98,7 @@ class BenchRun final : public SteppedRun {
     for (int s = 0; s < steps; ++s) {
       const bool timed_step = s > 0;
       if (timed_step) cost.vehicle_steps += session_.VehicleCount();
+      const sumo::ControllerTimes phases_before = controller_ ? controller_->times() : sumo::ControllerTimes{};
       const auto start = Clock::now();
       if (controller_) controller_->BeforeStep();
       const auto step_start = Clock::now();
@@ -107,6 +109,12 @@ class BenchRun final : public SteppedRun {
       if (!timed_step) continue;
       timed += Clock::now() - start;
       in_step += step_end - step_start;
+      if (controller_) {
+        const sumo::ControllerTimes& t = controller_->times();
+        const double phases[4] = {t.read_s - phases_before.read_s, t.agents_s - phases_before.agents_s,
+                                  t.command_s - phases_before.command_s, t.after_step_s - phases_before.after_step_s};
+        for (int p = 0; p < 4; ++p) cost.controller_us[p] += 1e6 * phases[p];
+      }
     }
     cost.timed_us = 1e6 * std::chrono::duration<double>(timed).count();
     cost.sumo_step_us = 1e6 * std::chrono::duration<double>(in_step).count();
@@ -141,6 +149,7 @@ class BenchRun final : public SteppedRun {
 // Per vehicle-step of a repetition, in microseconds: in total and within SUMO's step.
 struct RunTime {
   double total_us = 0, sumo_step_us = 0;
+  std::array<double, 4> controller_us{};  // the controller's phases (sumo::ControllerTimes' order)
 };
 
 double Median(std::vector<double> v) {
@@ -196,6 +205,7 @@ int RunBench(const BenchArgs& a) {
         sum[i].timed_us += c.timed_us;
         sum[i].sumo_step_us += c.sumo_step_us;
         sum[i].vehicle_steps += c.vehicle_steps;
+        for (int p = 0; p < 4; ++p) sum[i].controller_us[p] += c.controller_us[p];
       }
       done += steps;
     }
@@ -207,7 +217,9 @@ int RunBench(const BenchArgs& a) {
         dds_totals.payload_bytes += last.payload_bytes;
       }
       const double vehicle_steps = static_cast<double>(std::max(1L, sum[i].vehicle_steps));
-      variants[i].runs.push_back({sum[i].timed_us / vehicle_steps, sum[i].sumo_step_us / vehicle_steps});
+      RunTime t{sum[i].timed_us / vehicle_steps, sum[i].sumo_step_us / vehicle_steps, {}};
+      for (int p = 0; p < 4; ++p) t.controller_us[p] = sum[i].controller_us[p] / vehicle_steps;
+      variants[i].runs.push_back(t);
     }
     fmt::print("  repetition {}/{} done\n", r + 1, a.repetitions);
   }
@@ -240,7 +252,19 @@ int RunBench(const BenchArgs& a) {
                v.model.empty() ? "" : (met ? "ok" : "MISSED"));
     results.push_back({{"variant", v.name}, {"model", v.model}, {"best_us_per_vehicle_step", best.total_us},
                        {"best_sumo_step_us", best.sumo_step_us}, {"median_us_per_vehicle_step", Median(total)}, {"runs_us", total},
-                       {"paired_ratios", ratios}, {"ratio", ratio}, {"fastest_ratio", fastest_ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met}});
+                       {"paired_ratios", ratios}, {"ratio", ratio}, {"fastest_ratio", fastest_ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met},
+                       {"best_controller_us", {{"read", best.controller_us[0]}, {"agents", best.controller_us[1]},
+                                               {"command", best.controller_us[2]}, {"after_step", best.controller_us[3]}}}});
+  }
+  // Where the controller's time goes (fastest repetition): reading and commanding are libsumo calls, the
+  // same for every model; "agents" is the models' own work (with limits, envelope and free-road law).
+  fmt::print("  controller, us per vehicle-step (fastest repetition):\n  {:<10} {:>14} {:>10} {:>12} {:>15}\n", "variant",
+             "reading SUMO", "agents", "commanding", "after the step");
+  for (const Variant& v : variants) {
+    if (v.model.empty()) continue;
+    const RunTime best = fastest(v);
+    fmt::print("  {:<10} {:>14.3f} {:>10.3f} {:>12.3f} {:>15.3f}\n", v.name, best.controller_us[0], best.controller_us[1],
+               best.controller_us[2], best.controller_us[3]);
   }
   if (variants.back().dds) {
     // One sample per vehicle-step: samples per second of simulation wall time (fastest run).
