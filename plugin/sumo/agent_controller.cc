@@ -265,19 +265,23 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 void AgentController::BeforeStep() {
   const auto read_start = Clock::now();
   const double time_s = traffic_.time_s();
-  // Phase 1: read every vehicle's speed from SUMO and report the outcome of the previous step; then the
+  // Phase 1: read every vehicle's speed from SUMO, report the outcome of the previous step, then read the
   // leaders (a controlled leader's speed comes from this table: one simulator lookup less per vehicle).
+  speeds_read_.clear();
+  for (const Vehicle& v : vehicles_) speeds_read_.push_back(traffic_.Speed(v.id));
+  const auto report_start = Clock::now();
   std::vector<std::string> vanished;
-  for (Vehicle& v : vehicles_) {
-    const std::optional<double> speed = traffic_.Speed(v.id);
-    if (!speed) {
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& v = vehicles_[i];
+    if (!speeds_read_[i]) {
       vanished.push_back(v.id);  // removed behind our back (e.g. by the embedding program)
       continue;
     }
-    if (v.commanded) Report(v, *speed);
-    v.speed_mps = *speed;
+    if (v.commanded) Report(v, *speeds_read_[i]);
+    v.speed_mps = *speeds_read_[i];
   }
   for (const std::string& id : vanished) Release(id, &ControllerSummary::released_vanished, "vanished");
+  const auto leaders_start = Clock::now();
   for (Vehicle& v : vehicles_) {
     // The envelope needs the leader as far as the follower's stopping distance, which may exceed 60 m.
     const double lookahead_m =
@@ -324,7 +328,8 @@ void AgentController::BeforeStep() {
   const auto command_start = Clock::now();
   for (const Vehicle& v : vehicles_) traffic_.SetSpeed(v.id, v.commanded_mps);
   const auto end = Clock::now();
-  times_.read_s += Seconds(agents_start - read_start);
+  times_.read_s += Seconds(report_start - read_start) + Seconds(agents_start - leaders_start);
+  times_.report_s += Seconds(leaders_start - report_start);
   times_.agents_s += Seconds(command_start - agents_start);
   times_.command_s += Seconds(end - command_start);
 }

@@ -119,9 +119,10 @@ struct ControllerSummary {
 };
 
 // Wall time the controller spent by phase, summed over steps, in seconds (`aida-sumo bench` reports it per
-// vehicle-step). Reading includes reporting the previous step to the step callback.
+// vehicle-step).
 struct ControllerTimes {
   double read_s = 0;        // BeforeStep: speeds and leaders from the traffic
+  double report_s = 0;      // BeforeStep: the previous step's outcome, to the summary and the step callback
   double agents_s = 0;      // BeforeStep: the agents observe and act; limits, envelope, free-road law
   double command_s = 0;     // BeforeStep: the speed commands to the traffic
   double after_step_s = 0;  // AfterStep: contacts, arrivals, teleports, departures
@@ -224,6 +225,7 @@ class AgentController {
   mutable ControllerSummary summary_;  // the per-model maps are filled from models_ by summary()
   double speed_sum_mps_ = 0;
   ControllerTimes times_;
+  std::vector<std::optional<double>> speeds_read_;  // this step's speed per vehicles_ entry, none when vanished (capacity kept)
 };
 
 }  // namespace aida::sumo

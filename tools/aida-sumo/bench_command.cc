@@ -39,6 +39,7 @@ struct BenchArgs {
 };
 
 constexpr int kLanes = 4;
+constexpr int kPhases = 5;  // the controller's phases, in sumo::ControllerTimes' order
 constexpr double kSpacing_m = 24, kSegment_m = 500;
 
 // The IDM every variant uses: SUMO's vType attributes and our model file share these values.
@@ -111,9 +112,10 @@ class BenchRun final : public SteppedRun {
       in_step += step_end - step_start;
       if (controller_) {
         const sumo::ControllerTimes& t = controller_->times();
-        const double phases[4] = {t.read_s - phases_before.read_s, t.agents_s - phases_before.agents_s,
-                                  t.command_s - phases_before.command_s, t.after_step_s - phases_before.after_step_s};
-        for (int p = 0; p < 4; ++p) cost.controller_us[p] += 1e6 * phases[p];
+        const double phases[kPhases] = {t.read_s - phases_before.read_s, t.report_s - phases_before.report_s,
+                                        t.agents_s - phases_before.agents_s, t.command_s - phases_before.command_s,
+                                        t.after_step_s - phases_before.after_step_s};
+        for (int p = 0; p < kPhases; ++p) cost.controller_us[p] += 1e6 * phases[p];
       }
     }
     cost.timed_us = 1e6 * std::chrono::duration<double>(timed).count();
@@ -149,7 +151,7 @@ class BenchRun final : public SteppedRun {
 // Per vehicle-step of a repetition, in microseconds: in total and within SUMO's step.
 struct RunTime {
   double total_us = 0, sumo_step_us = 0;
-  std::array<double, 4> controller_us{};  // the controller's phases (sumo::ControllerTimes' order)
+  std::array<double, kPhases> controller_us{};  // the controller's phases (sumo::ControllerTimes' order)
 };
 
 double Median(std::vector<double> v) {
@@ -205,7 +207,7 @@ int RunBench(const BenchArgs& a) {
         sum[i].timed_us += c.timed_us;
         sum[i].sumo_step_us += c.sumo_step_us;
         sum[i].vehicle_steps += c.vehicle_steps;
-        for (int p = 0; p < 4; ++p) sum[i].controller_us[p] += c.controller_us[p];
+        for (int p = 0; p < kPhases; ++p) sum[i].controller_us[p] += c.controller_us[p];
       }
       done += steps;
     }
@@ -218,7 +220,7 @@ int RunBench(const BenchArgs& a) {
       }
       const double vehicle_steps = static_cast<double>(std::max(1L, sum[i].vehicle_steps));
       RunTime t{sum[i].timed_us / vehicle_steps, sum[i].sumo_step_us / vehicle_steps, {}};
-      for (int p = 0; p < 4; ++p) t.controller_us[p] = sum[i].controller_us[p] / vehicle_steps;
+      for (int p = 0; p < kPhases; ++p) t.controller_us[p] = sum[i].controller_us[p] / vehicle_steps;
       variants[i].runs.push_back(t);
     }
     fmt::print("  repetition {}/{} done\n", r + 1, a.repetitions);
@@ -253,18 +255,19 @@ int RunBench(const BenchArgs& a) {
     results.push_back({{"variant", v.name}, {"model", v.model}, {"best_us_per_vehicle_step", best.total_us},
                        {"best_sumo_step_us", best.sumo_step_us}, {"median_us_per_vehicle_step", Median(total)}, {"runs_us", total},
                        {"paired_ratios", ratios}, {"ratio", ratio}, {"fastest_ratio", fastest_ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met},
-                       {"best_controller_us", {{"read", best.controller_us[0]}, {"agents", best.controller_us[1]},
-                                               {"command", best.controller_us[2]}, {"after_step", best.controller_us[3]}}}});
+                       {"best_controller_us", {{"read", best.controller_us[0]}, {"report", best.controller_us[1]}, {"agents", best.controller_us[2]},
+                                               {"command", best.controller_us[3]}, {"after_step", best.controller_us[4]}}}});
   }
   // Where the controller's time goes (fastest repetition): reading and commanding are libsumo calls, the
-  // same for every model; "agents" is the models' own work (with limits, envelope and free-road law).
-  fmt::print("  controller, us per vehicle-step (fastest repetition):\n  {:<10} {:>14} {:>10} {:>12} {:>15}\n", "variant",
-             "reading SUMO", "agents", "commanding", "after the step");
+  // same for every model; reporting feeds the summary and the step stream (DDS with --dds); "agents" is the
+  // models' own work (with limits, envelope and free-road law).
+  fmt::print("  controller, us per vehicle-step (fastest repetition):\n  {:<10} {:>14} {:>10} {:>10} {:>12} {:>15}\n", "variant",
+             "reading SUMO", "reporting", "agents", "commanding", "after the step");
   for (const Variant& v : variants) {
     if (v.model.empty()) continue;
     const RunTime best = fastest(v);
-    fmt::print("  {:<10} {:>14.3f} {:>10.3f} {:>12.3f} {:>15.3f}\n", v.name, best.controller_us[0], best.controller_us[1],
-               best.controller_us[2], best.controller_us[3]);
+    fmt::print("  {:<10} {:>14.3f} {:>10.3f} {:>10.3f} {:>12.3f} {:>15.3f}\n", v.name, best.controller_us[0], best.controller_us[1],
+               best.controller_us[2], best.controller_us[3], best.controller_us[4]);
   }
   if (variants.back().dds) {
     // One sample per vehicle-step: samples per second of simulation wall time (fastest run).

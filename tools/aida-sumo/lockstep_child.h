@@ -17,7 +17,7 @@ namespace aida::sumo_cli {
 struct BlockCost {
   double timed_us = 0;      // wall time of the timed part of the steps
   double sumo_step_us = 0;  // of which within SUMO's own step
-  double controller_us[4] = {0, 0, 0, 0};  // of which in the controller's phases (sumo::ControllerTimes' order)
+  double controller_us[5] = {0, 0, 0, 0, 0};  // of which in the controller's phases (sumo::ControllerTimes' order)
   long vehicle_steps = 0;   // vehicles summed over the steps
   long samples = 0, dropped_samples = 0, payload_bytes = 0;
 };
