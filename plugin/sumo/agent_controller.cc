@@ -93,6 +93,7 @@ void AgentController::Attach(const std::string& id) {
   v.max_accel_mps2 = limits.accel_mps2;
   v.decel_mps2 = limits.decel_mps2;
   v.min_gap_m = limits.min_gap_m;
+  v.tau_s = limits.tau_s;
   v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, limits.emergency_decel_mps2);
   v.limits.decel_mps2 = options_.envelope_assumes_emergency ? v.limits.emergency_decel_mps2 : v.decel_mps2;
   traffic_.SetModes(id, options_.speed_mode, options_.lane_change_mode);
@@ -185,9 +186,17 @@ const AgentController::Vehicle* AgentController::ControlledLeader(Vehicle& v) co
   return &vehicles_[it->second];
 }
 
+double AgentController::FreeRoadLookahead(const Vehicle& v) const {
+  if (v.max_accel_mps2 <= 0 || v.decel_mps2 <= 0) return 0;
+  return 2 * models::IdmDesiredGap(v.speed_mps, -v.speed_mps, v.tau_s, v.min_gap_m, v.max_accel_mps2, v.decel_mps2);
+}
+
 double AgentController::FreeRoadAcceleration(const Vehicle& v) const {
   constexpr double kMinDesiredSpeed_mps = 0.1;  // a lane closed to the vehicle (limit 0): brake, do not divide by 0
-  return models::IdmFreeRoadAcceleration(v.speed_mps, std::max(kMinDesiredSpeed_mps, traffic_.DesiredSpeed(v.id)), v.max_accel_mps2);
+  const double v0_mps = std::max(kMinDesiredSpeed_mps, traffic_.DesiredSpeed(v.id));
+  if (v.leader.empty() || FreeRoadLookahead(v) <= 0) return models::IdmFreeRoadAcceleration(v.speed_mps, v0_mps, v.max_accel_mps2);
+  return models::IdmAcceleration(v.speed_mps, v.leader_gap_m, v.leader_speed_mps - v.speed_mps, v0_mps, v.tau_s, v.min_gap_m,
+                                 v.max_accel_mps2, v.decel_mps2);
 }
 
 void AgentController::Command(Vehicle& v, double accel_mps2, double time_s) {
@@ -284,8 +293,9 @@ void AgentController::BeforeStep() {
   const auto leaders_start = Clock::now();
   for (Vehicle& v : vehicles_) {
     // The envelope needs the leader as far as the follower's stopping distance, which may exceed 60 m.
-    const double lookahead_m =
-        envelope_ ? std::max(features::kNoLeadGap_m, envelope_->LookaheadDistance(v.limits, v.speed_mps, v.max_accel_mps2)) : features::kNoLeadGap_m;
+    double lookahead_m = features::kNoLeadGap_m;
+    if (envelope_) lookahead_m = std::max(lookahead_m, envelope_->LookaheadDistance(v.limits, v.speed_mps, v.max_accel_mps2));
+    if (models_[v.model].free_road_law) lookahead_m = std::max(lookahead_m, FreeRoadLookahead(v));
     const LeaderReading leader = traffic_.Leader(v.id, lookahead_m, v.min_gap_m);
     const double gap_m = leader.gap_m;
     if (leader.id.empty() || gap_m > lookahead_m) {

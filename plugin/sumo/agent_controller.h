@@ -71,9 +71,13 @@ struct ControllerOptions {
   // With no leader within the observation's 60 m, a learned model (BC, AIDA) is outside the data it was
   // trained on: every training step has a lead within 60 m (DESIGN.md sec. 3), and the no-lead observation
   // (60 m, 0, 0) reads as a lead 60 m ahead at the ego's own speed, so a car at rest stays at rest. With the
-  // free-road law on, such a step is driven by IDM's free-road term a = accel [1 - (v / v_des)^4], with the
-  // vType's accel and v_des = Traffic::DesiredSpeed (SUMO's own drivers' desired speed), while the agent
-  // still observes the step (its belief or recurrent state runs on). IDM agents keep their own free-road term.
+  // free-road law on, such a step is driven by IDM with the vType's accel, decel, minGap and tau and
+  // v_des = Traffic::DesiredSpeed (SUMO's own drivers' desired speed), while the agent still observes the
+  // step (its belief or recurrent state runs on): a = accel [1 - (v / v_des)^4 - (s* / s)^2] behind a leader
+  // farther than 60 m but within twice IDM's desired gap s* behind a standing car, else its free-road term
+  // a = accel [1 - (v / v_des)^4]. Before the leader term, a law-driven car ran into slower traffic at full
+  // speed until the model took over at 60 m (edited AIDA, merging scenario: 29 % of the envelope's
+  // interventions followed within 3 s). IDM agents keep their own free-road term.
   bool free_road_law = true;
 };
 
@@ -164,7 +168,7 @@ class AgentController {
     // This step's members of the fleet and their observations (capacity kept across steps).
     std::vector<models::DriverAgent*> members;
     std::vector<features::CarFollowingObservation> observations;
-    bool free_road_law = false;  // the free-road law drives its vehicles without a leader (not for IDM)
+    bool free_road_law = false;  // the free-road law drives its vehicles without a leader within 60 m (not for IDM)
     long agent_steps = 0, interventions = 0, free_road_steps = 0;  // per model; copied into the summary when it is read
   };
   struct Vehicle {
@@ -175,6 +179,7 @@ class AgentController {
     double max_accel_mps2 = 0;             // the vType's accel
     double decel_mps2 = 0;                 // the vType's decel
     double min_gap_m = 0;                  // the vType's minGap
+    double tau_s = 1;                      // the vType's tau
     EnvelopeVehicle limits;                // the envelope's braking assumption and the vType's emergencyDecel
     AccelerationHistory history;           // the last 3 s, for contacts
     double speed_mps = 0;                  // at the start of this step
@@ -201,7 +206,10 @@ class AgentController {
   // v's leader when it is controlled too (its speed is then in the table), else nullptr.
   const Vehicle* ControlledLeader(Vehicle& v) const;
   double LeaderSpeed(const std::string& leader) const;  // an uncontrolled leader's, from the traffic
-  // IDM's free-road term with the vType's accel and the traffic's desired speed (ControllerOptions::free_road_law).
+  // How far the free-road law looks for a leader: twice IDM's desired gap behind a standing car, where IDM's
+  // interaction term is a quarter of its accel (0 for a vType without accel or decel: the free-road term).
+  double FreeRoadLookahead(const Vehicle& v) const;
+  // The free-road law (ControllerOptions::free_road_law): IDM behind a leader beyond 60 m, else its free-road term.
   double FreeRoadAcceleration(const Vehicle& v) const;
   // The model's acceleration bounded by the vType, then through the envelope: the speed to command.
   void Command(Vehicle& v, double accel_mps2, double time_s);

@@ -256,6 +256,7 @@ VehicleLimits LibsumoTraffic::Limits(const std::string& vehicle) const {
     l.accel_mps2 = libsumo::Vehicle::getAccel(vehicle);
     l.decel_mps2 = libsumo::Vehicle::getDecel(vehicle);
     l.emergency_decel_mps2 = libsumo::Vehicle::getEmergencyDecel(vehicle);
+    l.tau_s = libsumo::Vehicle::getTau(vehicle);
     return l;
   });
 }
@@ -291,16 +292,17 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
 LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m, double min_gap_m) const {
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
     LeaderReading nearest = RouteLeader(vehicle, range_m, min_gap_m);
-    // Of two leaders the one that asks for the lower speed now: the highest speed from which the car could
-    // still stop behind it braking as hard as it would, sqrt(v_leader^2 + 2 decel gap) (a stop line
-    // stands). The nearer is not always it: a stop line 24 m ahead binds before a car 2 m ahead at 10 m/s
-    // only once the car is about 10 m from the line.
+    // Of two leaders the one that asks for the lower speed now (BindingSpeedSquared, with the car's own
+    // decel). The nearer is not always it: a stop line 24 m ahead binds before a car 2 m ahead at 10 m/s
+    // only once the car is about 10 m from the line. Measured (BC-MLP, envelope, seed 8, t = 730-737 s)
+    // before a car in merge order bound at its merge point: a car crawling 0.2-0.8 m behind another read a
+    // merging car at -1.8 m for 7 s instead, and ran into the one ahead.
     // Read only when there are two to compare, each once.
     double decel_mps2 = -1;
     std::optional<double> nearest_sq;
     const auto safe_speed_sq = [&](const LeaderReading& r) {
-      const double leader_mps = r.stop_line ? 0.0 : libsumo::Vehicle::getSpeed(r.id);
-      return leader_mps * leader_mps + 2.0 * decel_mps2 * r.gap_m;
+      const bool needs_speed = !r.stop_line && !InMergeOrderAlongside(r);
+      return BindingSpeedSquared(r, needs_speed ? libsumo::Vehicle::getSpeed(r.id) : 0.0, decel_mps2);
     };
     const auto consider = [&](const LeaderReading& r) {
       if (r.id.empty() || r.gap_m > range_m) return;

@@ -9,6 +9,8 @@
 // vehicle and the call, except Speed, which reports it (the controller releases vanished vehicles).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -23,6 +25,7 @@ struct VehicleLimits {
   double accel_mps2 = 0;            // vType accel
   double decel_mps2 = 0;            // vType decel (comfortable braking)
   double emergency_decel_mps2 = 0;  // vType emergencyDecel (the physical limit)
+  double tau_s = 1;                 // vType tau: the time headway SUMO's own models keep
 };
 
 struct LeaderReading {
@@ -35,6 +38,21 @@ struct LeaderReading {
   // the gap they will have once merged): the vehicle's distance to the merge point. NaN for any other.
   double merge_point_m = std::numeric_limits<double>::quiet_NaN();
 };
+
+// A car in merge order that has not yet fallen behind: its merged gap is negative.
+inline bool InMergeOrderAlongside(const LeaderReading& r) { return r.gap_m < 0 && std::isfinite(r.merge_point_m); }
+
+// How strongly a leader reading binds: the highest speed, squared, from which the car could still stop
+// behind it braking at `decel_mps2`, v^2 = v_leader^2 + 2 decel gap (a stop line stands: v_leader = 0). Of
+// several readings the one with the lowest value binds. A car in merge order still alongside (a negative
+// merged gap) binds at the merge point, as a standing car there, as the envelope takes it
+// (safety_envelope.h); compared by its negative gap it would look the most binding of all and hide a car
+// just ahead on the lane.
+inline double BindingSpeedSquared(const LeaderReading& r, double leader_speed_mps, double decel_mps2) {
+  if (InMergeOrderAlongside(r)) return 2.0 * decel_mps2 * std::max(0.0, r.merge_point_m);
+  const double v_mps = r.stop_line ? 0.0 : leader_speed_mps;
+  return v_mps * v_mps + 2.0 * decel_mps2 * r.gap_m;
+}
 
 struct CollisionReading {
   std::string collider, victim, type;

@@ -39,10 +39,11 @@ class FakeTraffic final : public Traffic {
 
   explicit FakeTraffic(double length_m) : length_m_(length_m) {}
 
-  void AddType(const std::string& id, const std::string& model, double accel = 2.6, double decel = 4.5, double emergency = 9.0) {
+  void AddType(const std::string& id, const std::string& model, double accel = 2.6, double decel = 4.5, double emergency = 9.0,
+               double tau = 1.0) {
     Type t;
     t.model = model;
-    t.limits = {id, "passenger", 2.5, accel, decel, emergency};
+    t.limits = {id, "passenger", 2.5, accel, decel, emergency, tau};
     types_[id] = t;
   }
   // Departs in the next step.
@@ -310,6 +311,45 @@ TEST_F(ControllerCore, WithNoLeaderInRangeTheFreeRoadLawDrivesLearnedModels) {
     const ControllerSummary& summary = controller.summary();
     EXPECT_EQ(summary.free_road_steps_by_model.at(Model("mlp.json")), law ? static_cast<long>(steps["free"].size()) : 0);
     EXPECT_EQ(summary.free_road_steps_by_model.at(Model("idm.json")), 0);
+  }
+}
+
+// Beyond the model's 60 m the free-road law still sees a slower leader, as far as twice IDM's desired gap
+// behind a standing car, and is then IDM with the vType's own accel, decel, minGap and tau and the
+// traffic's desired speed: a = accel [1 - (v / v_des)^4 - (s* / s)^2], s* = minGap + v tau + v (v - v_l) /
+// (2 sqrt(accel decel)). So it slows for traffic ahead instead of handing the model a queue at 60 m. A
+// leader farther ahead than that is not read, and the free-road term drives.
+TEST_F(ControllerCore, BeyondTheModelsRangeTheFreeRoadLawIsIdmWithTheVehiclesOwnParameters) {
+  FakeTraffic traffic(10000);
+  traffic.set_desired_speed(25);
+  constexpr double kAccel = 1.5, kDecel = 2.0, kTau = 1.4, kMinGap = 2.5;  // FakeTraffic's minGap
+  traffic.AddType("bc", Model("mlp.json"), kAccel, kDecel, 9.0, kTau);
+  traffic.AddType("slow", "");
+  AgentController controller(traffic, ControllerOptions{});
+  // The law looks 2 (2.5 + 20 * 1.4 + 20^2 / (2 sqrt(3))) = 292 m ahead at 20 m/s.
+  traffic.Depart("follower", "bc", 1000, 20);
+  traffic.Depart("slow", "slow", 1000 + 4.5 + 150, 5);
+  traffic.Depart("alone", "bc", 5000, 20);
+  traffic.Depart("far", "slow", 5000 + 4.5 + 400, 5);
+  controller.Step();
+  std::map<std::string, std::vector<ControlledStep>> steps;
+  controller.set_step_callback([&](const ControlledStep& s) { steps[*s.vehicle].push_back(s); });
+  for (int step = 0; step < 10; ++step) controller.Step();
+  ASSERT_EQ(steps["follower"].size(), 9u);  // a step is reported when the next reads its outcome
+  for (const ControlledStep& s : steps["follower"]) {
+    EXPECT_TRUE(s.free_road);
+    EXPECT_EQ(*s.leader, "slow");
+    const double v = s.speed_mps - s.commanded_accel_mps2 * 0.1;  // at the step's start
+    EXPECT_LT(s.commanded_accel_mps2, kAccel * (1 - std::pow(v / 25, 4)) - 0.1);  // slowing for the car ahead
+  }
+  // The first step, from the departure state: gap 150 m, v = 20 m/s, leader 5 m/s.
+  const double s_star = kMinGap + 20 * kTau + 20 * 15 / (2 * std::sqrt(kAccel * kDecel));
+  EXPECT_NEAR(steps["follower"][0].commanded_accel_mps2, kAccel * (1 - std::pow(20.0 / 25, 4) - std::pow(s_star / 150, 2)), 1e-9);
+  for (const ControlledStep& s : steps["alone"]) {
+    EXPECT_TRUE(s.free_road);
+    EXPECT_TRUE(s.leader->empty());  // 400 m ahead: beyond 2 s* below 23 m/s
+    const double v = s.speed_mps - s.commanded_accel_mps2 * 0.1;
+    EXPECT_NEAR(s.commanded_accel_mps2, kAccel * (1 - std::pow(v / 25, 4)), 1e-9);
   }
 }
 

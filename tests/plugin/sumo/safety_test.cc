@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "sumo/contacts.h"
 #include "sumo/safety_envelope.h"
+#include "sumo/traffic.h"
 
 namespace aida::sumo {
 namespace {
@@ -38,6 +39,27 @@ TEST(SafetyEnvelope, SafeSpeedIsTheLargestSpeedThatKeepsTheCondition) {
   }
   // A gap already inside the margin behind a stopped leader: stand still.
   EXPECT_EQ(envelope.SafeSpeed(kCar, {3.0, 0.4, 0.0, 4.5}), 0.0);
+}
+
+// Of several leader readings the one with the lowest BindingSpeedSquared binds. A car in merge order still
+// alongside binds at its merge point, standing: a car 0.7 m ahead on the lane binds before one alongside
+// whose merge point is 5 m ahead, though the latter's merged gap (-1.8 m) is the smaller. Without a merge
+// point a negative gap binds at once; a stop line stands whatever the speed passed.
+TEST(SafetyEnvelope, AReadingBindsByTheSpeedItAllowsAndACarInMergeOrderAtItsMergePoint) {
+  constexpr double kDecel = 1.8;
+  LeaderReading ahead{"ahead", 0.7};
+  LeaderReading merging{"merging", -1.8};
+  merging.merge_point_m = 5.0;
+  EXPECT_DOUBLE_EQ(BindingSpeedSquared(ahead, 0.6, kDecel), 0.36 + 2 * kDecel * 0.7);
+  EXPECT_DOUBLE_EQ(BindingSpeedSquared(merging, 0.6, kDecel), 2 * kDecel * 5.0);
+  EXPECT_LT(BindingSpeedSquared(ahead, 0.6, kDecel), BindingSpeedSquared(merging, 0.6, kDecel));
+  merging.merge_point_m = -0.3;  // past the merge point: stop now
+  EXPECT_DOUBLE_EQ(BindingSpeedSquared(merging, 0.6, kDecel), 0.0);
+  const LeaderReading alongside{"alongside", -1.8};  // not in merge order
+  EXPECT_DOUBLE_EQ(BindingSpeedSquared(alongside, 0.6, kDecel), 0.36 - 2 * kDecel * 1.8);
+  EXPECT_LT(BindingSpeedSquared(alongside, 0.6, kDecel), BindingSpeedSquared(ahead, 0.6, kDecel));
+  const LeaderReading line{"foe", 10.0, true};
+  EXPECT_DOUBLE_EQ(BindingSpeedSquared(line, 25.0, kDecel), 2 * kDecel * 10.0);
 }
 
 // A leader in merge order still beside the follower (merged gap < 0): the follower must be able to stop before
