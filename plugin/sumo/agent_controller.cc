@@ -195,7 +195,7 @@ double AgentController::FreeRoadAcceleration(const Vehicle& v) const {
   constexpr double kMinDesiredSpeed_mps = 0.1;  // a lane closed to the vehicle (limit 0): brake, do not divide by 0
   const double v0_mps = std::max(kMinDesiredSpeed_mps, traffic_.DesiredSpeed(v.id));
   if (v.leader.empty() || FreeRoadLookahead(v) <= 0) return models::IdmFreeRoadAcceleration(v.speed_mps, v0_mps, v.max_accel_mps2);
-  return models::IdmAcceleration(v.speed_mps, v.leader_gap_m, v.leader_speed_mps - v.speed_mps, v0_mps, v.tau_s, v.min_gap_m,
+  return models::IdmAcceleration(v.speed_mps, v.bound_gap_m, v.bound_speed_mps - v.speed_mps, v0_mps, v.tau_s, v.min_gap_m,
                                  v.max_accel_mps2, v.decel_mps2);
 }
 
@@ -314,8 +314,15 @@ void AgentController::BeforeStep() {
     v.leader_gap_m = gap_m;
     v.leader_merge_point_m = leader.merge_point_m;
     v.leader_speed_mps = leader.stop_line ? 0.0 : controlled_leader ? controlled_leader->speed_mps : LeaderSpeed(v.leader);
-    v.observation = gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
-                                                   : features::ObserveGap(gap_m, v.speed_mps, v.leader_speed_mps, v.leader_width_m);
+    // What the driver sees: a car in merge order still alongside binds at the merge point, as a standing car
+    // there (BindingSpeedSquared, the envelope's rule). Its negative merged gap is no distance any model has
+    // seen, and IDM reads it as a gap of |gap|: measured (IDM, merging scenario, seed 1, t = 640-644 s), a
+    // car accelerated alongside a merging truck 9 m ahead of it until SUMO's lane change put it into the truck.
+    const bool at_merge_point = InMergeOrderAlongside(leader);
+    v.bound_gap_m = at_merge_point ? std::max(0.0, leader.merge_point_m) : gap_m;
+    v.bound_speed_mps = at_merge_point ? 0.0 : v.leader_speed_mps;
+    v.observation = v.bound_gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
+                                                           : features::ObserveGap(v.bound_gap_m, v.speed_mps, v.bound_speed_mps, v.leader_width_m);
   }
   // Phase 2: the agents of each model observe together; then every agent acts.
   const auto agents_start = Clock::now();
@@ -330,7 +337,7 @@ void AgentController::BeforeStep() {
   for (Model& m : models_) m.fleet->Observe(m.members.data(), m.observations.data(), m.members.size());
   for (Vehicle& v : vehicles_) {
     // No leader within the observation's range (the envelope may have found one farther ahead).
-    v.free_road = models_[v.model].free_road_law && (v.leader.empty() || v.leader_gap_m > features::kNoLeadGap_m);
+    v.free_road = models_[v.model].free_road_law && (v.leader.empty() || v.bound_gap_m > features::kNoLeadGap_m);
     const double accel_mps2 = v.free_road ? FreeRoadAcceleration(v) : v.agent->SampleAcceleration(*v.rng);
     Command(v, accel_mps2, time_s);
   }

@@ -192,6 +192,9 @@ class AgentController {
     double leader_decel_mps2 = 0;
     double leader_since_s = 0, leader_entry_gap_m = 0;  // when the leader became the leader, and its gap then
     double leader_gap_m = 0, leader_speed_mps = 0;  // this step's, also beyond the 60 m observation range
+    // The leader as it binds and as the agent observes it: a car in merge order still alongside is a
+    // standing car at the merge point; any other, the reading itself.
+    double bound_gap_m = 0, bound_speed_mps = 0;
     double leader_merge_point_m = std::numeric_limits<double>::quiet_NaN();  // this step's LeaderReading::merge_point_m
     std::size_t leader_slot = SIZE_MAX;    // the leader's slot in vehicles_ when last found there
     features::CarFollowingObservation observation;
