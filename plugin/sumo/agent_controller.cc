@@ -186,15 +186,22 @@ const AgentController::Vehicle* AgentController::ControlledLeader(Vehicle& v) co
   return &vehicles_[it->second];
 }
 
+namespace {
+// IDM's interaction term needs sqrt(accel decel) > 0.
+bool HasIdmBraking(double accel_mps2, double decel_mps2) { return accel_mps2 > 0 && decel_mps2 > 0; }
+}  // namespace
+
 double AgentController::FreeRoadLookahead(const Vehicle& v) const {
-  if (v.max_accel_mps2 <= 0 || v.decel_mps2 <= 0) return 0;
+  if (!HasIdmBraking(v.max_accel_mps2, v.decel_mps2)) return 0;
   return 2 * models::IdmDesiredGap(v.speed_mps, -v.speed_mps, v.tau_s, v.min_gap_m, v.max_accel_mps2, v.decel_mps2);
 }
 
 double AgentController::FreeRoadAcceleration(const Vehicle& v) const {
   constexpr double kMinDesiredSpeed_mps = 0.1;  // a lane closed to the vehicle (limit 0): brake, do not divide by 0
   const double v0_mps = std::max(kMinDesiredSpeed_mps, traffic_.DesiredSpeed(v.id));
-  if (v.leader.empty() || FreeRoadLookahead(v) <= 0) return models::IdmFreeRoadAcceleration(v.speed_mps, v0_mps, v.max_accel_mps2);
+  if (v.leader.empty() || !HasIdmBraking(v.max_accel_mps2, v.decel_mps2)) {
+    return models::IdmFreeRoadAcceleration(v.speed_mps, v0_mps, v.max_accel_mps2);
+  }
   return models::IdmAcceleration(v.speed_mps, v.bound_gap_m, v.bound_speed_mps - v.speed_mps, v0_mps, v.tau_s, v.min_gap_m,
                                  v.max_accel_mps2, v.decel_mps2);
 }
@@ -314,13 +321,12 @@ void AgentController::BeforeStep() {
     v.leader_gap_m = gap_m;
     v.leader_merge_point_m = leader.merge_point_m;
     v.leader_speed_mps = leader.stop_line ? 0.0 : controlled_leader ? controlled_leader->speed_mps : LeaderSpeed(v.leader);
-    // What the driver sees: a car in merge order still alongside binds at the merge point, as a standing car
-    // there (BindingSpeedSquared, the envelope's rule). Its negative merged gap is no distance any model has
-    // seen, and IDM reads it as a gap of |gap|: measured (IDM, merging scenario, seed 1, t = 640-644 s), a
-    // car accelerated alongside a merging truck 9 m ahead of it until SUMO's lane change put it into the truck.
-    const bool at_merge_point = InMergeOrderAlongside(leader);
-    v.bound_gap_m = at_merge_point ? std::max(0.0, leader.merge_point_m) : gap_m;
-    v.bound_speed_mps = at_merge_point ? 0.0 : v.leader_speed_mps;
+    // What the driver sees is the leader as it binds (BindingGap): a car in merge order still alongside is a
+    // standing car at the merge point. Its negative merged gap is no distance any model has seen, and IDM
+    // reads it as a gap of |gap|: measured (IDM, merging scenario, seed 1, t = 640-644 s), a car accelerated
+    // alongside a merging truck 9 m ahead of it until SUMO's lane change put it into the truck.
+    v.bound_gap_m = BindingGap(leader);
+    v.bound_speed_mps = BindsStanding(leader) ? 0.0 : v.leader_speed_mps;
     v.observation = v.bound_gap_m > features::kNoLeadGap_m ? features::ObserveNoLead(v.speed_mps)
                                                            : features::ObserveGap(v.bound_gap_m, v.speed_mps, v.bound_speed_mps, v.leader_width_m);
   }

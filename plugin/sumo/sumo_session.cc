@@ -301,8 +301,7 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m,
     double decel_mps2 = -1;
     std::optional<double> nearest_sq;
     const auto safe_speed_sq = [&](const LeaderReading& r) {
-      const bool needs_speed = !r.stop_line && !InMergeOrderAlongside(r);
-      return BindingSpeedSquared(r, needs_speed ? libsumo::Vehicle::getSpeed(r.id) : 0.0, decel_mps2);
+      return BindingSpeedSquared(r, BindsStanding(r) ? 0.0 : libsumo::Vehicle::getSpeed(r.id), decel_mps2);
     };
     const auto consider = [&](const LeaderReading& r) {
       if (r.id.empty() || r.gap_m > range_m) return;

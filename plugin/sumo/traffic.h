@@ -42,16 +42,19 @@ struct LeaderReading {
 // A car in merge order that has not yet fallen behind: its merged gap is negative.
 inline bool InMergeOrderAlongside(const LeaderReading& r) { return r.gap_m < 0 && std::isfinite(r.merge_point_m); }
 
+// A reading as it binds the car. A car in merge order still alongside (a negative merged gap) binds at the
+// merge point, as a standing car there, as the envelope takes it (safety_envelope.h): compared by its
+// negative gap it would look the most binding of all and hide a car just ahead on the lane, and no model has
+// seen a negative gap. A stop line stands too; any other reading binds as it is, at its leader's speed.
+inline bool BindsStanding(const LeaderReading& r) { return r.stop_line || InMergeOrderAlongside(r); }
+inline double BindingGap(const LeaderReading& r) { return InMergeOrderAlongside(r) ? std::max(0.0, r.merge_point_m) : r.gap_m; }
+
 // How strongly a leader reading binds: the highest speed, squared, from which the car could still stop
-// behind it braking at `decel_mps2`, v^2 = v_leader^2 + 2 decel gap (a stop line stands: v_leader = 0). Of
-// several readings the one with the lowest value binds. A car in merge order still alongside (a negative
-// merged gap) binds at the merge point, as a standing car there, as the envelope takes it
-// (safety_envelope.h); compared by its negative gap it would look the most binding of all and hide a car
-// just ahead on the lane.
+// behind it braking at `decel_mps2`, v^2 = v_leader^2 + 2 decel gap, at its BindingGap (v_leader = 0 when it
+// BindsStanding; `leader_speed_mps` is then not read). Of several readings the one with the lowest value binds.
 inline double BindingSpeedSquared(const LeaderReading& r, double leader_speed_mps, double decel_mps2) {
-  if (InMergeOrderAlongside(r)) return 2.0 * decel_mps2 * std::max(0.0, r.merge_point_m);
-  const double v_mps = r.stop_line ? 0.0 : leader_speed_mps;
-  return v_mps * v_mps + 2.0 * decel_mps2 * r.gap_m;
+  const double v_mps = BindsStanding(r) ? 0.0 : leader_speed_mps;
+  return v_mps * v_mps + 2.0 * decel_mps2 * BindingGap(r);
 }
 
 struct CollisionReading {

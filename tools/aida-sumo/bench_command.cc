@@ -39,7 +39,11 @@ struct BenchArgs {
 };
 
 constexpr int kLanes = 4;
-constexpr int kPhases = 5;  // the controller's phases, in sumo::ControllerTimes' order
+// The controller's phases (sumo::ControllerTimes), in microseconds, and their names in the JSON.
+std::array<double, kControllerPhases> PhasesUs(const sumo::ControllerTimes& t) {
+  return {1e6 * t.read_s, 1e6 * t.report_s, 1e6 * t.agents_s, 1e6 * t.command_s, 1e6 * t.after_step_s};
+}
+constexpr const char* kPhaseNames[kControllerPhases] = {"read", "report", "agents", "command", "after_step"};
 constexpr double kSpacing_m = 24, kSegment_m = 500;
 
 // The IDM every variant uses: SUMO's vType attributes and our model file share these values.
@@ -99,7 +103,7 @@ class BenchRun final : public SteppedRun {
     for (int s = 0; s < steps; ++s) {
       const bool timed_step = s > 0;
       if (timed_step) cost.vehicle_steps += session_.VehicleCount();
-      const sumo::ControllerTimes phases_before = controller_ ? controller_->times() : sumo::ControllerTimes{};
+      const std::array<double, kControllerPhases> phases_before = PhasesUs(controller_ ? controller_->times() : sumo::ControllerTimes{});
       const auto start = Clock::now();
       if (controller_) controller_->BeforeStep();
       const auto step_start = Clock::now();
@@ -111,11 +115,8 @@ class BenchRun final : public SteppedRun {
       timed += Clock::now() - start;
       in_step += step_end - step_start;
       if (controller_) {
-        const sumo::ControllerTimes& t = controller_->times();
-        const double phases[kPhases] = {t.read_s - phases_before.read_s, t.report_s - phases_before.report_s,
-                                        t.agents_s - phases_before.agents_s, t.command_s - phases_before.command_s,
-                                        t.after_step_s - phases_before.after_step_s};
-        for (int p = 0; p < kPhases; ++p) cost.controller_us[p] += 1e6 * phases[p];
+        const std::array<double, kControllerPhases> phases = PhasesUs(controller_->times());
+        for (int p = 0; p < kControllerPhases; ++p) cost.controller_us[p] += phases[p] - phases_before[p];
       }
     }
     cost.timed_us = 1e6 * std::chrono::duration<double>(timed).count();
@@ -151,8 +152,14 @@ class BenchRun final : public SteppedRun {
 // Per vehicle-step of a repetition, in microseconds: in total and within SUMO's step.
 struct RunTime {
   double total_us = 0, sumo_step_us = 0;
-  std::array<double, kPhases> controller_us{};  // the controller's phases (sumo::ControllerTimes' order)
+  std::array<double, kControllerPhases> controller_us{};  // the controller's phases (PhasesUs)
 };
+
+nlohmann::json PhasesJson(const RunTime& t) {
+  nlohmann::json phases;
+  for (int p = 0; p < kControllerPhases; ++p) phases[kPhaseNames[p]] = t.controller_us[p];
+  return phases;
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -207,7 +214,7 @@ int RunBench(const BenchArgs& a) {
         sum[i].timed_us += c.timed_us;
         sum[i].sumo_step_us += c.sumo_step_us;
         sum[i].vehicle_steps += c.vehicle_steps;
-        for (int p = 0; p < kPhases; ++p) sum[i].controller_us[p] += c.controller_us[p];
+        for (int p = 0; p < kControllerPhases; ++p) sum[i].controller_us[p] += c.controller_us[p];
       }
       done += steps;
     }
@@ -220,7 +227,7 @@ int RunBench(const BenchArgs& a) {
       }
       const double vehicle_steps = static_cast<double>(std::max(1L, sum[i].vehicle_steps));
       RunTime t{sum[i].timed_us / vehicle_steps, sum[i].sumo_step_us / vehicle_steps, {}};
-      for (int p = 0; p < kPhases; ++p) t.controller_us[p] = sum[i].controller_us[p] / vehicle_steps;
+      for (int p = 0; p < kControllerPhases; ++p) t.controller_us[p] = sum[i].controller_us[p] / vehicle_steps;
       variants[i].runs.push_back(t);
     }
     fmt::print("  repetition {}/{} done\n", r + 1, a.repetitions);
@@ -255,8 +262,7 @@ int RunBench(const BenchArgs& a) {
     results.push_back({{"variant", v.name}, {"model", v.model}, {"best_us_per_vehicle_step", best.total_us},
                        {"best_sumo_step_us", best.sumo_step_us}, {"median_us_per_vehicle_step", Median(total)}, {"runs_us", total},
                        {"paired_ratios", ratios}, {"ratio", ratio}, {"fastest_ratio", fastest_ratio}, {"ratio_to", reference.name}, {"target_ratio", v.target}, {"met", met},
-                       {"best_controller_us", {{"read", best.controller_us[0]}, {"report", best.controller_us[1]}, {"agents", best.controller_us[2]},
-                                               {"command", best.controller_us[3]}, {"after_step", best.controller_us[4]}}}});
+                       {"best_controller_us", PhasesJson(best)}});
   }
   // Where the controller's time goes (fastest repetition): reading and commanding are libsumo calls, the
   // same for every model; reporting feeds the summary and the step stream (DDS with --dds); "agents" is the

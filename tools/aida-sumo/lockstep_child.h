@@ -13,11 +13,14 @@
 
 namespace aida::sumo_cli {
 
+// The controller's phases a block's cost is split into (sumo::ControllerTimes' fields, in their order).
+inline constexpr int kControllerPhases = 5;
+
 // What a block of steps cost, as the child measured it. Counters of a publisher are its totals so far.
 struct BlockCost {
   double timed_us = 0;      // wall time of the timed part of the steps
   double sumo_step_us = 0;  // of which within SUMO's own step
-  double controller_us[5] = {0, 0, 0, 0, 0};  // of which in the controller's phases (sumo::ControllerTimes' order)
+  double controller_us[kControllerPhases] = {};  // of which in the controller's phases
   long vehicle_steps = 0;   // vehicles summed over the steps
   long samples = 0, dropped_samples = 0, payload_bytes = 0;
 };
