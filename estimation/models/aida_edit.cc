@@ -52,6 +52,19 @@ Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) {
   return points.leftCols(kept);
 }
 
+Eigen::Matrix3Xd OpeningObservations(const NearCrashRegion& region, int n) {
+  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
+  Eigen::Index k = 0;
+  for (int i = 0; i < n; ++i) {
+    const double gap = region.min_gap_m + (region.max_gap_m - region.min_gap_m) * i / std::max(1, n - 1);
+    for (int j = 0; j < n; ++j) {
+      const double opening = region.min_closing_mps + (region.max_closing_mps - region.min_closing_mps) * j / std::max(1, n - 1);
+      points.col(k++) << gap, opening, features::InverseTimeToCollision(gap, opening, region.lead_width_m);
+    }
+  }
+  return points;
+}
+
 Eigen::Matrix3Xd CloseGapObservations(const NearCrashRegion& region, double close_gap_m, int n) {
   Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
   Eigen::Index k = 0;
@@ -85,7 +98,7 @@ void NearCrashEditOptions::Validate() const {
   Require(std::isfinite(close_gap_m) && close_gap_m >= 0 && close_gap_m <= r.max_gap_m, "the close gap must lie in [0, max_gap] m (0: none)");
   Require(misuse + entry_probability < 1, "the misuse and entry probabilities must sum to less than 1");
   Require(near_crash_bands >= 1 && near_crash_bands <= 10, "the near-crash bands must number 1 to 10");
-  Require((near_crash_bands + 1) * entry_probability < 0.5, "the entry probabilities of the added states must sum to less than 0.5");
+  Require((near_crash_bands + 2) * entry_probability < 0.5, "the entry probabilities of the added states must sum to less than 0.5");
 }
 
 Eigen::VectorXd Widen(const AidaLayout& layout, const Eigen::VectorXd& theta, const AidaLayout& wider, int action_offset) {
@@ -173,7 +186,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   const int S = layout.num_states, A = layout.num_actions;
   const bool close_gap = options.close_gap_m > 0;
   const int B = options.near_crash_bands;
-  const int added = B + (close_gap ? 1 : 0);
+  const int added = B + (close_gap ? 1 : 0) + (options.opening ? 1 : 0);
 
   AidaPlan plan;
   ComputePlan(layout, theta.data(), plan);
@@ -213,10 +226,15 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   if (close_gap) {
     edit.close_gap = FitAddedState(S + B, CloseGapObservations(edit.region, options.close_gap_m, 30), layout, plan, scaling, options.variance_floor);
   }
-  const std::vector<int> states = edit.added_states();
-  std::vector<const AddedState*> added_models;  // in the order of `states`
-  for (const AddedState& band : edit.near_crash) added_models.push_back(&band);
-  if (close_gap) added_models.push_back(&edit.close_gap);
+  if (options.opening) {
+    edit.opening = FitAddedState(S + added - 1, OpeningObservations(edit.region, 60), layout, plan, scaling, options.variance_floor);
+  }
+  const std::vector<int> danger_states = edit.added_states();
+  std::vector<const AddedState*> danger_models;  // in the order of `danger_states`
+  for (const AddedState& band : edit.near_crash) danger_models.push_back(&band);
+  if (close_gap) danger_models.push_back(&edit.close_gap);
+  std::vector<int> states = danger_states;  // every added state
+  if (options.opening) states.push_back(edit.opening.state);
 
   const AidaLayout& wide = edit.layout;
   Eigen::VectorXd& out = edit.parameters = Widen(layout, theta, wide, edit.action_offset);
@@ -241,28 +259,44 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
       } else {
         const int b = static_cast<int>(learned_strongest);
         for (int to = 0; to < S; ++to) out[wide.transition_index(w, s, to)] = theta[layout.transition_index(b, s, to)];
-        const double p_sum = options.misuse + (close_gap ? eps : 0.0);
+        const double p_sum = options.misuse + (added - B) * eps;
         for (const AddedState& band : edit.near_crash) {
           out[wide.transition_index(w, s, band.state)] = added_logit(row_logsumexp(b, s), options.misuse / B, p_sum);
         }
-        if (close_gap) out[wide.transition_index(w, s, edit.close_gap.state)] = added_logit(row_logsumexp(b, s), eps, p_sum);
+        for (int d : states) {
+          if (d >= S + B) out[wide.transition_index(w, s, d)] = added_logit(row_logsumexp(b, s), eps, p_sum);
+        }
       }
     }
-    // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added state.
+    // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added states.
     const double e = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
-    for (const AddedState* d : added_models) {
+    for (const AddedState* d : danger_models) {
       for (int s = 0; s < S; ++s) out[wide.transition_index(w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
       for (int other : states) out[wide.transition_index(w, d->state, other)] = std::log(kFloor);
       out[wide.transition_index(w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
     }
+    // s_o moves as the mixture q_o of the learned states' edited rows.
+    if (options.opening) {
+      Eigen::VectorXd row = Eigen::VectorXd::Zero(wide.num_states);
+      for (int s = 0; s < S; ++s) {
+        Eigen::VectorXd logits(wide.num_states);
+        for (int to = 0; to < wide.num_states; ++to) logits[to] = out[wide.transition_index(w, s, to)];
+        row += edit.opening.escape_target[s] * (logits.array() - LogSumExp<double>(logits)).exp().matrix();
+      }
+      for (int to = 0; to < wide.num_states; ++to) out[wide.transition_index(w, edit.opening.state, to)] = std::log(std::max(row[to], kFloor));
+    }
   }
   const double least_preferred = theta.segment(layout.preference_offset(), S).minCoeff();
   const double initial_logsumexp = LogSumExp<double>(theta.segment(layout.initial_offset(), S));
-  for (int d : states) {
-    out[wide.preference_offset() + d] = least_preferred - options.preference_gap_nats;
-    out[wide.initial_offset() + d] = added_logit(initial_logsumexp, eps, added * eps);
+  for (int d : states) out[wide.initial_offset() + d] = added_logit(initial_logsumexp, eps, added * eps);
+  for (int d : danger_states) out[wide.preference_offset() + d] = least_preferred - options.preference_gap_nats;
+  for (const AddedState* d : danger_models) WriteGaussian(wide, *d, out);
+  if (options.opening) {
+    const Eigen::ArrayXd learned_preferences = theta.segment(layout.preference_offset(), S).array();
+    const double top = learned_preferences.maxCoeff();
+    out[wide.preference_offset() + edit.opening.state] = top + std::log((edit.opening.escape_target.array() * (learned_preferences - top).exp()).sum());
+    WriteGaussian(wide, edit.opening, out);
   }
-  for (const AddedState* d : added_models) WriteGaussian(wide, *d, out);
   return edit;
 }
 

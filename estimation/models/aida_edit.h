@@ -45,6 +45,19 @@
 //                 there is its nearest states', which creep (measured on the merging scenario: 13 of 14
 //                 primary contacts of an edited AIDA were cars creeping at 0.03-0.5 m/s into a standing
 //                 leader); in s_c braking is optimal, so the car holds until the leader pulls away (dv > 0).
+//   opening       optionally a state s_o for a leader pulling away at the region's gaps and speeds: gaps in
+//                 [min_gap, max_gap], opening (dv > 0) at min_closing to max_closing, tau^-1 from them, with no
+//                 boundary (a faster car cutting in close, or pulling away farther ahead). A crash-free dataset has
+//                 few such observations, and without s_o the belief lands on the fastest-closing band, the
+//                 widest Gaussian left (measured on the merging scenario: b = 1.00 in that band for a car 8 m
+//                 behind a leader pulling away at 9 m/s, braking at the emergency brake for 2 s; 787 such
+//                 episodes over 9 seeds). With the region only mirrored (its TTC boundary kept) the band still
+//                 took leaders pulling away at 6-9 m/s 57-60 m ahead (20 episodes on seed 9; the whole box: 0).
+//                 s_o is no danger state: it behaves as the learned states that explain its region, q_o,
+//                   T[w](s_o, .) = sum_s q_o(s) T[w](s, .)   (the edited rows, entry into every added state included),
+//                   log P~(s_o)   = log sum_s q_o(s) P~(s)    (in logits: a log-sum-exp),
+//                 so its expected free energy is (up to the risk term's non-linearity) theirs and the car drives on
+//                 as they would; entry and prior eps as the others.
 // Everything else (learned transitions, preferences, prior, Gaussians, flow) keeps its learned values;
 // the learned probabilities change only by the renormalisation (factors 1 - eps and the added logit).
 #pragma once
@@ -86,6 +99,10 @@ struct NearCrashRegion {
 // points in (gap, closing speed) of which those inside are kept.
 Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n);
 
+// The opening region's grid: gap in [min_gap, max_gap] and opening speed dv in [min_closing, max_closing],
+// n x n points (no boundary).
+Eigen::Matrix3Xd OpeningObservations(const NearCrashRegion& region, int n);
+
 // The close-gap region's grid: gap in [0, close_gap_m] and closing speed in [0, region.min_closing_mps],
 // n x n points.
 Eigen::Matrix3Xd CloseGapObservations(const NearCrashRegion& region, double close_gap_m, int n);
@@ -100,6 +117,7 @@ struct NearCrashEditOptions {
   double misuse = 0.5;              // T[E](s, s*) of a learned state s
   double close_gap_m = 0;           // > 0: add the close-gap state s_c for gaps below this
   int near_crash_bands = 3;         // near-crash states, one per band of closing speed (equal in log closing speed)
+  bool opening = true;              // add the opening state s_o (a leader pulling away at the region's gaps and speeds)
   void Validate() const;            // throws std::invalid_argument naming the option
 };
 
@@ -112,7 +130,7 @@ struct AddedState {
   int state = -1;                  // its index in the edited layout (-1: not added)
   Eigen::Vector3d base_mean;       // mu (base space)
   Eigen::Matrix3d base_covariance;
-  Eigen::VectorXd escape_target;   // q over the learned states
+  Eigen::VectorXd escape_target;   // q over the learned states (s_o's: the states it moves as)
   int num_region_points = 0;       // grid points the moments were computed from
 };
 
@@ -127,7 +145,9 @@ struct NearCrashEdit {
   std::vector<NearCrashRegion> bands;       // their regions
   AddedState close_gap;         // s_c (state S + B) when close_gap_m > 0, else state -1
   double close_gap_m = 0;       // its gap bound (the options')
-  // The added states' indices (the bands', then s_c when added).
+  AddedState opening;           // s_o (the last state) when added, else state -1
+  // The near-crash states' indices (the bands', then s_c when added): the states braking is made optimal in.
+  // s_o is not one of them.
   std::vector<int> added_states() const;
 };
 

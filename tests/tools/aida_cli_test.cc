@@ -241,13 +241,13 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_FALSE(std::filesystem::exists(dir / "inspect-idm"));
 
   // The near-crash edit: an edited model with three near-crash states (bands of closing speed), a close-gap
-  // state (--data: the training gaps' 0.1 % quantile) and an emergency brake, its report, and the edited
-  // model runs through evaluation like any other.
+  // state (--data: the training gaps' 0.1 % quantile), an opening state and an emergency brake, its report,
+  // and the edited model runs through evaluation like any other.
   r = RunAida("edit --grid 8 --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/edited/aida-edited.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("4 learned states + near-crash states 4-6 + close-gap state 7"));
+  EXPECT_THAT(r.output, HasSubstr("4 learned states + near-crash states 4-6 + close-gap state 7 + opening state 8"));
   const model_io::ModelFile edited = model_io::ReadModelFile(dir / "edited/aida-edited.json");
-  EXPECT_EQ(edited.hyperparameters["num_states"], 8);
+  EXPECT_EQ(edited.hyperparameters["num_states"], 9);
   EXPECT_EQ(edited.discretisation.mixture.num_components(), 4);
   EXPECT_DOUBLE_EQ(edited.discretisation.mixture.means[0], -7.0);
   const nlohmann::json report = ReadJsonFile(dir / "edited/aida-edited_edit/edit.json");
@@ -255,6 +255,13 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_GT(report["close_gap"]["gap_m"].get<double>(), 0.0);
   EXPECT_EQ(report["learned"]["learned_parameters_changed"], 0);
   EXPECT_GT(report["near_crash_grid"]["harder_braking_points"].get<int>(), 0);
+  EXPECT_EQ(report["opening"]["state"], 8);
+  EXPECT_GT(report["opening"]["grid_points"].get<int>(), 0);
+  EXPECT_THAT(ReadWholeFile(dir / "edited/aida-edited_edit/policy_grid.csv"), HasSubstr(",3,"));  // the opening grid's rows
+  r = RunAida("edit --grid 8 --no-opening --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/edited-no-opening/m.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(model_io::ReadModelFile(dir / "edited-no-opening/m.json").hyperparameters["num_states"], 8);
+  EXPECT_THAT(r.output, HasSubstr("no opening state (--no-opening)"));
   EXPECT_TRUE(std::filesystem::exists(dir / "edited/aida-edited_edit/policy_grid.png"));
   EXPECT_THAT(ReadWholeFile(dir / "edited/aida-edited_edit/policy_grid.csv"), HasSubstr("expected_accel_after_mps2"));
   r = RunAida("evaluate online --episodes 4 --data " + d + "/ds.aidads --model " + d + "/edited/aida-edited.json --out " + d + "/eval-edited");

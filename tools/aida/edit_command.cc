@@ -6,7 +6,8 @@
 //                     over the near-crash grid before/after and, with --data, how often the edited belief
 //                     enters the near-crash state on the dataset and the action log-likelihood before/after
 //   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*) + b(s_c);
-//                     near_crash is 1 inside the near-crash region, 2 inside the close-gap region
+//                     near_crash is 1 inside the near-crash region, 2 inside the close-gap region; then the
+//                     opening region's grid (a leader pulling away at the region's gaps and speeds) with near_crash 3
 //   policy_grid.png   the same as two heat maps (gnuplot) with the near-crash region's boundary
 #include <fmt/core.h>
 
@@ -160,6 +161,39 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
   }
   g.image_before = image_before.str();
   g.image_after = image_after.str();
+  return g;
+}
+
+// The policy held on the opening region's grid (a leader pulling away at the region's gaps and speeds), for
+// both models: with s_o the edited car should drive on as the learned one did.
+struct OpeningGrid {
+  int points = 0;
+  double mean_accel_before = 0, mean_accel_after = 0, max_abs_change = 0;
+  double mean_opening_belief = 0, mean_danger_belief = 0;  // b(s_o), b(near-crash states)
+};
+
+// Appends its rows to `csv` (policy_grid.csv's columns, near_crash = 3).
+OpeningGrid EvaluateOpeningGrid(const models::AidaLayout& before_layout, const models::AidaPlan& before, const models::NearCrashEdit& edit,
+                                const models::AidaPlan& after, const models::InputScaling& scaling, const Eigen::VectorXd& means_before,
+                                std::string& csv) {
+  OpeningGrid g;
+  const Eigen::Matrix3Xd physical = models::OpeningObservations(edit.region, 20);
+  const std::vector<int> danger_states = edit.added_states();
+  for (Eigen::Index k = 0; k < physical.cols(); ++k) {
+    const Eigen::Vector3d z = (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd);
+    const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
+    const auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
+    const double eb = ExpectedAcceleration(rb.policy, means_before), ea = ExpectedAcceleration(ra.policy, edit.action_means_mps2);
+    g.mean_accel_before += eb;
+    g.mean_accel_after += ea;
+    g.max_abs_change = std::max(g.max_abs_change, std::abs(ea - eb));
+    if (edit.opening.state >= 0) g.mean_opening_belief += ra.belief[edit.opening.state];
+    const double danger = AddedBelief(danger_states, ra.belief);
+    g.mean_danger_belief += danger;
+    csv += fmt::format("{:.4g},{:.4g},{:.5g},3,{:.5g},{:.5g},{:.4g}\n", physical(0, k), physical(1, k), physical(2, k), eb, ea, danger);
+  }
+  g.points = static_cast<int>(physical.cols());
+  for (double* mean : {&g.mean_accel_before, &g.mean_accel_after, &g.mean_opening_belief, &g.mean_danger_belief}) *mean /= std::max(1, g.points);
   return g;
 }
 
@@ -395,7 +429,8 @@ int RunEdit(EditArgs a) {
   models::AidaPlan before, after;
   models::ComputePlan(layout, model.parameters.data(), before);
   models::ComputePlan(edit.layout, edit.parameters.data(), after);
-  const PolicyGrid grid = EvaluateGrid(a, layout, before, edit, after, scaling, d.mixture.means);
+  PolicyGrid grid = EvaluateGrid(a, layout, before, edit, after, scaling, d.mixture.means);
+  const OpeningGrid opening = EvaluateOpeningGrid(layout, before, edit, after, scaling, d.mixture.means, grid.csv);
 
   // Each near-crash band's state: its mean observation in physical units (through the inverse flow) and the
   // probability of the strongest brake with that observation held.
@@ -430,6 +465,13 @@ int RunEdit(EditArgs a) {
                                                               {"mean_expected_accel_after_mps2", grid.close_accel_after},
                                                               {"mean_belief", grid.close_belief}}},
       {"near_crash_bands", bands},
+      {"opening", {{"state", edit.opening.state >= 0 ? nlohmann::json(edit.opening.state) : nlohmann::json()},
+                   {"grid_points", opening.points}, {"hold_steps", kHoldSteps},
+                   {"mean_expected_accel_before_mps2", opening.mean_accel_before},
+                   {"mean_expected_accel_after_mps2", opening.mean_accel_after},
+                   {"max_abs_change_mps2", opening.max_abs_change},
+                   {"mean_opening_belief", opening.mean_opening_belief},
+                   {"mean_near_crash_belief", opening.mean_danger_belief}}},
       {"method", a.method},
       {"demonstration", demonstration_report},
       {"escape_probability_per_action", EscapePerAction(layout.num_states, edit, after)},
@@ -461,9 +503,10 @@ int RunEdit(EditArgs a) {
                demonstration_report["train_loss_first_epoch"].get<double>(), demonstration_report["train_loss_last_epoch"].get<double>(),
                demonstration_report["wall_s"].get<double>());
   }
-  fmt::print("aida edit: {} -> {} ({} learned states + near-crash states {}-{}{}; {} parameters added, {} learned parameters changed)\n",
+  fmt::print("aida edit: {} -> {} ({} learned states + near-crash states {}-{}{}{}; {} parameters added, {} learned parameters changed)\n",
              a.model, a.out, layout.num_states, edit.danger_state, edit.danger_state + static_cast<int>(edit.near_crash.size()) - 1,
              edit.close_gap.state < 0 ? std::string() : fmt::format(" + close-gap state {}", edit.close_gap.state),
+             edit.opening.state < 0 ? std::string() : fmt::format(" + opening state {}", edit.opening.state),
              edit.layout.num_parameters() - layout.num_parameters(),
              report["learned"]["learned_parameters_changed"].get<long>());
   for (const nlohmann::json& band : bands) {
@@ -484,6 +527,12 @@ int RunEdit(EditArgs a) {
              grid.near_crash_points, edit.region.Describe(), kHoldSteps, grid.mean_accel_before, grid.mean_accel_after,
              grid.harder_braking, 100.0 * grid.harder_braking / std::max(1, grid.near_crash_points), grid.mean_danger_belief,
              grid.outside_max_change);
+  fmt::print("  opening grid ({} points, leader pulling away, held {} steps): {}expected accel {:.2f} -> {:.2f} m/s^2 "
+             "(moved by <= {:.2g}), mean b(near-crash states) {:.2f}\n",
+             opening.points, kHoldSteps,
+             edit.opening.state >= 0 ? fmt::format("opening state {}, mean b(s_o) {:.2f}; ", edit.opening.state, opening.mean_opening_belief)
+                                     : std::string("no opening state (--no-opening); "),
+             opening.mean_accel_before, opening.mean_accel_after, opening.max_abs_change, opening.mean_danger_belief);
   if (edit.close_gap.state >= 0) {
     fmt::print("  close-gap state: gaps below {:.2f} m ({}) closing slower than {:.2g} m/s; on the grid ({} points, held {} steps) "
                "expected accel {:.2f} -> {:.2f} m/s^2, mean b(s_c + s*) {:.2f}\n",
@@ -550,6 +599,8 @@ CommandRunner RegisterEdit(CLI::App& app) {
                   "a second added state for gaps below this (m) that are not opening and close slower than --min-closing: the car holds "
                   "instead of creeping; auto: the training split's 0.1 % gap quantile (needs --data), off: none")
       ->capture_default_str();
+  cmd->add_flag("--no-opening{false}", e.opening,
+               "no opening state: a leader pulling away fast at close range is then explained by the fastest-closing near-crash state");
   cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
   cmd->get_option("--max-ttc")->check(aida::cli_checks::FinitePositive());
   cmd->get_option("--min-closing")->check(aida::cli_checks::FinitePositive());

@@ -19,6 +19,7 @@ struct Case {
   NearCrashTrigger trigger = NearCrashTrigger::kTimeToCollision;
   int bands = 3;
   double close_gap_m = 0;
+  bool opening = true;
 };
 
 class AidaEditTest : public ::testing::TestWithParam<Case> {
@@ -44,6 +45,7 @@ class AidaEditTest : public ::testing::TestWithParam<Case> {
     options_.region.trigger = GetParam().trigger;
     options_.near_crash_bands = GetParam().bands;
     options_.close_gap_m = GetParam().close_gap_m;
+    options_.opening = GetParam().opening;
     edit_ = EditForNearCrash(layout_, theta_, scaling_, means_, options_);
     ComputePlan(layout_, theta_.data(), before_);
     ComputePlan(edit_.layout, edit_.parameters.data(), after_);
@@ -66,7 +68,7 @@ class AidaEditTest : public ::testing::TestWithParam<Case> {
 TEST_P(AidaEditTest, EveryLearnedParameterIsKeptBitForBit) {
   const int S = layout_.num_states, D = layout_.obs_dim, off = edit_.action_offset;
   const AidaLayout& w = edit_.layout;
-  ASSERT_EQ(w.num_states, S + static_cast<int>(edit_.added_states().size()));
+  ASSERT_EQ(w.num_states, S + static_cast<int>(edit_.added_states().size()) + (GetParam().opening ? 1 : 0));
   ASSERT_EQ(w.num_actions, layout_.num_actions + off);
   ASSERT_EQ(edit_.parameters.size(), w.num_parameters());
   for (int a = 0; a < layout_.num_actions; ++a) {
@@ -89,13 +91,17 @@ TEST_P(AidaEditTest, TheEditsProbabilitiesAreThoseSpecified) {
   const std::vector<int> added = edit_.added_states();
   const int bands = GetParam().bands;
   ASSERT_EQ(static_cast<int>(added.size()), bands + (GetParam().close_gap_m > 0 ? 1 : 0));
-  ASSERT_EQ(edit_.layout.num_states, S + static_cast<int>(added.size()));
-  const double eps = options_.entry_probability, n = static_cast<double>(added.size());
+  const int opening = edit_.opening.state;
+  ASSERT_EQ(opening >= 0, GetParam().opening);
+  std::vector<int> every_added = added;
+  if (opening >= 0) every_added.push_back(opening);
+  ASSERT_EQ(edit_.layout.num_states, S + static_cast<int>(every_added.size()));
+  const double eps = options_.entry_probability, n = static_cast<double>(every_added.size());
   const double m_min = edit_.action_means_mps2.minCoeff();
   for (int a = 0; a < layout_.num_actions; ++a) {
     const Eigen::MatrixXd& t = after_.transition[a + off];
     for (int s = 0; s < S; ++s) {
-      for (int d : added) EXPECT_NEAR(t(s, d), eps, 1e-12);
+      for (int d : every_added) EXPECT_NEAR(t(s, d), eps, 1e-12);
       // The learned rows are scaled by 1 - n eps, nothing else.
       for (int to = 0; to < S; ++to) EXPECT_NEAR(t(s, to), (1 - n * eps) * before_.transition[a](s, to), 1e-12);
     }
@@ -103,12 +109,26 @@ TEST_P(AidaEditTest, TheEditsProbabilitiesAreThoseSpecified) {
     // never into another added state.
     for (int d : added) {
       EXPECT_NEAR(1 - t(d, d), options_.max_escape * std::max(0.0, means_[a] / m_min), 1e-9);
-      for (int other : added) {
+      for (int other : every_added) {
         if (other != d) {
           EXPECT_LT(t(d, other), 1e-9);
         }
       }
     }
+  }
+  // s_o moves as the mixture q_o of the learned states' edited rows, under every action (E included), and
+  // its preference is their q_o-mixture.
+  if (opening >= 0) {
+    const Eigen::VectorXd& q = edit_.opening.escape_target;
+    ASSERT_EQ(q.size(), S);
+    EXPECT_NEAR(q.sum(), 1.0, 1e-12);
+    for (int w = 0; w < edit_.layout.num_actions; ++w) {
+      const Eigen::MatrixXd& t = after_.transition[w];
+      const Eigen::RowVectorXd mixture = q.transpose() * t.topRows(S);
+      for (int to = 0; to < edit_.layout.num_states; ++to) EXPECT_NEAR(t(opening, to), std::max(mixture[to], 1e-12), 1e-12) << "action " << w;
+    }
+    EXPECT_NEAR(std::exp(after_.log_preference[opening]), q.dot(after_.log_preference.head(S).array().exp().matrix()), 1e-12);
+    EXPECT_NEAR(after_.initial[opening], eps, 1e-12);
   }
   if (off > 0) {
     EXPECT_DOUBLE_EQ(edit_.action_means_mps2[0], -options_.emergency_brake_mps2);
@@ -125,7 +145,11 @@ TEST_P(AidaEditTest, TheEditsProbabilitiesAreThoseSpecified) {
     EXPECT_NEAR(after_.log_preference[d] - after_.log_preference.head(S).minCoeff(), -options_.preference_gap_nats, 1e-9);
     EXPECT_NEAR(after_.initial[d], eps, 1e-12);
   }
-  EXPECT_NEAR(after_.log_preference.head(S).minCoeff(), least_preferred, 1e-3);
+  // The learned preferences keep their ratios: each log P~(s) moves by log(1 - sum over the added states of P~(d)).
+  double added_mass = 0;
+  for (int d : every_added) added_mass += std::exp(after_.log_preference[d]);
+  for (int s = 0; s < S; ++s) EXPECT_NEAR(after_.log_preference[s] - before_.log_preference[s], std::log(1 - added_mass), 1e-9) << "state " << s;
+  EXPECT_NEAR(after_.log_preference.head(S).minCoeff() - std::log(1 - added_mass), least_preferred, 1e-9);
 }
 
 // The bands split the near-crash region's closing speeds into B ranges of equal log width, each its
@@ -186,6 +210,43 @@ TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepT
   }
 }
 
+// A leader pulling away at the region's gaps and speeds: with s_o
+// the belief stays out of the near-crash states and s_o's policy is that of the belief q_o over the
+// learned states it moves as; without s_o, held on the same grid, the near-crash states take more of it.
+TEST_P(AidaEditTest, ALeaderPullingAwayFastIsNoNearCrash) {
+  const Eigen::Matrix3Xd grid = OpeningObservations(edit_.region, 25);
+  ASSERT_GT(grid.cols(), 100);
+  EXPECT_TRUE((grid.row(1).array() > 0).all() && (grid.row(2).array() > 0).all());  // opening: dv > 0, tau^-1 > 0
+  NearCrashEditOptions without = options_;
+  without.opening = false;
+  const NearCrashEdit plain = EditForNearCrash(layout_, theta_, scaling_, means_, without);
+  AidaPlan plain_plan;
+  ComputePlan(plain.layout, plain.parameters.data(), plain_plan);
+  double danger_with = 0, danger_without = 0;
+  for (Eigen::Index k = 0; k < grid.cols(); ++k) {
+    const Eigen::Vector3d z = (grid.col(k) - scaling_.mean).cwiseQuotient(scaling_.sd);
+    const auto with_opening = RespondToHeldObservation(edit_.layout, after_, z, 10);
+    const auto without_opening = RespondToHeldObservation(plain.layout, plain_plan, z, 10);
+    for (int d : edit_.added_states()) danger_with += with_opening.belief[d] / static_cast<double>(grid.cols());
+    for (int d : plain.added_states()) danger_without += without_opening.belief[d] / static_cast<double>(grid.cols());
+  }
+  if (!GetParam().opening) return;
+  EXPECT_LT(danger_with, 0.1);
+  EXPECT_GT(danger_without, danger_with);
+  const int S = layout_.num_states, o = edit_.opening.state;
+  Eigen::VectorXd mixed = Eigen::VectorXd::Zero(edit_.layout.num_states);
+  mixed.head(S) = edit_.opening.escape_target;
+  const auto softmax = [](Eigen::VectorXd v) {
+    v = (v.array() - v.maxCoeff()).exp().matrix();
+    return Eigen::VectorXd(v / v.sum());
+  };
+  const Eigen::VectorXd own = softmax(after_.q1().row(o).transpose()), of_mixture = softmax(after_.q1().transpose() * mixed);
+  EXPECT_LT((own - of_mixture).cwiseAbs().maxCoeff(), 0.05) << own.transpose() << " vs " << of_mixture.transpose();
+  if (edit_.action_offset > 0) {
+    EXPECT_LT(own[0], 1e-3);  // no emergency brake
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaEditTest,
                          ::testing::Values(Case{CovarianceType::kFull, 0, 0.0}, Case{CovarianceType::kFull, 0, 7.0},
                                            Case{CovarianceType::kDiagonal, 0, 7.0}, Case{CovarianceType::kFull, 5, 7.0},
@@ -193,13 +254,14 @@ INSTANTIATE_TEST_SUITE_P(Layouts, AidaEditTest,
                                            Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kTimeToCollision, 3, 2.5},
                                            Case{CovarianceType::kDiagonal, 0, 0.0, NearCrashTrigger::kTimeToCollision, 3, 2.5},
                                            Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kRequiredDeceleration},
-                                           Case{CovarianceType::kDiagonal, 0, 7.0, NearCrashTrigger::kRequiredDeceleration}),
+                                           Case{CovarianceType::kDiagonal, 0, 7.0, NearCrashTrigger::kRequiredDeceleration},
+                                           Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kTimeToCollision, 3, 2.5, false}),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            const Case& c = param_info.param;
                            return std::string(c.covariance == CovarianceType::kFull ? "Full" : "Diagonal") + "Flow" +
                                   std::to_string(c.flow_hidden) + (c.emergency_brake_mps2 > 0 ? "Emergency" : "Learned") +
                                   (c.trigger == NearCrashTrigger::kTimeToCollision ? "Ttc" : "Drac") + std::to_string(c.bands) + "Bands" +
-                                  (c.close_gap_m > 0 ? "CloseGap" : "");
+                                  (c.close_gap_m > 0 ? "CloseGap" : "") + (c.opening ? "" : "NoOpening");
                          });
 
 TEST(AidaEdit, RefusesWhatItCannotEdit) {
