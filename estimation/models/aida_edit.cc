@@ -38,32 +38,30 @@ std::string NearCrashRegion::Describe() const {
                                                        : fmt::format("DRAC >= {:.3g} m/s^2", min_drac_mps2);
 }
 
-Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) {
+namespace {
+
+// (gap, rel_speed, tau^-1) on an n x n grid of gaps [min_gap, max_gap] and speeds [min_closing, max_closing]
+// with rel_speed = sign * speed, keeping only the points inside the region when `inside_only`.
+Eigen::Matrix3Xd GapSpeedGrid(const NearCrashRegion& region, int n, double sign, bool inside_only) {
   Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
   Eigen::Index kept = 0;
   for (int i = 0; i < n; ++i) {
     const double gap = region.min_gap_m + (region.max_gap_m - region.min_gap_m) * i / std::max(1, n - 1);
     for (int j = 0; j < n; ++j) {
-      const double closing = region.min_closing_mps + (region.max_closing_mps - region.min_closing_mps) * j / std::max(1, n - 1);
-      if (!region.Contains(gap, -closing)) continue;
-      points.col(kept++) << gap, -closing, features::InverseTimeToCollision(gap, -closing, region.lead_width_m);
+      const double speed = region.min_closing_mps + (region.max_closing_mps - region.min_closing_mps) * j / std::max(1, n - 1);
+      const double rel_speed = sign * speed;
+      if (inside_only && !region.Contains(gap, rel_speed)) continue;
+      points.col(kept++) << gap, rel_speed, features::InverseTimeToCollision(gap, rel_speed, region.lead_width_m);
     }
   }
   return points.leftCols(kept);
 }
 
-Eigen::Matrix3Xd OpeningObservations(const NearCrashRegion& region, int n) {
-  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
-  Eigen::Index k = 0;
-  for (int i = 0; i < n; ++i) {
-    const double gap = region.min_gap_m + (region.max_gap_m - region.min_gap_m) * i / std::max(1, n - 1);
-    for (int j = 0; j < n; ++j) {
-      const double opening = region.min_closing_mps + (region.max_closing_mps - region.min_closing_mps) * j / std::max(1, n - 1);
-      points.col(k++) << gap, opening, features::InverseTimeToCollision(gap, opening, region.lead_width_m);
-    }
-  }
-  return points;
-}
+}  // namespace
+
+Eigen::Matrix3Xd NearCrashObservations(const NearCrashRegion& region, int n) { return GapSpeedGrid(region, n, -1, true); }
+
+Eigen::Matrix3Xd OpeningObservations(const NearCrashRegion& region, int n) { return GapSpeedGrid(region, n, +1, false); }
 
 Eigen::Matrix3Xd CloseGapObservations(const NearCrashRegion& region, double close_gap_m, int n) {
   Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(n) * n);
