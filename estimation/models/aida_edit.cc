@@ -250,7 +250,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   for (int w = 0; w < wide.num_actions; ++w) {
     const int a = w - edit.action_offset;  // the learned action, or -1 for E
     // Into the added states: eps from every learned state under a learned action; E from a learned state:
-    // misuse spread over the bands, eps into s_c, otherwise as the learned strongest brake.
+    // misuse spread over the bands, eps into s_c and s_o, otherwise as the learned strongest brake.
     for (int s = 0; s < S; ++s) {
       if (a >= 0) {
         for (int d : states) out[wide.transition_index(w, s, d)] = added_logit(row_logsumexp(a, s), eps, added * eps);
@@ -261,7 +261,7 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
         for (const AddedState& band : edit.near_crash) {
           out[wide.transition_index(w, s, band.state)] = added_logit(row_logsumexp(b, s), options.misuse / B, p_sum);
         }
-        for (int d : states) {
+        for (int d : states) {  // eps into s_c and s_o (the added states after the bands)
           if (d >= S + B) out[wide.transition_index(w, s, d)] = added_logit(row_logsumexp(b, s), eps, p_sum);
         }
       }
