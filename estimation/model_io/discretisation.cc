@@ -10,11 +10,19 @@ std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.dat
 
 }  // namespace
 
-std::string DiscretisationId(const models::GaussianMixture1d& m, const Normalisation& n) {
+const char* LabelRuleName(models::ActionLabelRule rule) {
+  return rule == models::ActionLabelRule::kNearestMean ? "nearest_mean" : "most_probable";
+}
+
+std::string DiscretisationId(const models::GaussianMixture1d& m, const Normalisation& n, models::ActionLabelRule rule) {
   Fnv1a64 h;
   for (const Eigen::VectorXd* v : {&m.weights, &m.means, &m.variances}) h.Update(v->data(), sizeof(double) * v->size());
   h.Update(n.mean.data(), sizeof(double) * kNumFeatures);
   h.Update(n.sd.data(), sizeof(double) * kNumFeatures);
+  if (rule != models::ActionLabelRule::kMostProbable) {
+    const std::string name = LabelRuleName(rule);
+    h.Update(name.data(), name.size());
+  }
   return h.hex();
 }
 
@@ -24,6 +32,7 @@ nlohmann::json DiscretisationToJson(const Discretisation& d) {
           {"weights", ToVector(d.mixture.weights)},
           {"means_mps2", ToVector(d.mixture.means)},
           {"variances", ToVector(d.mixture.variances)},
+          {"label_rule", LabelRuleName(d.label_rule)},
           {"feature_names", FeatureNames()},
           {"feature_mean", std::vector<double>(d.normalisation.mean.data(), d.normalisation.mean.data() + kNumFeatures)},
           {"feature_sd", std::vector<double>(d.normalisation.sd.data(), d.normalisation.sd.data() + kNumFeatures)},
@@ -52,8 +61,16 @@ Discretisation DiscretisationFromJson(const nlohmann::json& j, const std::string
         !d.normalisation.mean.allFinite() || !(d.normalisation.sd.array() > 0).all()) {
       throw InputError({source, 0, "discretisation"}, "non-finite or non-positive values");
     }
+    if (j.contains("label_rule")) {
+      const std::string rule = j["label_rule"].get<std::string>();
+      if (rule == LabelRuleName(models::ActionLabelRule::kNearestMean)) {
+        d.label_rule = models::ActionLabelRule::kNearestMean;
+      } else if (rule != LabelRuleName(models::ActionLabelRule::kMostProbable)) {
+        throw InputError({source, 0, "discretisation.label_rule"}, "'" + rule + "' is neither most_probable nor nearest_mean");
+      }
+    }
     d.id = j.at("id").get<std::string>();
-    if (d.id != DiscretisationId(d.mixture, d.normalisation)) {
+    if (d.id != DiscretisationId(d.mixture, d.normalisation, d.label_rule)) {
       throw InputError({source, 0, "discretisation.id"}, "id does not match its contents (file edited or corrupted)");
     }
     if (j.contains("bic_curve")) d.bic_curve = j["bic_curve"];

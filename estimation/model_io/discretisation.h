@@ -28,17 +28,20 @@ struct Normalisation {
 struct Discretisation {
   models::GaussianMixture1d mixture;
   Normalisation normalisation;
+  // How a step is labelled (models/action_gmm.h); files written before the rule existed are kMostProbable.
+  models::ActionLabelRule label_rule = models::ActionLabelRule::kMostProbable;
   std::string id;
   nlohmann::json bic_curve;  // candidates and BIC values when K was selected by BIC
+  int Label(double accel_mps2) const { return mixture.Label(accel_mps2, label_rule); }
 };
 
-nlohmann::json DiscretisationToJson(const Discretisation& d);
-Discretisation DiscretisationFromJson(const nlohmann::json& j, const std::string& source);
-std::string DiscretisationId(const models::GaussianMixture1d& m, const Normalisation& n);
+const char* LabelRuleName(models::ActionLabelRule rule);  // "most_probable" | "nearest_mean"
 
 
 nlohmann::json DiscretisationToJson(const Discretisation& d);
 Discretisation DiscretisationFromJson(const nlohmann::json& j, const std::string& source);
-std::string DiscretisationId(const models::GaussianMixture1d& m, const Normalisation& n);
+// The rule enters the hash only when it is not kMostProbable, so files written before it existed keep their id.
+std::string DiscretisationId(const models::GaussianMixture1d& m, const Normalisation& n,
+                             models::ActionLabelRule rule = models::ActionLabelRule::kMostProbable);
 
 }  // namespace aida::model_io

@@ -171,6 +171,12 @@ int GaussianMixture1d::MostProbableComponent(double x) const {
   return best;
 }
 
+int GaussianMixture1d::NearestMeanComponent(double x) const {
+  Eigen::Index best = 0;
+  (means.array() - x).abs().minCoeff(&best);
+  return static_cast<int>(best);
+}
+
 GmmFit FitGaussianMixture(const std::vector<double>& data, int num_components, std::uint64_t seed,
                           const GmmOptions& options) {
   return FitCompressed(Compress(data, options.quantum), num_components, seed, options);

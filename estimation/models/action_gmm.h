@@ -1,6 +1,17 @@
 // Action discretisation (paper Sec. V-B, DESIGN.md sec. 4): a 1-D Gaussian mixture on training
-// accelerations fitted by EM, the number of components chosen by BIC. A step's discrete action is its most
-// probable component; a discrete action maps back to its component mean.
+// accelerations fitted by EM, the number of components chosen by BIC. A step's discrete action is the
+// component with the nearest mean (ActionLabelRule::kNearestMean, the default) or its most probable component
+// (kMostProbable, DESIGN.md's rule and ours until 2026-12-21); a discrete action maps back to its component mean.
+//
+// Why two rules: the paper does not say how a step is labelled, and the most probable component of a
+// mixture with components of unequal width is not monotone in the acceleration: far in a narrow component's
+// tail a wider one is more probable, whatever its mean. Measured on the default data (K = 7 by BIC, means
+// -1.2 .. +0.31 m/s^2): every test step accelerating harder than +1 m/s^2 (356) is labelled with a braking
+// component (means -0.63 and -0.22), and 59 % of those above +0.5 m/s^2; the labels' means miss the recorded
+// accelerations by 0.108 m/s^2 on average against 0.070 with the nearest mean. The nearest mean is monotone
+// and keeps the sign wherever a component of that sign exists. AIDA (seed 0) trained on nearest-mean labels:
+// offline MAE IQM (dense) 0.137 -> 0.109 m/s^2, online ADE IQM (dense, 3 episode seeds) 2.20/2.84/2.04 ->
+// 1.26/1.69/1.41 m (README, "The action labels").
 #pragma once
 
 #include <Eigen/Core>
@@ -8,6 +19,8 @@
 #include <vector>
 
 namespace aida::models {
+
+enum class ActionLabelRule { kMostProbable, kNearestMean };
 
 struct GaussianMixture1d {
   Eigen::VectorXd weights, means, variances;  // per component, sorted by mean
@@ -17,6 +30,11 @@ struct GaussianMixture1d {
   double LogDensity(double x) const;
   // argmax_k w_k N(x; mu_k, var_k)
   int MostProbableComponent(double x) const;
+  // argmin_k |x - mu_k| (the first of equals)
+  int NearestMeanComponent(double x) const;
+  int Label(double x, ActionLabelRule rule) const {
+    return rule == ActionLabelRule::kNearestMean ? NearestMeanComponent(x) : MostProbableComponent(x);
+  }
 };
 
 struct GmmFit {

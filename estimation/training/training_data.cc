@@ -63,7 +63,8 @@ Discretisation FitDiscretisation(const std::vector<const preprocess::Episode*>& 
     d.bic_curve = {{"k", s.candidates}, {"bic", s.bic}, {"best_k", k}, {"subsample", sample.size()}};
   }
   d.mixture = models::FitGaussianMixture(accel, k, o.seed).mixture;
-  d.id = model_io::DiscretisationId(d.mixture, d.normalisation);
+  d.label_rule = o.label_rule;
+  d.id = model_io::DiscretisationId(d.mixture, d.normalisation, d.label_rule);
   return d;
 }
 
@@ -78,7 +79,7 @@ std::vector<TrainingEpisode> MakeTrainingEpisodes(const std::vector<const prepro
     for (int s = 0; s < e->num_steps(); ++s) {
       for (int k = 0; k < kNumFeatures; ++k) t.features(s, k) = e->steps(s, kDatasetColumns[k]);
       t.accel_mps2[s] = e->steps(s, preprocess::kAccel);
-      t.actions.push_back(discretisation.mixture.MostProbableComponent(t.accel_mps2[s]));
+      t.actions.push_back(discretisation.Label(t.accel_mps2[s]));
     }
     out.push_back(std::move(t));
   }

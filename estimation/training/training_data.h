@@ -24,7 +24,7 @@ struct TrainingEpisode {
   int dataset_episode = 0;
   Eigen::Matrix<double, Eigen::Dynamic, kNumFeatures> features;  // raw (unnormalised), one row per step
   Eigen::VectorXd accel_mps2;
-  std::vector<int> actions;  // most probable mixture component per step
+  std::vector<int> actions;  // the discretisation's label per step (Discretisation::Label)
   int num_steps() const { return static_cast<int>(accel_mps2.size()); }
 };
 
@@ -33,6 +33,9 @@ struct DiscretisationOptions {
   int k_min = 5, k_max = 25;
   int bic_subsample = 20000;  // BIC curve on a seeded subsample; the chosen K is refitted on all data
   std::uint64_t seed = 0;
+  // The nearest mean (models/action_gmm.h): the most probable component labelled every step above +1 m/s^2 of
+  // the default data with a braking action.
+  models::ActionLabelRule label_rule = models::ActionLabelRule::kNearestMean;
 };
 
 // Train-split episodes of `group` (default: the dataset's split group).

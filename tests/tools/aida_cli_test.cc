@@ -197,6 +197,26 @@ void PrepareFollowingDataset(const testing::TempDir& dir) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 
+// `aida discretise`: labels by the nearest mean unless --label most-probable; the rule is written, printed
+// and carried into a trained model; an unknown rule is a usage error.
+TEST(AidaCli, DiscretisesWithTheNearestMeanLabelRuleByDefault) {
+  testing::TempDir dir;
+  const std::string d = dir.path().string();
+  ASSERT_NO_FATAL_FAILURE(PrepareFollowingDataset(dir));
+  RunResult r = RunAida("discretise --label most-probable --data " + d + "/ds.aidads --k 3 --out " + d + "/most.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("labels by most_probable"));
+  EXPECT_EQ(ReadJsonFile(dir / "most.json")["label_rule"], "most_probable");
+  EXPECT_EQ(ReadJsonFile(dir / "disc.json")["label_rule"], "nearest_mean");
+  EXPECT_NE(ReadJsonFile(dir / "most.json")["id"], ReadJsonFile(dir / "disc.json")["id"]);
+  r = RunAida("train -q --model bc-mlp --epochs 2 --data " + d + "/ds.aidads --discretisation " + d + "/disc.json --out " + d + "/mlp.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(model_io::ReadModelFile(dir / "mlp.json").discretisation.label_rule, models::ActionLabelRule::kNearestMean);
+  r = RunAida("discretise --label midpoint --data " + d + "/ds.aidads --k 3 --out " + d + "/bad.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
+}
+
 TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   testing::TempDir dir;
   const std::string d = dir.path().string();

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include <filesystem>
+#include <map>
 #include <ostream>
 
 #include "command.h"
@@ -28,6 +29,7 @@ struct DiscretiseArgs {
   std::string data, out;
   int k = 0, k_min = 5, k_max = 25;
   std::uint64_t seed = 0;
+  models::ActionLabelRule label_rule = models::ActionLabelRule::kNearestMean;
 };
 
 struct TrainArgs {
@@ -90,7 +92,8 @@ training::Discretisation LoadOrFitDiscretisation(const std::string& path, const 
 }
 
 void PrintDiscretisation(const training::Discretisation& d) {
-  fmt::print("  action discretisation {}: K = {} components, means (m/s^2):", d.id, d.mixture.num_components());
+  fmt::print("  action discretisation {}: K = {} components, labels by {}, means (m/s^2):", d.id, d.mixture.num_components(),
+             model_io::LabelRuleName(d.label_rule));
   for (Eigen::Index c = 0; c < d.mixture.num_components(); ++c) fmt::print(" {:.2f}", d.mixture.means[c]);
   fmt::print("\n");
   if (!d.bic_curve.is_null()) {
@@ -118,6 +121,7 @@ int RunDiscretise(const DiscretiseArgs& a) {
   o.k_min = a.k_min;
   o.k_max = a.k_max;
   o.seed = a.seed;
+  o.label_rule = a.label_rule;
   const training::Discretisation d = training::FitDiscretisation(training::TrainEpisodes(dataset), o);
   WriteJsonFile(a.out, model_io::DiscretisationToJson(d), 1);
   PrintDiscretisation(d);
@@ -292,6 +296,13 @@ CommandRunner RegisterDiscretise(CLI::App& app) {
   cmd->add_option("--k-min", a->k_min, "smallest K of the BIC search")->capture_default_str();
   cmd->add_option("--k-max", a->k_max, "largest K of the BIC search")->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of k-means++ and the BIC subsample")->capture_default_str();
+  cmd->add_option("--label", a->label_rule,
+                  "how a step's acceleration is labelled: nearest-mean (the component with the nearest mean: monotone in the "
+                  "acceleration) or most-probable (its most probable component, the rule before 2026-12-21: it can be a wider "
+                  "component of the other sign)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, models::ActionLabelRule>{
+          {"most-probable", models::ActionLabelRule::kMostProbable}, {"nearest-mean", models::ActionLabelRule::kNearestMean}}))
+      ->default_str("nearest-mean");
   cmd->get_option("--k")->check(aida::cli_checks::IntegerIn(1, 100));
   cmd->get_option("--k-min")->check(aida::cli_checks::IntegerIn(1, 100));
   cmd->get_option("--k-max")->check(aida::cli_checks::IntegerIn(1, 100));

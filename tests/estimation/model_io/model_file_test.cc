@@ -111,6 +111,40 @@ TEST_F(CorruptModel, OtherFeatures) {
   ExpectRejected(json_, "other features");
 }
 
+// The label rule is part of the discretisation: written, read back, in the id (so a model trained on one
+// rule's labels refuses the other's discretisation); a file without it (written before it existed) reads as
+// most_probable with its id unchanged.
+TEST(ModelFile, TheLabelRuleIsStoredAndPartOfTheId) {
+  testing::TempDir dir;
+  ModelFile m = SmallMlpModel();
+  const std::string most_probable_id = m.discretisation.id;
+  m.discretisation.label_rule = models::ActionLabelRule::kNearestMean;
+  m.discretisation.id = DiscretisationId(m.discretisation.mixture, m.discretisation.normalisation, m.discretisation.label_rule);
+  EXPECT_NE(m.discretisation.id, most_probable_id);
+  EXPECT_EQ(m.discretisation.Label(0.5), 2);  // nearest mean 0.7
+  WriteModelFile(dir / "m.json", m);
+  const ModelFile back = ReadModelFile(dir / "m.json");
+  EXPECT_EQ(back.discretisation.label_rule, models::ActionLabelRule::kNearestMean);
+  EXPECT_EQ(back.discretisation.id, m.discretisation.id);
+  EXPECT_THROW(RequireDiscretisation(back, SmallDiscretisation(), "m.json"), InputError);
+
+  nlohmann::json j = DiscretisationToJson(SmallDiscretisation());
+  EXPECT_EQ(j["label_rule"], "most_probable");
+  j.erase("label_rule");
+  const Discretisation old = DiscretisationFromJson(j, "old.json");
+  EXPECT_EQ(old.label_rule, models::ActionLabelRule::kMostProbable);
+  EXPECT_EQ(old.id, most_probable_id);
+  j["label_rule"] = "nearest_mean";  // the rule changed without its id
+  EXPECT_THROW(DiscretisationFromJson(j, "edited.json"), InputError);
+  j["label_rule"] = "midpoint";
+  try {
+    DiscretisationFromJson(j, "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("label_rule"));
+  }
+}
+
 TEST(ModelFile, RefusesAnotherDiscretisation) {
   const ModelFile m = SmallMlpModel();
   Discretisation other = SmallDiscretisation();

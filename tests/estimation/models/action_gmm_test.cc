@@ -114,5 +114,26 @@ TEST(GaussianMixture, MostProbableComponentAndDensity) {
   EXPECT_NEAR(m.LogDensity(1.0), std::log(pdf), 1e-12);
 }
 
+// A narrow component beside a wide one of the other sign (the default data's +0.31 m/s^2 sd 0.12 beside
+// -0.22 sd 0.43): far in the narrow one's tail the wide one is the more probable, so the most probable label
+// of a strong acceleration brakes. The nearest mean is monotone and keeps the sign.
+TEST(GaussianMixture, TheNearestMeanLabelIsMonotoneWhereTheMostProbableOneFlipsSign) {
+  GaussianMixture1d m;
+  m.weights = Eigen::Vector2d(0.6, 0.4);
+  m.means = Eigen::Vector2d(-0.22, 0.31);
+  m.variances = Eigen::Vector2d(0.43 * 0.43, 0.12 * 0.12);
+  EXPECT_EQ(m.MostProbableComponent(0.35), 1);
+  EXPECT_EQ(m.MostProbableComponent(1.0), 0);  // +1 m/s^2 labelled with the braking component
+  EXPECT_EQ(m.Label(1.0, ActionLabelRule::kMostProbable), 0);
+  EXPECT_EQ(m.Label(1.0, ActionLabelRule::kNearestMean), 1);
+  int previous = 0;
+  for (double x = -3; x <= 3; x += 0.01) {
+    const int label = m.NearestMeanComponent(x);
+    EXPECT_GE(label, previous) << x;
+    EXPECT_EQ(label, x > 0.045 ? 1 : 0) << x;  // the midpoint of the means
+    previous = label;
+  }
+}
+
 }  // namespace
 }  // namespace aida::models
