@@ -37,7 +37,6 @@ struct Discretisation {
 
 const char* LabelRuleName(models::ActionLabelRule rule);  // "most_probable" | "nearest_mean"
 
-
 nlohmann::json DiscretisationToJson(const Discretisation& d);
 Discretisation DiscretisationFromJson(const nlohmann::json& j, const std::string& source);
 // The rule enters the hash only when it is not kMostProbable, so files written before it existed keep their id.

@@ -106,11 +106,40 @@ double AddedBelief(const std::vector<int>& added_states, const Eigen::VectorXd& 
   return b;
 }
 
-PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layout, const models::AidaPlan& before,
-                        const models::NearCrashEdit& edit, const models::AidaPlan& after, const models::InputScaling& scaling,
-                        const Eigen::VectorXd& means_before) {
+// The learned and the edited model, each holding an observation for kHoldSteps from its prior.
+struct BeforeAndAfter {
+  const models::AidaLayout& before_layout;
+  const models::AidaPlan& before;
+  const Eigen::VectorXd& means_before;
+  const models::NearCrashEdit& edit;
+  const models::AidaPlan& after;
+  const models::InputScaling& scaling;
+  const std::vector<int> danger_states = edit.added_states();
+
+  struct Response {
+    double accel_before_mps2, accel_after_mps2;  // expected accelerations of the held policies
+    double danger_belief;                        // b(near-crash states) of the edited model
+    Eigen::VectorXd belief_after;
+  };
+  // `physical`: (gap, rel_speed, tau^-1).
+  Response Respond(const Eigen::Vector3d& physical) const {
+    const Eigen::Vector3d z = (physical - scaling.mean).cwiseQuotient(scaling.sd);
+    const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
+    auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
+    return {ExpectedAcceleration(rb.policy, means_before), ExpectedAcceleration(ra.policy, edit.action_means_mps2),
+            AddedBelief(danger_states, ra.belief), std::move(ra.belief)};
+  }
+};
+
+// A row of policy_grid.csv; `region`: 0 outside, 1 near-crash, 2 close gap, 3 opening.
+std::string GridRow(double gap_m, double rel_speed_mps, double tau_inv_per_s, int region, const BeforeAndAfter::Response& r) {
+  return fmt::format("{:.4g},{:.4g},{:.5g},{},{:.5g},{:.5g},{:.4g}\n", gap_m, rel_speed_mps, tau_inv_per_s, region, r.accel_before_mps2,
+                     r.accel_after_mps2, r.danger_belief);
+}
+
+PolicyGrid EvaluateGrid(const EditArgs& a, const BeforeAndAfter& held) {
+  const models::NearCrashEdit& edit = held.edit;
   const models::NearCrashRegion& r = edit.region;
-  const std::vector<int> added_states = edit.added_states();
   PolicyGrid g;
   g.csv = "gap_m,rel_speed_mps,tau_inv_per_s,near_crash,expected_accel_before_mps2,expected_accel_after_mps2,danger_belief\n";
   std::ostringstream image_before, image_after;
@@ -119,16 +148,12 @@ PolicyGrid EvaluateGrid(const EditArgs& a, const models::AidaLayout& before_layo
     for (int j = 0; j < a.grid; ++j) {
       const double closing = r.max_closing_mps * j / (a.grid - 1);
       const features::CarFollowingObservation o = features::ObserveGap(gap, 10.0, 10.0 - closing, r.lead_width_m);
-      const Eigen::Vector3d z = scaling.Scale(o);
-      const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
-      const auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
-      const double eb = ExpectedAcceleration(rb.policy, means_before), ea = ExpectedAcceleration(ra.policy, edit.action_means_mps2);
-      const double danger = AddedBelief(added_states, ra.belief);
+      const BeforeAndAfter::Response response = held.Respond(Eigen::Vector3d(o.gap_m, o.rel_speed_mps, o.tau_inv_per_s));
+      const double eb = response.accel_before_mps2, ea = response.accel_after_mps2, danger = response.danger_belief;
       const bool inside = r.Contains(gap, -closing);
       // Gaps below the close gap that close slower than the region's min_closing: edited on purpose too.
       const bool close = edit.close_gap.state >= 0 && gap <= a.edit.close_gap_m && closing < r.min_closing_mps;
-      g.csv += fmt::format("{:.4g},{:.4g},{:.5g},{},{:.5g},{:.5g},{:.4g}\n", gap, -closing, o.tau_inv_per_s, inside ? 1 : (close ? 2 : 0), eb, ea,
-                           danger);
+      g.csv += GridRow(gap, -closing, o.tau_inv_per_s, inside ? 1 : (close ? 2 : 0), response);
       image_before << fmt::format("{:.4g} {:.4g} {:.5g}\n", gap, closing, eb);
       image_after << fmt::format("{:.4g} {:.4g} {:.5g}\n", gap, closing, ea);
       if (inside) {
@@ -173,24 +198,18 @@ struct OpeningGrid {
 };
 
 // Appends its rows to `csv` (policy_grid.csv's columns, near_crash = 3).
-OpeningGrid EvaluateOpeningGrid(const models::AidaLayout& before_layout, const models::AidaPlan& before, const models::NearCrashEdit& edit,
-                                const models::AidaPlan& after, const models::InputScaling& scaling, const Eigen::VectorXd& means_before,
-                                std::string& csv) {
+OpeningGrid EvaluateOpeningGrid(const BeforeAndAfter& held, std::string& csv) {
+  const models::NearCrashEdit& edit = held.edit;
   OpeningGrid g;
   const Eigen::Matrix3Xd physical = models::OpeningObservations(edit.region, 20);
-  const std::vector<int> danger_states = edit.added_states();
   for (Eigen::Index k = 0; k < physical.cols(); ++k) {
-    const Eigen::Vector3d z = (physical.col(k) - scaling.mean).cwiseQuotient(scaling.sd);
-    const auto rb = models::RespondToHeldObservation(before_layout, before, z, kHoldSteps);
-    const auto ra = models::RespondToHeldObservation(edit.layout, after, z, kHoldSteps);
-    const double eb = ExpectedAcceleration(rb.policy, means_before), ea = ExpectedAcceleration(ra.policy, edit.action_means_mps2);
-    g.mean_accel_before += eb;
-    g.mean_accel_after += ea;
-    g.max_abs_change = std::max(g.max_abs_change, std::abs(ea - eb));
-    if (edit.opening.state >= 0) g.mean_opening_belief += ra.belief[edit.opening.state];
-    const double danger = AddedBelief(danger_states, ra.belief);
-    g.mean_danger_belief += danger;
-    csv += fmt::format("{:.4g},{:.4g},{:.5g},3,{:.5g},{:.5g},{:.4g}\n", physical(0, k), physical(1, k), physical(2, k), eb, ea, danger);
+    const BeforeAndAfter::Response response = held.Respond(physical.col(k));
+    g.mean_accel_before += response.accel_before_mps2;
+    g.mean_accel_after += response.accel_after_mps2;
+    g.max_abs_change = std::max(g.max_abs_change, std::abs(response.accel_after_mps2 - response.accel_before_mps2));
+    if (edit.opening.state >= 0) g.mean_opening_belief += response.belief_after[edit.opening.state];
+    g.mean_danger_belief += response.danger_belief;
+    csv += GridRow(physical(0, k), physical(1, k), physical(2, k), 3, response);
   }
   g.points = static_cast<int>(physical.cols());
   for (double* mean : {&g.mean_accel_before, &g.mean_accel_after, &g.mean_opening_belief, &g.mean_danger_belief}) *mean /= std::max(1, g.points);
@@ -429,8 +448,9 @@ int RunEdit(EditArgs a) {
   models::AidaPlan before, after;
   models::ComputePlan(layout, model.parameters.data(), before);
   models::ComputePlan(edit.layout, edit.parameters.data(), after);
-  PolicyGrid grid = EvaluateGrid(a, layout, before, edit, after, scaling, d.mixture.means);
-  const OpeningGrid opening = EvaluateOpeningGrid(layout, before, edit, after, scaling, d.mixture.means, grid.csv);
+  const BeforeAndAfter held{layout, before, d.mixture.means, edit, after, scaling};
+  PolicyGrid grid = EvaluateGrid(a, held);
+  const OpeningGrid opening = EvaluateOpeningGrid(held, grid.csv);
 
   // Each near-crash band's state: its mean observation in physical units (through the inverse flow) and the
   // probability of the strongest brake with that observation held.

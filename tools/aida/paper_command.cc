@@ -117,13 +117,14 @@ std::vector<paper::ProtocolRow> ProtocolRows(const PaperArgs& a, const paper::Pa
   rows.push_back({"action means", fmt::format("{:.2f} … {:.2f} m/s²{}", disc.mixture.means.minCoeff(), disc.mixture.means.maxCoeff(),
                                               accel.is_null() ? "" : fmt::format(" (recorded accelerations {:.2f} … {:.2f})", accel.value("min", 0.0), accel.value("max", 0.0))),
                   "not reported", "a discrete-action model brakes at most as hard as its lowest component mean"});
-  rows.push_back({"action labels", disc.label_rule == models::ActionLabelRule::kNearestMean ? "the component with the nearest mean"
-                                                                                             : "the most probable component",
-                  "not stated",
-                  disc.label_rule == models::ActionLabelRule::kNearestMean
-                      ? "the most probable component of unequal-width components is not monotone: on the default data it labelled every "
-                        "step above +1 m/s² with a braking component (models/action_gmm.h)"
-                      : "given (--discretisation): the most probable component can have the other sign than the acceleration"});
+  if (disc.label_rule == models::ActionLabelRule::kNearestMean) {
+    rows.push_back({"action labels", "the component with the nearest mean", "not stated",
+                    "the most probable component of unequal-width components is not monotone: on the default data it labelled every "
+                    "step above +1 m/s² with a braking component (models/action_gmm.h)"});
+  } else {
+    rows.push_back({"action labels", "the most probable component", "not stated",
+                    "given (--discretisation): the most probable component can have the other sign than the acceleration"});
+  }
   std::string ours_counts, paper_counts, at_k15;
   bool counts_equal = true;
   for (const std::string& m : r.models()) {
