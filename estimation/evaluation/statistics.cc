@@ -24,6 +24,17 @@ double Median(std::vector<double> values) {
   return 0.5 * (*std::max_element(values.begin(), values.begin() + mid) + upper);
 }
 
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double h = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(h);
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
+  const double x_lo = values[lo];
+  if (lo + 1 == values.size()) return x_lo;
+  const double x_hi = *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(lo) + 1, values.end());
+  return x_lo + (h - static_cast<double>(lo)) * (x_hi - x_lo);
+}
+
 namespace {
 
 struct Moments {

@@ -12,6 +12,10 @@ double Mean(const std::vector<double>& values);
 // median). NaN for an empty input.
 double Median(std::vector<double> values);
 
+// Quantile q in [0, 1] by linear interpolation between order statistics: with x sorted, x[floor(h)] +
+// (h - floor(h)) (x[floor(h) + 1] - x[floor(h)]), h = q (n - 1) (numpy's default). NaN for an empty input.
+double Quantile(std::vector<double> values, double q);
+
 // Sample standard deviation sqrt(sum (x - mean)^2 / (n - 1)); NaN for fewer than two values.
 double StandardDeviation(const std::vector<double>& values);
 

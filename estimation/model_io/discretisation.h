@@ -24,12 +24,21 @@ struct Normalisation {
   Eigen::Matrix<double, 1, kNumFeatures> mean, sd;
 };
 
+// Where the training steps lie, per feature: their `quantile` and 1 - `quantile` quantiles. A model fed inputs
+// outside this box is extrapolating beyond its demonstrations; the closed loop counts such steps per model.
+struct FeatureSupport {
+  double quantile = 0;  // 0: not recorded (files written before the support existed)
+  Eigen::Matrix<double, 1, kNumFeatures> low = Eigen::Matrix<double, 1, kNumFeatures>::Zero(), high = low;
+  bool known() const { return quantile > 0; }
+};
+
 // The discretisation every model of a run shares; `id` is a hash of its contents.
 struct Discretisation {
   models::GaussianMixture1d mixture;
   Normalisation normalisation;
   // How a step is labelled (models/action_gmm.h); files written before the rule existed are kMostProbable.
   models::ActionLabelRule label_rule = models::ActionLabelRule::kMostProbable;
+  FeatureSupport support;
   std::string id;
   nlohmann::json bic_curve;  // candidates and BIC values when K was selected by BIC
   int Label(double accel_mps2) const { return mixture.Label(accel_mps2, label_rule); }
@@ -39,8 +48,9 @@ const char* LabelRuleName(models::ActionLabelRule rule);  // "most_probable" | "
 
 nlohmann::json DiscretisationToJson(const Discretisation& d);
 Discretisation DiscretisationFromJson(const nlohmann::json& j, const std::string& source);
-// The rule enters the hash only when it is not kMostProbable, so files written before it existed keep their id.
-std::string DiscretisationId(const models::GaussianMixture1d& m, const Normalisation& n,
-                             models::ActionLabelRule rule = models::ActionLabelRule::kMostProbable);
+// The hash of d's mixture, normalisation, label rule and support (not of d.id or d.bic_curve). The rule enters
+// it only when it is not kMostProbable and the support only when known, so files written before either
+// existed keep their id.
+std::string DiscretisationId(const Discretisation& d);
 
 }  // namespace aida::model_io

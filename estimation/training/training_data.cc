@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/hash.h"
+#include "evaluation/statistics.h"
 
 namespace aida::training {
 namespace {
@@ -30,6 +31,7 @@ std::vector<const preprocess::Episode*> TrainEpisodes(const preprocess::Dataset&
 
 Discretisation FitDiscretisation(const std::vector<const preprocess::Episode*>& episodes, const DiscretisationOptions& o) {
   std::vector<double> accel;
+  std::vector<double> values[kNumFeatures];
   Eigen::Matrix<double, 1, kNumFeatures> sum = Eigen::Matrix<double, 1, kNumFeatures>::Zero(), sum_sq = sum;
   long n = 0;
   for (const auto* e : episodes) {
@@ -39,6 +41,7 @@ Discretisation FitDiscretisation(const std::vector<const preprocess::Episode*>& 
         const double x = e->steps(t, kDatasetColumns[k]);
         sum[k] += x;
         sum_sq[k] += x * x;
+        values[k].push_back(x);
       }
       ++n;
     }
@@ -47,6 +50,11 @@ Discretisation FitDiscretisation(const std::vector<const preprocess::Episode*>& 
   Discretisation d;
   d.normalisation.mean = sum / n;
   d.normalisation.sd = (sum_sq / n - d.normalisation.mean.cwiseProduct(d.normalisation.mean)).cwiseMax(1e-12).cwiseSqrt();
+  d.support.quantile = o.support_quantile;
+  for (int f = 0; f < kNumFeatures; ++f) {
+    d.support.low[f] = evaluation::Quantile(values[f], o.support_quantile);
+    d.support.high[f] = evaluation::Quantile(values[f], 1 - o.support_quantile);
+  }
   int k = o.fixed_k;
   if (k <= 0) {
     std::vector<double> sample = accel;
@@ -64,7 +72,7 @@ Discretisation FitDiscretisation(const std::vector<const preprocess::Episode*>& 
   }
   d.mixture = models::FitGaussianMixture(accel, k, o.seed).mixture;
   d.label_rule = o.label_rule;
-  d.id = model_io::DiscretisationId(d.mixture, d.normalisation, d.label_rule);
+  d.id = model_io::DiscretisationId(d);
   return d;
 }
 

@@ -36,6 +36,9 @@ struct DiscretisationOptions {
   // The nearest mean (models/action_gmm.h): the most probable component labelled every step above +1 m/s^2 of
   // the default data with a braking action.
   models::ActionLabelRule label_rule = models::ActionLabelRule::kNearestMean;
+  // The support's quantile (model_io::FeatureSupport): 0.1 % of the training steps lie below it per feature
+  // and 0.1 % above, so a few tracking outliers do not widen it.
+  double support_quantile = 0.001;
 };
 
 // Train-split episodes of `group` (default: the dataset's split group).

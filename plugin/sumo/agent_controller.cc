@@ -28,6 +28,19 @@ std::uint64_t VehicleSeed(std::uint64_t seed, const std::string& id) {
 
 }  // namespace
 
+void SupportTally::Count(const model_io::FeatureSupport& support, const features::CarFollowingObservation& o) {
+  const double x[model_io::kNumFeatures] = {o.gap_m, o.rel_speed_mps, o.tau_inv_per_s, o.speed_mps};
+  bool out = false;
+  for (int k = 0; k < model_io::kNumFeatures; ++k) {
+    const bool low = x[k] < support.low[k], high = x[k] > support.high[k];
+    below[k] += low;
+    above[k] += high;
+    out = out || low || high;
+  }
+  ++steps;
+  outside += out;
+}
+
 AgentController::AgentController(Traffic& traffic, ControllerOptions options) : traffic_(traffic), options_(std::move(options)) {
   if (!(options_.share >= 0 && options_.share <= 1)) {
     throw InputError({"controller", 0, "share"}, "share of model-driven vehicles must be in [0, 1], got " + std::to_string(options_.share));
@@ -53,6 +66,7 @@ int AgentController::ModelIndex(const std::string& path, const std::string& cont
     m.factory = std::make_unique<model_io::AgentFactory>(model_io::ReadModelFile(path), path);
     m.fleet = m.factory->Make()->MakeFleetObserver();
     m.free_road_law = options_.free_road_law && m.factory->model().model_type != "idm";
+    m.support.known = m.factory->model().discretisation.support.known();
     models_.push_back(std::move(m));
   } catch (const InputError& e) {
     throw InputError({context, 0, kModelParameter}, std::string("cannot drive with this model: ") + e.what());
@@ -108,6 +122,7 @@ const ControllerSummary& AgentController::summary() const {
     summary_.agent_steps_by_model[m.path] = m.agent_steps;
     summary_.interventions_by_model[m.path] = m.interventions;
     summary_.free_road_steps_by_model[m.path] = m.free_road_steps;
+    summary_.support_by_model[m.path] = m.support;
   }
   return summary_;
 }
@@ -146,8 +161,11 @@ void AgentController::Release(const std::string& id, long ControllerSummary::*co
 void AgentController::Report(Vehicle& v, double speed_after_mps) {
   const double realised_mps2 = (speed_after_mps - v.speed_mps) / step_s_;
   ++summary_.agent_steps;
-  ++models_[v.model].agent_steps;
-  models_[v.model].free_road_steps += v.free_road;
+  Model& m = models_[v.model];
+  ++m.agent_steps;
+  m.free_road_steps += v.free_road;
+  const bool following = !v.leader.empty() && v.bound_gap_m <= features::kNoLeadGap_m;  // this step's, as observed
+  if (m.support.known && following && !v.free_road) m.support.Count(m.factory->model().discretisation.support, v.observation);
   summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
   v.history.Push(v.commanded_accel_mps2, realised_mps2);
   speed_sum_mps_ += speed_after_mps;

@@ -26,6 +26,7 @@
 // layer for the BC networks), sample and command all speeds.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -98,6 +99,18 @@ struct ControlledStep {
   const models::DriverAgent* agent = nullptr;  // belief and action distribution of this step
 };
 
+// How often a model drove outside its demonstrations: its steps of car following (a leader within 60 m, the
+// model driving, not the free-road law) whose observation lies outside the training support its model file
+// records (model_io::FeatureSupport), per feature (FeatureNames() order) and in total.
+struct SupportTally {
+  bool known = false;  // the model file records its support; otherwise nothing is counted
+  long steps = 0;      // car-following steps the model drove
+  long outside = 0;    // of those, with any feature outside the support
+  std::array<long, model_io::kNumFeatures> below{}, above{};
+  void Count(const model_io::FeatureSupport& support, const features::CarFollowingObservation& o);
+  double outside_share() const { return steps > 0 ? static_cast<double>(outside) / static_cast<double>(steps) : 0.0; }
+};
+
 // Agent lifetime and contacts, as they happen.
 struct ControllerEvent {
   enum class Kind { kAttach, kDetach, kCollision, kIntervention } kind = Kind::kAttach;
@@ -120,6 +133,7 @@ struct ControllerSummary {
   double mean_controlled_speed_mps = 0;
   // Per model file: agent steps, envelope interventions and steps driven by the free-road law.
   std::map<std::string, long> agent_steps_by_model, interventions_by_model, free_road_steps_by_model;
+  std::map<std::string, SupportTally> support_by_model;
 };
 
 // Wall time the controller spent by phase, summed over steps, in seconds (`aida-sumo bench` reports it per
@@ -170,6 +184,7 @@ class AgentController {
     std::vector<features::CarFollowingObservation> observations;
     bool free_road_law = false;  // the free-road law drives its vehicles without a leader within 60 m (not for IDM)
     long agent_steps = 0, interventions = 0, free_road_steps = 0;  // per model; copied into the summary when it is read
+    SupportTally support;
   };
   struct Vehicle {
     std::string id;

@@ -18,7 +18,7 @@ inline model_io::Discretisation SmallDiscretisation() {
   d.mixture.variances = (Eigen::VectorXd(3) << 0.1, 0.01, 0.05).finished();
   d.normalisation.mean << 20.0, 0.1, 0.0, 8.0;
   d.normalisation.sd << 10.0, 1.5, 0.1, 4.0;
-  d.id = model_io::DiscretisationId(d.mixture, d.normalisation);
+  d.id = model_io::DiscretisationId(d);
   return d;
 }
 

@@ -25,6 +25,7 @@
 #include "core/json_file.h"
 #include "core/progress.h"
 #include "dds/dds_publisher.h"
+#include "evaluation/statistics.h"
 #include "gui_view.h"
 #include "streaming.h"
 #include "sumo/agent_controller.h"
@@ -55,20 +56,23 @@ struct RunArgs {
   double dds_wait_s = 0;
 };
 
-// Quantile by linear interpolation of the sorted sample (numpy's default); NaN when empty.
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(pos);
-  const double frac = pos - static_cast<double>(lo);
-  return lo + 1 < v.size() ? v[lo] * (1 - frac) + v[lo + 1] * frac : v[lo];
-}
-
 nlohmann::json Distribution(const std::vector<double>& v) {
   if (v.empty()) return {{"samples", 0}};
   return {{"samples", v.size()}, {"mean", std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size())},
-          {"p10", Quantile(v, 0.1)}, {"p50", Quantile(v, 0.5)}, {"p90", Quantile(v, 0.9)}};
+          {"p10", evaluation::Quantile(v, 0.1)}, {"p50", evaluation::Quantile(v, 0.5)}, {"p90", evaluation::Quantile(v, 0.9)}};
+}
+
+// One model's steps outside its training support (sumo::SupportTally), with the bounds they were tested against.
+nlohmann::json SupportJson(const sumo::SupportTally& t, const model_io::FeatureSupport& support) {
+  if (!t.known) return {{"recorded", false}};
+  const auto share = [&t](long n) { return t.steps > 0 ? static_cast<double>(n) / static_cast<double>(t.steps) : 0.0; };
+  nlohmann::json features = nlohmann::json::object();
+  for (int k = 0; k < model_io::kNumFeatures; ++k) {
+    features[model_io::FeatureNames()[k]] = {{"low", support.low[k]}, {"high", support.high[k]},
+                                              {"below_share", share(t.below[k])}, {"above_share", share(t.above[k])}};
+  }
+  return {{"recorded", true}, {"quantile", support.quantile}, {"car_following_steps", t.steps}, {"outside_steps", t.outside},
+          {"outside_share", t.outside_share()}, {"features", features}};
 }
 
 nlohmann::json Tally(const sumo::EnvelopeTally& t) {
@@ -225,8 +229,9 @@ int RunScenario(const RunArgs& a) {
   const sumo::ControllerSummary& s = controller.summary();
 
   nlohmann::json by_model = nlohmann::json::object(), interventions_by_model = nlohmann::json::object();
-  nlohmann::json free_road_by_model = nlohmann::json::object();
+  nlohmann::json free_road_by_model = nlohmann::json::object(), support_by_model = nlohmann::json::object();
   for (const auto& [model, count] : s.vehicles_by_model) by_model[model] = count;
+  for (const auto& [model, file] : controller.models()) support_by_model[model] = SupportJson(s.support_by_model.at(model), file->discretisation.support);
   for (const auto& [model, model_steps] : s.agent_steps_by_model) {
     const long n = s.interventions_by_model.at(model);  // the summary lists every model in both maps
     interventions_by_model[model] = {{"agent_steps", model_steps},
@@ -271,6 +276,7 @@ int RunScenario(const RunArgs& a) {
                                {"controlled", Tally(audit.controlled())},
                                {"sumo", Tally(audit.sumo())}}}}},
       {"free_road", {{"driver", a.free_road}, {"by_model", free_road_by_model}}},
+      {"training_support", {{"by_model", support_by_model}}},
       {"sumo_collisions_total", session.num_collisions()},
       {"arrived", arrived},
       {"throughput_veh_per_h", simulated_s > 0 ? 3600.0 * static_cast<double>(arrived) / simulated_s : 0.0},
@@ -320,10 +326,24 @@ int RunScenario(const RunArgs& a) {
     fmt::print("  free-road law (no leader within {:.0f} m) on {}: {:.2f} % of its agent-steps\n", features::kNoLeadGap_m, model,
                100.0 * f["share"].get<double>());
   }
+  for (const auto& [model, t] : support_by_model.items()) {
+    if (!t["recorded"].get<bool>()) {
+      fmt::print("  training support of {}: not recorded in its model file (trained before it existed)\n", model);
+      continue;
+    }
+    std::string detail;
+    for (const auto& [feature, f] : t["features"].items()) {
+      const double below = f["below_share"].get<double>(), above = f["above_share"].get<double>();
+      if (below > 0) detail += fmt::format(", {} < {:.3g}: {:.2f} %", feature, f["low"].get<double>(), 100 * below);
+      if (above > 0) detail += fmt::format(", {} > {:.3g}: {:.2f} %", feature, f["high"].get<double>(), 100 * above);
+    }
+    fmt::print("  outside its demonstrations ({:g}-{:g} quantiles of the training steps) on {}: {:.2f} % of its car-following steps{}\n",
+               t["quantile"].get<double>(), 1 - t["quantile"].get<double>(), model, 100 * t["outside_share"].get<double>(), detail);
+  }
   const auto mean_of = [](const nlohmann::json& d) { return d.contains("mean") ? d["mean"].get<double>() : std::nan(""); };
   fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway (leader within {:.0f} m): model-driven {:.2f} s, SUMO {:.2f} s\n",
-             mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), features::kNoLeadGap_m, Quantile(headway_controlled, 0.5),
-             Quantile(headway_sumo, 0.5));
+             mean_of(summary["speed_mps"]["all"]), mean_of(summary["speed_mps"]["controlled"]), features::kNoLeadGap_m, evaluation::Quantile(headway_controlled, 0.5),
+             evaluation::Quantile(headway_sumo, 0.5));
   if (publisher) {
     fmt::print("  DDS: {} step samples published on domain {} ({:.0f} payload bytes per sample), {} dropped by the writer thread; "
                "publishing took {:.2f} % of the simulation thread\n",

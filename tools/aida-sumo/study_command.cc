@@ -121,7 +121,7 @@ int RunStudy(const StudyArgs& a) {
   std::ostringstream csv;
   csv << "model,safety,seed,share,contacts,primary,secondary,cut_in,sumo,contacts_per_million_vehicle_km,primary_per_million_vehicle_km,"
          "intervention_rate,throughput_veh_per_h,throughput_vs_baseline,mean_speed_mps,model_headway_p10_s,model_headway_p50_s,"
-         "model_headway_p90_s,sumo_headway_p50_s,bounded_share,free_road_share,above_envelope_model,above_envelope_sumo\n";
+         "model_headway_p90_s,sumo_headway_p50_s,bounded_share,free_road_share,above_envelope_model,above_envelope_sumo,outside_support\n";
   std::map<std::pair<std::string, std::string>, std::vector<std::pair<Row, double>>> groups;
   std::vector<std::pair<std::string, std::string>> order;
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -131,11 +131,11 @@ int RunStudy(const StudyArgs& a) {
     const double relative = baseline > 0 ? r.throughput / baseline : std::nan("");  // no arrivals yet: undefined
     // Undefined values (no arrivals, no model cars with a leader) are empty fields.
     const auto f = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); };
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
                        f(r.contacts), f(r.primary), f(r.secondary), f(r.cut_in), f(r.sumo), f(r.per_mvkm), f(r.per_mvkm_primary),
                        f(r.intervention_rate), f(r.throughput), f(relative), f(r.speed), f(r.headway_p10), f(r.headway_p50), f(r.headway_p90),
                        f(r.sumo_headway_p50), f(r.bounded), f(c.file.empty() ? std::nan("") : r.free_road_share), f(r.above_envelope_model),
-                       f(r.above_envelope_sumo));
+                       f(r.above_envelope_sumo), f(r.outside_support));
     const auto key = std::make_pair(c.name, c.safety);
     if (!groups.count(key)) order.push_back(key);
     groups[key].emplace_back(r, relative);
@@ -144,11 +144,11 @@ int RunStudy(const StudyArgs& a) {
   md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds; throughput against the no-model run of each seed with its range over seeds). "
                     "Contacts by class (plugin/sumo/contacts.h): primary = a model car ran into its leader; secondary = a SUMO driver "
                     "struck a model car that braked harder than its decel; cut-in = a lane change or merge put them into contact (the struck vehicle was faster, or came in ahead of a model car inside its minGap or in the contact's step); "
-                    "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}). Above the envelope: the share of the drivers' own next speeds (1 Hz sample, with or without the envelope) above the envelope's safe speed (with the row's braking assumption, --envelope-braking {} but emergencyDecel for envelope-emergency; model-driven cars / SUMO's drivers): what the same condition would have replaced.\n\n",
+                    "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}). Above the envelope: the share of the drivers' own next speeds (1 Hz sample, with or without the envelope) above the envelope's safe speed (with the row's braking assumption, --envelope-braking {} but emergencyDecel for envelope-emergency; model-driven cars / SUMO's drivers): what the same condition would have replaced. Outside the demonstrations: the share of the model cars' car-following steps (leader within 60 m, the model driving) with a feature outside the training steps' 0.1-99.9 % range (each run's summary.json has it per feature).\n\n",
                     a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed, a.free_road, a.envelope_braking);
   md << "| model | safety | contacts | primary | secondary | cut-in | sumo | per 10^6 veh-km | envelope interventions | throughput veh/h "
-        "| vs no models | mean speed m/s | headway s (model) | headway p50 s (SUMO) | free-road law | above the envelope (model / SUMO) |\n"
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "| vs no models | mean speed m/s | headway s (model) | headway p50 s (SUMO) | free-road law | above the envelope (model / SUMO) | outside the demonstrations |\n"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& key : order) {
     const auto& g = groups[key];
     const auto mean = [&](double Row::*f) {
@@ -166,7 +166,7 @@ int RunStudy(const StudyArgs& a) {
     }
     const std::string relative_text =
         Number(100 * relative, 1) + " %" + (g.size() > 1 ? " (" + Number(100 * lowest, 1) + "-" + Number(100 * highest, 1) + ")" : std::string());
-    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} | {} | {} / {} |\n", key.first, key.first == "none" ? "-" : key.second,
+    md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} | {} | {} / {} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
                       Number(mean(&Row::contacts), 1), Number(mean(&Row::primary), 1), Number(mean(&Row::secondary), 1), Number(mean(&Row::cut_in), 1),
                       Number(mean(&Row::sumo), 1), Number(mean(&Row::per_mvkm), 0),
                       key.second != "none" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
@@ -175,7 +175,8 @@ int RunStudy(const StudyArgs& a) {
                       Number(mean(&Row::sumo_headway_p50), 2),
                       key.first == "none" ? std::string("-") : Number(100 * mean(&Row::free_road_share), 1) + " %",
                       key.first == "none" ? std::string("-") : Number(100 * mean(&Row::above_envelope_model), 2) + " %",
-                      Number(100 * mean(&Row::above_envelope_sumo), 2) + " %");
+                      Number(100 * mean(&Row::above_envelope_sumo), 2) + " %",
+                      key.first == "none" || std::isnan(mean(&Row::outside_support)) ? std::string("-") : Number(100 * mean(&Row::outside_support), 2) + " %");
   }
   WriteFileAtomically(fs::path(a.out) / "study.csv", [&](std::ostream& os) { os << csv.str(); });
   WriteFileAtomically(fs::path(a.out) / "study.md", [&](std::ostream& os) { os << md.str(); });

@@ -364,7 +364,7 @@ model_io::ModelFile EditedModelFile(const model_io::ModelFile& model, const mode
     m.weights << kWeight, learned.weights * (1 - kWeight);
     m.variances.resize(k + 1);
     m.variances << learned.variances.maxCoeff(), learned.variances;
-    edited.discretisation.id = model_io::DiscretisationId(m, edited.discretisation.normalisation, edited.discretisation.label_rule);
+    edited.discretisation.id = model_io::DiscretisationId(edited.discretisation);
     edited.discretisation.bic_curve = nlohmann::json();
   }
   return edited;

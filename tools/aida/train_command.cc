@@ -96,6 +96,13 @@ void PrintDiscretisation(const training::Discretisation& d) {
              model_io::LabelRuleName(d.label_rule));
   for (Eigen::Index c = 0; c < d.mixture.num_components(); ++c) fmt::print(" {:.2f}", d.mixture.means[c]);
   fmt::print("\n");
+  if (d.support.known()) {
+    fmt::print("  training support ({:g}-{:g} quantiles; the closed loop counts steps outside it):", d.support.quantile, 1 - d.support.quantile);
+    for (int k = 0; k < model_io::kNumFeatures; ++k) {
+      fmt::print(" {} {:.3g}..{:.3g}", model_io::FeatureNames()[k], d.support.low[k], d.support.high[k]);
+    }
+    fmt::print("\n");
+  }
   if (!d.bic_curve.is_null()) {
     fmt::print("  BIC curve (paper found K = 15):");
     const auto ks = d.bic_curve["k"].get<std::vector<int>>();

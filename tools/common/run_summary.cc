@@ -56,6 +56,16 @@ RunSummary SummaryOf(const nlohmann::json& s) {
   const auto share = [](const nlohmann::json& tally) { return Value(tally, "vehicle_steps") > 0 ? Value(tally, "share") : std::nan(""); };
   r.above_envelope_model = share(Member(audit, "controlled"));
   r.above_envelope_sumo = share(Member(audit, "sumo"));
+  double following = 0, outside = 0;
+  const nlohmann::json& support = Member(Member(s, "training_support"), "by_model");
+  if (support.is_object()) {
+    for (const auto& [model, t] : support.items()) {
+      if (!t.value("recorded", false)) continue;
+      following += Value(t, "car_following_steps");
+      outside += Value(t, "outside_steps");
+    }
+  }
+  r.outside_support = following > 0 ? outside / following : std::nan("");
   return r;
 }
 

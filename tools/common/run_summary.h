@@ -15,6 +15,9 @@ struct RunSummary {
   // The envelope's condition against the drivers' own next speeds (1 Hz sample): the share of model-driven
   // and of SUMO drivers' steps it would have replaced (NaN without such steps).
   double above_envelope_model = 0, above_envelope_sumo = 0;
+  // The model cars' car-following steps outside their training support (sumo::SupportTally); NaN when no
+  // model file records its support or there were no such steps.
+  double outside_support = 0;
   std::string free_road;       // who drove with no leader: "law" or "model"
   std::string code_version;    // of the aida-sumo that ran it
 };

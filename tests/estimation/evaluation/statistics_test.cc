@@ -26,6 +26,18 @@ TEST(Median, IsTheMiddleValueOrTheMeanOfTheTwoMiddleValues) {
   EXPECT_TRUE(std::isnan(Median({})));
 }
 
+// numpy.quantile's default (linear): h = q (n - 1) between the order statistics; values from numpy 1.24.
+TEST(Quantile, InterpolatesLinearlyBetweenOrderStatisticsAsNumpy) {
+  EXPECT_DOUBLE_EQ(Quantile({4, 1, 3, 2}, 0.25), 1.75);
+  EXPECT_DOUBLE_EQ(Quantile({4, 1, 3, 2}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(Quantile({4, 1, 3, 2}, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(Quantile({4, 1, 3, 2}, 1.0), 4.0);
+  EXPECT_NEAR(Quantile({10, -5, 7, 7, 0}, 0.9), 8.8, 1e-12);  // sorted -5 0 7 7 10, h = 3.6: 7 + 0.6 (10 - 7)
+  EXPECT_NEAR(Quantile({10, -5, 7, 7, 0}, 0.001), -4.98, 1e-12);
+  EXPECT_DOUBLE_EQ(Quantile({3}, 0.7), 3.0);
+  EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
+}
+
 // Two-sided p of Student's t by direct numerical integration of the density, independent of Boost:
 // p = 2 int_|t|^inf f(x) dx with x = |t| + u / (1 - u), Simpson's rule on u in [0, 1).
 double StudentTwoSidedP(double t, double df) {

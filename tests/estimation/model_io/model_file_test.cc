@@ -23,7 +23,7 @@ Discretisation SmallDiscretisation() {
   d.mixture.variances = (Eigen::VectorXd(3) << 0.1, 0.01, 0.05).finished();
   d.normalisation.mean << 20.0, 0.1, 0.0, 8.0;
   d.normalisation.sd << 10.0, 1.5, 0.1, 4.0;
-  d.id = DiscretisationId(d.mixture, d.normalisation);
+  d.id = DiscretisationId(d);
   return d;
 }
 
@@ -119,7 +119,7 @@ TEST(ModelFile, TheLabelRuleIsStoredAndPartOfTheId) {
   ModelFile m = SmallMlpModel();
   const std::string most_probable_id = m.discretisation.id;
   m.discretisation.label_rule = models::ActionLabelRule::kNearestMean;
-  m.discretisation.id = DiscretisationId(m.discretisation.mixture, m.discretisation.normalisation, m.discretisation.label_rule);
+  m.discretisation.id = DiscretisationId(m.discretisation);
   EXPECT_NE(m.discretisation.id, most_probable_id);
   EXPECT_EQ(m.discretisation.Label(0.5), 2);  // nearest mean 0.7
   WriteModelFile(dir / "m.json", m);
@@ -145,11 +145,47 @@ TEST(ModelFile, TheLabelRuleIsStoredAndPartOfTheId) {
   }
 }
 
+// The training support is written, read back and part of the id; a file without it (written before it
+// existed) reads as unknown with its id unchanged; a support edited without its id, or one whose bounds
+// make no sense, is refused naming the field.
+TEST(ModelFile, TheTrainingSupportIsStoredAndPartOfTheId) {
+  Discretisation d = SmallDiscretisation();
+  const std::string without_id = d.id;
+  d.support.quantile = 0.001;
+  d.support.low << 2.0, -9.0, -0.5, 0.8;
+  d.support.high << 59.0, 8.0, 0.6, 23.0;
+  d.id = DiscretisationId(d);
+  EXPECT_NE(d.id, without_id);
+  nlohmann::json j = DiscretisationToJson(d);
+  const Discretisation back = DiscretisationFromJson(j, "d.json");
+  ASSERT_TRUE(back.support.known());
+  EXPECT_EQ(back.support.low, d.support.low);
+  EXPECT_EQ(back.support.high, d.support.high);
+  EXPECT_EQ(back.id, d.id);
+
+  nlohmann::json old = DiscretisationToJson(SmallDiscretisation());
+  EXPECT_FALSE(old.contains("support"));
+  EXPECT_FALSE(DiscretisationFromJson(old, "old.json").support.known());
+
+  j["support"]["low"][3] = 0.0;  // widened without a new id
+  EXPECT_THROW(DiscretisationFromJson(j, "edited.json"), InputError);
+  j["support"]["low"][3] = 30.0;  // above its high
+  try {
+    DiscretisationFromJson(j, "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.json"));
+    EXPECT_THAT(e.what(), HasSubstr("support"));
+  }
+  j["support"]["low"] = {1.0, 2.0};
+  EXPECT_THROW(DiscretisationFromJson(j, "short.json"), InputError);
+}
+
 TEST(ModelFile, RefusesAnotherDiscretisation) {
   const ModelFile m = SmallMlpModel();
   Discretisation other = SmallDiscretisation();
   other.mixture.means[0] = -1.2;
-  other.id = DiscretisationId(other.mixture, other.normalisation);
+  other.id = DiscretisationId(other);
   EXPECT_THROW(RequireDiscretisation(m, other, "m.json"), InputError);
   EXPECT_NO_THROW(RequireDiscretisation(m, SmallDiscretisation(), "m.json"));
 }

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "training/bc_mlp_trainer.h"
+#include "training/training_data.h"
 #include "model_io/model_file.h"
 #include "test_util/synthetic_road.h"
 #include "core/atomic_file.h"
@@ -37,6 +39,44 @@ Normalisation UnitNormalisation() {
   n.mean << 25, 0, 0, 10;
   n.sd << 12, 0.3, 0.005, 1;
   return n;
+}
+
+// The training support is the q and 1 - q quantiles of the training steps per feature. Speeds are a shuffled
+// 0, 1, ..., 999 over four episodes, so with q = 0.001 numpy's linear quantiles are 0.999 and 998.001 (h =
+// 0.999 and 998.001), exactly one step lies below and one above; the support enters the id.
+TEST(FitDiscretisation, RecordsTheTrainingStepsSupportPerFeature) {
+  std::vector<double> speeds(1000);
+  for (int i = 0; i < 1000; ++i) speeds[i] = i;
+  std::mt19937_64 rng(3);
+  std::shuffle(speeds.begin(), speeds.end(), rng);
+  std::vector<preprocess::Episode> episodes(4);
+  for (int e = 0; e < 4; ++e) {
+    episodes[e].steps.setZero(250, preprocess::kNumColumns);
+    for (int t = 0; t < 250; ++t) {
+      auto row = episodes[e].steps.row(t);
+      row[preprocess::kGap] = 10 + e;  // 10..13
+      row[preprocess::kRelSpeed] = -1;
+      row[preprocess::kSpeed] = speeds[250 * e + t];
+      row[preprocess::kAccel] = (t % 2 ? 0.5 : -0.5) + 0.01 * e;
+    }
+  }
+  std::vector<const preprocess::Episode*> pointers;
+  for (const auto& e : episodes) pointers.push_back(&e);
+  DiscretisationOptions o;
+  o.fixed_k = 2;
+  const Discretisation d = FitDiscretisation(pointers, o);
+  ASSERT_TRUE(d.support.known());
+  EXPECT_EQ(d.support.quantile, 0.001);
+  EXPECT_NEAR(d.support.low[3], 0.999, 1e-9);
+  EXPECT_NEAR(d.support.high[3], 998.001, 1e-9);
+  EXPECT_EQ(d.support.low[0], 10.0);
+  EXPECT_EQ(d.support.high[0], 13.0);
+  EXPECT_EQ(d.support.low[1], -1.0);
+  EXPECT_EQ(d.support.high[1], -1.0);
+  Discretisation without = d;
+  without.support = model_io::FeatureSupport();
+  EXPECT_NE(model_io::DiscretisationId(without), d.id);
+  EXPECT_EQ(model_io::DiscretisationId(d), d.id);
 }
 
 TEST(TrainBcMlp, LearnsALearnableProblemAndIsBitReproducible) {

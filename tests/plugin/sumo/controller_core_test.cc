@@ -1,6 +1,6 @@
 // The controller core without SUMO: AgentController on a scripted one-lane road (FakeTraffic) checks
 // attach, release on arrival and on vanishing, a model-driven leader read from the controller's own table,
-// the physical bounds, contacts counted once, and the fleet path (all agents of a model observed together)
+// the physical bounds, the steps outside the training support, contacts counted once, and the fleet path (all agents of a model observed together)
 // against one agent at a time; and the envelope audit of every driver's own speeds.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -312,6 +312,46 @@ TEST_F(ControllerCore, WithNoLeaderInRangeTheFreeRoadLawDrivesLearnedModels) {
     EXPECT_EQ(summary.free_road_steps_by_model.at(Model("mlp.json")), law ? static_cast<long>(steps["free"].size()) : 0);
     EXPECT_EQ(summary.free_road_steps_by_model.at(Model("idm.json")), 0);
   }
+}
+
+// A model file that records its training support counts its car-following steps outside it; steps of the
+// free-road law, without a leader within 60 m, and models without a recorded support count nothing.
+TEST_F(ControllerCore, CountsTheCarFollowingStepsOutsideTheTrainingSupport) {
+  model_io::ModelFile m = model_io::ReadModelFile(Model("mlp.json"));
+  ASSERT_FALSE(m.discretisation.support.known());
+  m.discretisation.support.quantile = 0.001;
+  m.discretisation.support.low << 0.0, -20.0, -5.0, 5.0;  // speed 5..30 m/s, the rest wide
+  m.discretisation.support.high << 60.0, 20.0, 5.0, 30.0;
+  m.discretisation.id = model_io::DiscretisationId(m.discretisation);
+  model_io::WriteModelFile(dir_ / "supported.json", m);
+  FakeTraffic traffic(5000);
+  traffic.AddType("bc", Model("supported.json"), /*accel=*/1.0);
+  traffic.AddType("plain", Model("mlp.json"), /*accel=*/1.0);
+  traffic.AddType("human", "");
+  AgentController controller(traffic, {});
+  traffic.Depart("slow_lead", "human", 1030, 2);
+  traffic.Depart("slow", "bc", 1000, 2);  // below the support's speed for all 10 steps (at most 1 m/s^2)
+  traffic.Depart("fast_lead", "human", 2030, 12);
+  traffic.Depart("fast", "bc", 2000, 12);  // inside
+  traffic.Depart("free", "bc", 4000, 2);   // no leader: the free-road law drives
+  traffic.Depart("plain", "plain", 500, 2);
+  controller.Step();
+  std::map<std::string, long> steps;
+  controller.set_step_callback([&](const ControlledStep& s) { ++steps[*s.vehicle]; });
+  for (int step = 0; step < 10; ++step) controller.Step();
+  const ControllerSummary& summary = controller.summary();
+  const SupportTally& t = summary.support_by_model.at(Model("supported.json"));
+  EXPECT_TRUE(t.known);
+  EXPECT_EQ(t.steps, steps["slow"] + steps["fast"]);
+  EXPECT_EQ(t.outside, steps["slow"]);
+  EXPECT_EQ(t.below[3], steps["slow"]);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(t.below[k] + t.above[k], 0) << k;
+  EXPECT_EQ(t.above[3], 0);
+  EXPECT_GT(steps["slow"], 5);
+  EXPECT_NEAR(t.outside_share(), 0.5, 1e-12);
+  const SupportTally& plain = summary.support_by_model.at(Model("mlp.json"));
+  EXPECT_FALSE(plain.known);
+  EXPECT_EQ(plain.steps, 0);
 }
 
 // Beyond the model's 60 m the free-road law still sees a slower leader, as far as twice IDM's desired gap
