@@ -30,6 +30,13 @@ struct FeatureSupport {
   double quantile = 0;  // 0: not recorded (files written before the support existed)
   Eigen::Matrix<double, 1, kNumFeatures> low = Eigen::Matrix<double, 1, kNumFeatures>::Zero(), high = low;
   bool known() const { return quantile > 0; }
+  // Which of the features x (FeatureNames() order) lie outside: bit k when x[k] < low[k], bit kNumFeatures + k
+  // when x[k] > high[k]; 0 inside.
+  unsigned Outside(const double (&x)[kNumFeatures]) const {
+    unsigned bits = 0;
+    for (int k = 0; k < kNumFeatures; ++k) bits |= (x[k] < low[k] ? 1u << k : 0u) | (x[k] > high[k] ? 1u << (kNumFeatures + k) : 0u);
+    return bits;
+  }
 };
 
 // The discretisation every model of a run shares; `id` is a hash of its contents.

@@ -59,7 +59,8 @@ struct PublisherOptions {
 
 // Who drove a step besides the model (AgentStep's last fields).
 struct StepDriver {
-  bool free_road_law = false, envelope_intervened = false;
+  bool free_road_law = false;  // IDM's law drove: the free road, or outside the training support
+  bool envelope_intervened = false;
 };
 
 class StepPublisher {

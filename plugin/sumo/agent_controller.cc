@@ -28,17 +28,14 @@ std::uint64_t VehicleSeed(std::uint64_t seed, const std::string& id) {
 
 }  // namespace
 
-void SupportTally::Count(const model_io::FeatureSupport& support, const features::CarFollowingObservation& o) {
-  const double x[model_io::kNumFeatures] = {o.gap_m, o.rel_speed_mps, o.tau_inv_per_s, o.speed_mps};
-  bool out = false;
+void SupportTally::Count(unsigned outside_bits, bool law) {
   for (int k = 0; k < model_io::kNumFeatures; ++k) {
-    const bool low = x[k] < support.low[k], high = x[k] > support.high[k];
-    below[k] += low;
-    above[k] += high;
-    out = out || low || high;
+    below[k] += (outside_bits >> k) & 1u;
+    above[k] += (outside_bits >> (model_io::kNumFeatures + k)) & 1u;
   }
   ++steps;
-  outside += out;
+  outside += outside_bits != 0;
+  law_steps += law;
 }
 
 AgentController::AgentController(Traffic& traffic, ControllerOptions options) : traffic_(traffic), options_(std::move(options)) {
@@ -67,6 +64,12 @@ int AgentController::ModelIndex(const std::string& path, const std::string& cont
     m.fleet = m.factory->Make()->MakeFleetObserver();
     m.free_road_law = options_.free_road_law && m.factory->model().model_type != "idm";
     m.support.known = m.factory->model().discretisation.support.known();
+    m.outside_support_law = options_.outside_support_law && m.factory->model().model_type != "idm";
+    if (m.outside_support_law && !m.support.known) {
+      throw InputError({path, 0, "discretisation.support"},
+                       "the outside-support law needs the training support, which this model file does not record (trained before it existed: "
+                       "retrain it, or drive without the law)");
+    }
     models_.push_back(std::move(m));
   } catch (const InputError& e) {
     throw InputError({context, 0, kModelParameter}, std::string("cannot drive with this model: ") + e.what());
@@ -164,8 +167,7 @@ void AgentController::Report(Vehicle& v, double speed_after_mps) {
   Model& m = models_[v.model];
   ++m.agent_steps;
   m.free_road_steps += v.free_road;
-  const bool following = !v.leader.empty() && v.bound_gap_m <= features::kNoLeadGap_m;  // this step's, as observed
-  if (m.support.known && following && !v.free_road) m.support.Count(m.factory->model().discretisation.support, v.observation);
+  if (m.support.known && v.following) m.support.Count(v.support_bits, v.outside_support);
   summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
   v.history.Push(v.commanded_accel_mps2, realised_mps2);
   speed_sum_mps_ += speed_after_mps;
@@ -183,6 +185,7 @@ void AgentController::Report(Vehicle& v, double speed_after_mps) {
   s.bounded = v.bounded;
   s.intervened = v.intervened;
   s.free_road = v.free_road;
+  s.outside_support = v.outside_support;
   s.speed_mps = speed_after_mps;
   s.agent = v.agent.get();
   callback_(s);
@@ -361,8 +364,17 @@ void AgentController::BeforeStep() {
   for (Model& m : models_) m.fleet->Observe(m.members.data(), m.observations.data(), m.members.size());
   for (Vehicle& v : vehicles_) {
     // No leader within the observation's range (the envelope may have found one farther ahead).
-    v.free_road = models_[v.model].free_road_law && (v.leader.empty() || v.bound_gap_m > features::kNoLeadGap_m);
-    const double accel_mps2 = v.free_road ? FreeRoadAcceleration(v) : v.agent->SampleAcceleration(*v.rng);
+    const Model& m = models_[v.model];
+    const bool lead_in_range = !v.leader.empty() && v.bound_gap_m <= features::kNoLeadGap_m;
+    v.free_road = m.free_road_law && !lead_in_range;
+    v.following = lead_in_range && !v.free_road;
+    v.support_bits = 0;
+    if (v.following && m.support.known) {
+      const features::CarFollowingObservation& o = v.observation;
+      v.support_bits = m.factory->model().discretisation.support.Outside({o.gap_m, o.rel_speed_mps, o.tau_inv_per_s, o.speed_mps});
+    }
+    v.outside_support = m.outside_support_law && v.support_bits != 0;
+    const double accel_mps2 = v.free_road || v.outside_support ? FreeRoadAcceleration(v) : v.agent->SampleAcceleration(*v.rng);
     Command(v, accel_mps2, time_s);
   }
   // Phase 3: command.

@@ -80,6 +80,13 @@ struct ControllerOptions {
   // speed until the model took over at 60 m (edited AIDA, merging scenario: 29 % of the envelope's
   // interventions followed within 3 s). IDM agents keep their own free-road term.
   bool free_road_law = true;
+  // Outside its demonstrations (a car-following step whose observation lies outside the training support the
+  // model file records, model_io::FeatureSupport) a learned model (BC, AIDA) extrapolates; with this on, such
+  // a step is driven by the same IDM law as the free road (behind the leader), while the agent still
+  // observes it. Off by default: the study is of the model. A model file without a recorded support is then
+  // refused. Measured (edited AIDA, merging scenario, seeds 1-3): throughput 84-85 % of the no-model run
+  // without, 99-100 % with it.
+  bool outside_support_law = false;
 };
 
 // One controlled vehicle's step, reported when the next step reads its outcome (so a vehicle's last step
@@ -95,19 +102,23 @@ struct ControlledStep {
   bool bounded = false;     // the command was clipped to the vType's [-emergencyDecel, accel]
   bool intervened = false;  // the envelope replaced the command
   bool free_road = false;   // the free-road law drove this step, not the model (ControllerOptions::free_road_law)
+  bool outside_support = false;  // the outside-support law drove it (ControllerOptions::outside_support_law)
   double speed_mps = 0;  // after the step
   const models::DriverAgent* agent = nullptr;  // belief and action distribution of this step
 };
 
-// How often a model drove outside its demonstrations: its steps of car following (a leader within 60 m, the
-// model driving, not the free-road law) whose observation lies outside the training support its model file
-// records (model_io::FeatureSupport), per feature (FeatureNames() order) and in total.
+// How often a model's cars were outside its demonstrations: their steps of car following (a leader within
+// 60 m, not the free-road law) whose observation lies outside the training support the model file records
+// (model_io::FeatureSupport), per feature (FeatureNames() order) and in total, and how many of those the
+// outside-support law drove (ControllerOptions::outside_support_law).
 struct SupportTally {
   bool known = false;  // the model file records its support; otherwise nothing is counted
-  long steps = 0;      // car-following steps the model drove
+  long steps = 0;      // car-following steps
   long outside = 0;    // of those, with any feature outside the support
+  long law_steps = 0;  // of those, driven by the law
   std::array<long, model_io::kNumFeatures> below{}, above{};
-  void Count(const model_io::FeatureSupport& support, const features::CarFollowingObservation& o);
+  // One car-following step with FeatureSupport::Outside bits `outside_bits`.
+  void Count(unsigned outside_bits, bool law);
   double outside_share() const { return steps > 0 ? static_cast<double>(outside) / static_cast<double>(steps) : 0.0; }
 };
 
@@ -183,6 +194,7 @@ class AgentController {
     std::vector<models::DriverAgent*> members;
     std::vector<features::CarFollowingObservation> observations;
     bool free_road_law = false;  // the free-road law drives its vehicles without a leader within 60 m (not for IDM)
+    bool outside_support_law = false;  // the law drives its steps outside the training support (not for IDM)
     long agent_steps = 0, interventions = 0, free_road_steps = 0;  // per model; copied into the summary when it is read
     SupportTally support;
   };
@@ -201,6 +213,9 @@ class AgentController {
     double commanded_mps = 0, commanded_accel_mps2 = 0, sampled_accel_mps2 = 0;
     bool commanded = false;                // commanded in the previous step (its outcome is pending)
     bool bounded = false, intervened = false, free_road = false;
+    bool following = false;                // a leader within 60 m this step, not driven by the free-road law
+    bool outside_support = false;          // the outside-support law drove this step
+    unsigned support_bits = 0;             // this step's FeatureSupport::Outside bits (when following)
     double step_time_s = 0;                // start of the commanded step
     std::string leader;
     double leader_width_m = 0;             // cached while the leader stays the same
@@ -227,7 +242,8 @@ class AgentController {
   // How far the free-road law looks for a leader: twice IDM's desired gap behind a standing car, where IDM's
   // interaction term is a quarter of its accel (0 for a vType without accel or decel: the free-road term).
   double FreeRoadLookahead(const Vehicle& v) const;
-  // The free-road law (ControllerOptions::free_road_law): IDM behind a leader beyond 60 m, else its free-road term.
+  // The law of ControllerOptions::free_road_law and outside_support_law: IDM behind the leader (beyond 60 m for
+  // the free road, within it outside the support), else its free-road term.
   double FreeRoadAcceleration(const Vehicle& v) const;
   // The model's acceleration bounded by the vType, then through the envelope: the speed to command.
   void Command(Vehicle& v, double accel_mps2, double time_s);

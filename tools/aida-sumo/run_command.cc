@@ -50,6 +50,7 @@ struct RunArgs {
   double share = 0, end_s = -1, envelope_margin_m = 0.5;
   std::string envelope_braking = "decel";
   std::string free_road = "law";
+  std::string outside_support = "model";
   int lane_change_mode = -1, seed = 0;
   bool fcd = false, quiet = false, dds = false;
   int dds_domain = 0;
@@ -72,7 +73,7 @@ nlohmann::json SupportJson(const sumo::SupportTally& t, const model_io::FeatureS
                                               {"below_share", share(t.below[k])}, {"above_share", share(t.above[k])}};
   }
   return {{"recorded", true}, {"quantile", support.quantile}, {"car_following_steps", t.steps}, {"outside_steps", t.outside},
-          {"outside_share", t.outside_share()}, {"features", features}};
+          {"outside_share", t.outside_share()}, {"law_steps", t.law_steps}, {"features", features}};
 }
 
 nlohmann::json Tally(const sumo::EnvelopeTally& t) {
@@ -105,6 +106,7 @@ int RunScenario(const RunArgs& a) {
   if (a.safety == "envelope") options.envelope_margin_m = a.envelope_margin_m;
   options.envelope_assumes_emergency = a.envelope_braking == "emergency";
   options.free_road_law = a.free_road == "law";
+  options.outside_support_law = a.outside_support == "law";
   options.attach_from_id_list = a.gui;
 
   const bool screenshots = a.screenshot_every_s > 0;
@@ -276,7 +278,7 @@ int RunScenario(const RunArgs& a) {
                                {"controlled", Tally(audit.controlled())},
                                {"sumo", Tally(audit.sumo())}}}}},
       {"free_road", {{"driver", a.free_road}, {"by_model", free_road_by_model}}},
-      {"training_support", {{"by_model", support_by_model}}},
+      {"training_support", {{"driver", a.outside_support}, {"by_model", support_by_model}}},
       {"sumo_collisions_total", session.num_collisions()},
       {"arrived", arrived},
       {"throughput_veh_per_h", simulated_s > 0 ? 3600.0 * static_cast<double>(arrived) / simulated_s : 0.0},
@@ -337,8 +339,9 @@ int RunScenario(const RunArgs& a) {
       if (below > 0) detail += fmt::format(", {} < {:.3g}: {:.2f} %", feature, f["low"].get<double>(), 100 * below);
       if (above > 0) detail += fmt::format(", {} > {:.3g}: {:.2f} %", feature, f["high"].get<double>(), 100 * above);
     }
-    fmt::print("  outside its demonstrations ({:g}-{:g} quantiles of the training steps) on {}: {:.2f} % of its car-following steps{}\n",
-               t["quantile"].get<double>(), 1 - t["quantile"].get<double>(), model, 100 * t["outside_share"].get<double>(), detail);
+    fmt::print("  outside its demonstrations ({:g}-{:g} quantiles of the training steps) on {}: {:.2f} % of its car-following steps{}{}\n",
+               t["quantile"].get<double>(), 1 - t["quantile"].get<double>(), model, 100 * t["outside_share"].get<double>(), detail,
+               a.outside_support == "law" ? "; driven there by the law" : "");
   }
   const auto mean_of = [](const nlohmann::json& d) { return d.contains("mean") ? d["mean"].get<double>() : std::nan(""); };
   fmt::print("  mean speed: all {:.2f} m/s, model-driven {:.2f} m/s; median time headway (leader within {:.0f} m): model-driven {:.2f} s, SUMO {:.2f} s\n",
@@ -395,6 +398,11 @@ CommandRunner RegisterRun(CLI::App& app) {
   cmd->add_option("--free-road", a->free_road,
                   "who drives a BC or AIDA car with no leader within 60 m, outside the car following its data holds: law (IDM's free-road "
                   "term with the vType's accel and SUMO's desired speed) or model (the model on the no-lead observation)")
+      ->check(CLI::IsMember({"law", "model"}))
+      ->capture_default_str();
+  cmd->add_option("--outside-support", a->outside_support,
+                  "who drives a BC or AIDA car whose observation lies outside its training data (the 0.1-99.9 % range per feature that "
+                  "its model file records): model, or law (IDM with the vType's parameters behind the leader, as the free-road law)")
       ->check(CLI::IsMember({"law", "model"}))
       ->capture_default_str();
   cmd->add_option("--lane-change-mode", a->lane_change_mode, "SUMO lane-change mode of model-driven vehicles (-1: SUMO's default)")

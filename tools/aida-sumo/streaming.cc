@@ -27,7 +27,7 @@ void StreamController(sumo::AgentController& controller, dds::StepPublisher& pub
       }
     }
     publisher.PublishStep(*s.vehicle, id->second, s.time_s, s.observation, *s.agent, s.sampled_accel_mps2, s.commanded_accel_mps2,
-                          s.realised_accel_mps2, {s.free_road, s.intervened});
+                          s.realised_accel_mps2, {s.free_road || s.outside_support, s.intervened});
   });
 }
 

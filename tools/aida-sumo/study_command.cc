@@ -33,7 +33,7 @@ using Row = cli::RunSummary;
 struct StudyArgs {
   std::string config, out;
   std::vector<std::string> models, safety = {"none", "envelope"};
-  std::string envelope_braking = "decel", free_road = "law";
+  std::string envelope_braking = "decel", free_road = "law", outside_support = "model";
   double share = 0.3, end_s = 900, envelope_margin_m = 0.5;
   int seeds = 1, first_seed = 1, jobs = 2;
   bool quiet = false;
@@ -45,13 +45,13 @@ struct Cell {
   fs::path dir;
 };
 
-// A run of an earlier invocation by this same aida-sumo, with the same free-road driver (the directory
-// names the other settings).
-bool Reusable(const fs::path& summary, const std::string& free_road) {
+// A run of an earlier invocation by this same aida-sumo, with the same free-road and outside-support drivers
+// (the directory names the other settings).
+bool Reusable(const fs::path& summary, const StudyArgs& a) {
   if (!fs::exists(summary)) return false;
   try {
     const Row r = ReadRunSummary(summary);
-    return r.free_road == free_road && r.code_version == CodeVersion();
+    return r.free_road == a.free_road && r.outside_support_driver == a.outside_support && r.code_version == CodeVersion();
   } catch (const InputError&) {
     return false;  // an older aida-sumo's: run again
   }
@@ -91,12 +91,12 @@ int RunStudy(const StudyArgs& a) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<cli::Job> jobs;
   for (const Cell& c : cells) {
-    if (Reusable(c.dir / "summary.json", a.free_road)) continue;  // done by an earlier invocation
+    if (Reusable(c.dir / "summary.json", a)) continue;  // done by an earlier invocation
     std::vector<std::string> argv = {self, "run", "-q", "-c", a.config, "--seed", std::to_string(c.seed), "--end", fmt::format("{}", a.end_s),
                                      "--out", c.dir.string(), "--safety", c.safety == "none" ? "none" : "envelope",
                                      "--envelope-margin", fmt::format("{}", a.envelope_margin_m),
                                      "--envelope-braking", c.safety == "envelope-emergency" ? "emergency" : a.envelope_braking,
-                                     "--free-road", a.free_road};
+                                     "--free-road", a.free_road, "--outside-support", a.outside_support};
     if (!c.file.empty()) argv.insert(argv.end(), {"--share", fmt::format("{}", a.share), "--share-model", c.file});
     jobs.push_back({fmt::format("{} {} seed {}", c.name, c.safety, c.seed), {argv}, c.dir / "log.txt", nullptr});
   }
@@ -135,7 +135,7 @@ int RunStudy(const StudyArgs& a) {
                        f(r.contacts), f(r.primary), f(r.secondary), f(r.cut_in), f(r.sumo), f(r.per_mvkm), f(r.per_mvkm_primary),
                        f(r.intervention_rate), f(r.throughput), f(relative), f(r.speed), f(r.headway_p10), f(r.headway_p50), f(r.headway_p90),
                        f(r.sumo_headway_p50), f(r.bounded), f(c.file.empty() ? std::nan("") : r.free_road_share), f(r.above_envelope_model),
-                       f(r.above_envelope_sumo), f(r.outside_support));
+                       f(r.above_envelope_sumo), f(r.outside_support_share));
     const auto key = std::make_pair(c.name, c.safety);
     if (!groups.count(key)) order.push_back(key);
     groups[key].emplace_back(r, relative);
@@ -144,8 +144,9 @@ int RunStudy(const StudyArgs& a) {
   md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds; throughput against the no-model run of each seed with its range over seeds). "
                     "Contacts by class (plugin/sumo/contacts.h): primary = a model car ran into its leader; secondary = a SUMO driver "
                     "struck a model car that braked harder than its decel; cut-in = a lane change or merge put them into contact (the struck vehicle was faster, or came in ahead of a model car inside its minGap or in the contact's step); "
-                    "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}). Above the envelope: the share of the drivers' own next speeds (1 Hz sample, with or without the envelope) above the envelope's safe speed (with the row's braking assumption, --envelope-braking {} but emergencyDecel for envelope-emergency; model-driven cars / SUMO's drivers): what the same condition would have replaced. Outside the demonstrations: the share of the model cars' car-following steps (leader within 60 m, the model driving) with a feature outside the training steps' 0.1-99.9 % range (each run's summary.json has it per feature).\n\n",
-                    a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed, a.free_road, a.envelope_braking);
+                    "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}). Above the envelope: the share of the drivers' own next speeds (1 Hz sample, with or without the envelope) above the envelope's safe speed (with the row's braking assumption, --envelope-braking {} but emergencyDecel for envelope-emergency; model-driven cars / SUMO's drivers): what the same condition would have replaced. Outside the demonstrations: the share of the model cars' car-following steps (leader within 60 m, the model driving) with a feature outside the training steps' 0.1-99.9 % range (each run's summary.json has it per feature); there the {} drove (--outside-support).\n\n",
+                    a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed, a.free_road, a.envelope_braking,
+                    a.outside_support == "law" ? "free-road law (IDM behind the leader)" : "model");
   md << "| model | safety | contacts | primary | secondary | cut-in | sumo | per 10^6 veh-km | envelope interventions | throughput veh/h "
         "| vs no models | mean speed m/s | headway s (model) | headway p50 s (SUMO) | free-road law | above the envelope (model / SUMO) | outside the demonstrations |\n"
         "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -176,7 +177,7 @@ int RunStudy(const StudyArgs& a) {
                       key.first == "none" ? std::string("-") : Number(100 * mean(&Row::free_road_share), 1) + " %",
                       key.first == "none" ? std::string("-") : Number(100 * mean(&Row::above_envelope_model), 2) + " %",
                       Number(100 * mean(&Row::above_envelope_sumo), 2) + " %",
-                      key.first == "none" || std::isnan(mean(&Row::outside_support)) ? std::string("-") : Number(100 * mean(&Row::outside_support), 2) + " %");
+                      key.first == "none" || std::isnan(mean(&Row::outside_support_share)) ? std::string("-") : Number(100 * mean(&Row::outside_support_share), 2) + " %");
   }
   WriteFileAtomically(fs::path(a.out) / "study.csv", [&](std::ostream& os) { os << csv.str(); });
   WriteFileAtomically(fs::path(a.out) / "study.md", [&](std::ostream& os) { os << md.str(); });
@@ -202,6 +203,10 @@ CommandRunner RegisterStudy(CLI::App& app) {
       ->check(CLI::IsMember({"decel", "emergency"}))
       ->capture_default_str();
   cmd->add_option("--free-road", a->free_road, "who drives a BC or AIDA car with no leader within 60 m: law or model (aida-sumo run --free-road)")
+      ->check(CLI::IsMember({"law", "model"}))
+      ->capture_default_str();
+  cmd->add_option("--outside-support", a->outside_support,
+                  "who drives a BC or AIDA car outside its training support: model or law (aida-sumo run --outside-support)")
       ->check(CLI::IsMember({"law", "model"}))
       ->capture_default_str();
   cmd->add_option("--seeds", a->seeds, "seeds per setting")->check(CLI::Range(1, 1000))->capture_default_str();

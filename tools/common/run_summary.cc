@@ -57,7 +57,9 @@ RunSummary SummaryOf(const nlohmann::json& s) {
   r.above_envelope_model = share(Member(audit, "controlled"));
   r.above_envelope_sumo = share(Member(audit, "sumo"));
   double following = 0, outside = 0;
-  const nlohmann::json& support = Member(Member(s, "training_support"), "by_model");
+  const nlohmann::json& training_support = Member(s, "training_support");
+  if (training_support.is_object()) r.outside_support_driver = training_support.value("driver", std::string("model"));
+  const nlohmann::json& support = Member(training_support, "by_model");
   if (support.is_object()) {
     for (const auto& [model, t] : support.items()) {
       if (!t.value("recorded", false)) continue;
@@ -65,7 +67,7 @@ RunSummary SummaryOf(const nlohmann::json& s) {
       outside += Value(t, "outside_steps");
     }
   }
-  r.outside_support = following > 0 ? outside / following : std::nan("");
+  r.outside_support_share = following > 0 ? outside / following : std::nan("");
   return r;
 }
 

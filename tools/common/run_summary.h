@@ -17,8 +17,9 @@ struct RunSummary {
   double above_envelope_model = 0, above_envelope_sumo = 0;
   // The model cars' car-following steps outside their training support (sumo::SupportTally); NaN when no
   // model file records its support or there were no such steps.
-  double outside_support = 0;
+  double outside_support_share = 0;
   std::string free_road;       // who drove with no leader: "law" or "model"
+  std::string outside_support_driver = "model";  // who drove outside the training support (summaries before it: "model")
   std::string code_version;    // of the aida-sumo that ran it
 };
 

@@ -314,44 +314,82 @@ TEST_F(ControllerCore, WithNoLeaderInRangeTheFreeRoadLawDrivesLearnedModels) {
   }
 }
 
-// A model file that records its training support counts its car-following steps outside it; steps of the
-// free-road law, without a leader within 60 m, and models without a recorded support count nothing.
-TEST_F(ControllerCore, CountsTheCarFollowingStepsOutsideTheTrainingSupport) {
-  model_io::ModelFile m = model_io::ReadModelFile(Model("mlp.json"));
+// A model file that records its training support: speed 5..30 m/s, the other features wide.
+void WriteSupportedModel(const std::string& from, const std::filesystem::path& to) {
+  model_io::ModelFile m = model_io::ReadModelFile(from);
   ASSERT_FALSE(m.discretisation.support.known());
   m.discretisation.support.quantile = 0.001;
-  m.discretisation.support.low << 0.0, -20.0, -5.0, 5.0;  // speed 5..30 m/s, the rest wide
+  m.discretisation.support.low << 0.0, -20.0, -5.0, 5.0;
   m.discretisation.support.high << 60.0, 20.0, 5.0, 30.0;
   m.discretisation.id = model_io::DiscretisationId(m.discretisation);
-  model_io::WriteModelFile(dir_ / "supported.json", m);
+  model_io::WriteModelFile(to, m);
+}
+
+// The car-following steps outside the training support are counted per model; steps of the free-road law,
+// without a leader within 60 m, and models without a recorded support count nothing. With the
+// outside-support law, those steps (and only those) are driven by IDM behind the leader with the vType's
+// parameters: a = accel [1 - (v / v_des)^4 - (s* / s)^2], s* = minGap + v tau - v dv / (2 sqrt(accel decel));
+// a model file without a support is then refused, naming the field.
+TEST_F(ControllerCore, CountsTheCarFollowingStepsOutsideTheTrainingSupport) {
+  ASSERT_NO_FATAL_FAILURE(WriteSupportedModel(Model("mlp.json"), dir_ / "supported.json"));
+  for (const bool law : {false, true}) {
+    SCOPED_TRACE(law ? "law" : "model");
+    FakeTraffic traffic(5000);
+    traffic.set_desired_speed(20);
+    traffic.AddType("bc", Model("supported.json"), /*accel=*/1.0, /*decel=*/4.5, /*emergency=*/9.0, /*tau=*/1.0);
+    if (!law) traffic.AddType("plain", Model("mlp.json"), /*accel=*/1.0);
+    traffic.AddType("human", "");
+    ControllerOptions options;
+    options.outside_support_law = law;
+    AgentController controller(traffic, options);
+    traffic.Depart("slow_lead", "human", 1030, 2);
+    traffic.Depart("slow", "bc", 1000, 2);  // below the support's speed for all 10 steps (at most 1 m/s^2)
+    traffic.Depart("fast_lead", "human", 2030, 12);
+    traffic.Depart("fast", "bc", 2000, 12);  // inside
+    traffic.Depart("free", "bc", 4000, 2);   // no leader: the free-road law drives
+    if (!law) traffic.Depart("plain", "plain", 500, 2);
+    controller.Step();
+    std::map<std::string, std::vector<ControlledStep>> steps;
+    controller.set_step_callback([&](const ControlledStep& s) { steps[*s.vehicle].push_back(s); });
+    for (int step = 0; step < 10; ++step) controller.Step();
+    const long slow = static_cast<long>(steps["slow"].size()), fast = static_cast<long>(steps["fast"].size());
+    ASSERT_GT(slow, 5);
+    const ControllerSummary& summary = controller.summary();
+    const SupportTally& t = summary.support_by_model.at(Model("supported.json"));
+    EXPECT_TRUE(t.known);
+    EXPECT_EQ(t.steps, slow + fast);
+    EXPECT_EQ(t.outside, slow);
+    EXPECT_EQ(t.below[3], slow);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(t.below[k] + t.above[k], 0) << k;
+    EXPECT_EQ(t.above[3], 0);
+    EXPECT_NEAR(t.outside_share(), 0.5, 1e-12);
+    EXPECT_EQ(t.law_steps, law ? slow : 0);
+    for (const ControlledStep& s : steps["slow"]) {
+      EXPECT_EQ(s.outside_support, law);
+      if (!law) continue;
+      const features::CarFollowingObservation& o = s.observation;
+      const double v = o.speed_mps, s_star = 2.5 + v * 1.0 - v * o.rel_speed_mps / (2 * std::sqrt(1.0 * 4.5));
+      EXPECT_NEAR(s.commanded_accel_mps2, std::max(0.0 - v / 0.1, 1.0 * (1 - std::pow(v / 20, 4) - std::pow(s_star / o.gap_m, 2))), 1e-9);
+    }
+    for (const ControlledStep& s : steps["fast"]) EXPECT_FALSE(s.outside_support);
+    for (const ControlledStep& s : steps["free"]) EXPECT_FALSE(s.outside_support);
+    if (!law) {
+      const SupportTally& plain = summary.support_by_model.at(Model("mlp.json"));
+      EXPECT_FALSE(plain.known);
+      EXPECT_EQ(plain.steps, 0);
+    }
+  }
   FakeTraffic traffic(5000);
-  traffic.AddType("bc", Model("supported.json"), /*accel=*/1.0);
-  traffic.AddType("plain", Model("mlp.json"), /*accel=*/1.0);
-  traffic.AddType("human", "");
-  AgentController controller(traffic, {});
-  traffic.Depart("slow_lead", "human", 1030, 2);
-  traffic.Depart("slow", "bc", 1000, 2);  // below the support's speed for all 10 steps (at most 1 m/s^2)
-  traffic.Depart("fast_lead", "human", 2030, 12);
-  traffic.Depart("fast", "bc", 2000, 12);  // inside
-  traffic.Depart("free", "bc", 4000, 2);   // no leader: the free-road law drives
-  traffic.Depart("plain", "plain", 500, 2);
-  controller.Step();
-  std::map<std::string, long> steps;
-  controller.set_step_callback([&](const ControlledStep& s) { ++steps[*s.vehicle]; });
-  for (int step = 0; step < 10; ++step) controller.Step();
-  const ControllerSummary& summary = controller.summary();
-  const SupportTally& t = summary.support_by_model.at(Model("supported.json"));
-  EXPECT_TRUE(t.known);
-  EXPECT_EQ(t.steps, steps["slow"] + steps["fast"]);
-  EXPECT_EQ(t.outside, steps["slow"]);
-  EXPECT_EQ(t.below[3], steps["slow"]);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(t.below[k] + t.above[k], 0) << k;
-  EXPECT_EQ(t.above[3], 0);
-  EXPECT_GT(steps["slow"], 5);
-  EXPECT_NEAR(t.outside_share(), 0.5, 1e-12);
-  const SupportTally& plain = summary.support_by_model.at(Model("mlp.json"));
-  EXPECT_FALSE(plain.known);
-  EXPECT_EQ(plain.steps, 0);
+  traffic.AddType("plain", Model("mlp.json"));
+  ControllerOptions options;
+  options.outside_support_law = true;
+  try {
+    AgentController controller(traffic, options);
+    FAIL() << "a model without a recorded support was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("discretisation.support"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("plain"));
+  }
 }
 
 // Beyond the model's 60 m the free-road law still sees a slower leader, as far as twice IDM's desired gap
