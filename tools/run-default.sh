@@ -47,6 +47,12 @@ demonstrated="$out/edited/aida-seed0-demonstrated.json"
   --model "IDM=$models/idm/seed0/idm-seed0.json" --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" \
   --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" --model "AIDA=$models/aida/seed0/aida-seed0.json" \
   --model "AIDA-edited=$edited" --model "AIDA-demonstrated=$demonstrated"
+# The same models without the envelope, with IDM's law driving wherever a car's observation lies outside its
+# training data (--outside-support law): how much of the table is extrapolation (out/sumo/study-support-law).
+"$aida_sumo" study -c scenarios/merging_zs/traffic.sumocfg --share 0.3 --end 900 --first-seed 1 --out "$out/sumo/study-support-law" \
+  --safety none --outside-support law \
+  --model "BC-MLP=$models/bc-mlp/seed0/bc-mlp-seed0.json" --model "BC-RNN=$models/bc-rnn/seed0/bc-rnn-seed0.json" \
+  --model "AIDA=$models/aida/seed0/aida-seed0.json" --model "AIDA-edited=$edited" --model "AIDA-demonstrated=$demonstrated"
 # The report with the SUMO study's table (every run is done: this only aggregates again).
 "$aida" paper --data "$dataset" --out "$out/paper" --seeds "$seeds" --sumo-study "$out/sumo/study"
 # The second embedded scenario: stop-and-go waves behind a lane drop, mixed drivers, tracking noise
