@@ -367,7 +367,7 @@ void AgentController::BeforeStep() {
     const Model& m = models_[v.model];
     const bool lead_in_range = !v.leader.empty() && v.bound_gap_m <= features::kNoLeadGap_m;
     v.free_road = m.free_road_law && !lead_in_range;
-    v.following = lead_in_range && !v.free_road;
+    v.following = lead_in_range;
     v.support_bits = 0;
     if (v.following && m.support.known) {
       const features::CarFollowingObservation& o = v.observation;

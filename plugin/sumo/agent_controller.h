@@ -213,7 +213,7 @@ class AgentController {
     double commanded_mps = 0, commanded_accel_mps2 = 0, sampled_accel_mps2 = 0;
     bool commanded = false;                // commanded in the previous step (its outcome is pending)
     bool bounded = false, intervened = false, free_road = false;
-    bool following = false;                // a leader within 60 m this step, not driven by the free-road law
+    bool following = false;                // a leader within 60 m this step (so not the free-road law's)
     bool outside_support = false;          // the outside-support law drove this step
     unsigned support_bits = 0;             // this step's FeatureSupport::Outside bits (when following)
     double step_time_s = 0;                // start of the commanded step
