@@ -1,4 +1,5 @@
-// Small model files for closed-loop tests: an IDM with given parameters and an untrained BC-MLP.
+// Small model files for closed-loop tests: an IDM with given parameters, an untrained BC-MLP, and a copy of
+// a model file that records a training support.
 #pragma once
 
 #include <filesystem>
@@ -46,6 +47,18 @@ inline void WriteRandomMlpModel(const std::filesystem::path& path, std::uint64_t
   m.hyperparameters = {{"hidden", {8, 8}}};
   m.parameters = models::InitialiseMlp(models::MlpLayout({3, 8, 8, 3}), seed);
   model_io::WriteModelFile(path, m);
+}
+
+// Copies the model file `from` to `to` with a recorded training support: the speeds low_speed_mps ..
+// high_speed_mps, every other feature wide (gap 0-60 m, dv +-20 m/s, tau_inv +-5 1/s).
+inline void WriteSupportedModel(const std::filesystem::path& from, const std::filesystem::path& to, double low_speed_mps,
+                                double high_speed_mps) {
+  model_io::ModelFile m = model_io::ReadModelFile(from);
+  m.discretisation.support.quantile = 0.001;
+  m.discretisation.support.low << 0.0, -20.0, -5.0, low_speed_mps;
+  m.discretisation.support.high << 60.0, 20.0, 5.0, high_speed_mps;
+  m.discretisation.id = model_io::DiscretisationId(m.discretisation);
+  model_io::WriteModelFile(to, m);
 }
 
 }  // namespace aida::testing

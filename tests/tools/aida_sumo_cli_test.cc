@@ -132,6 +132,48 @@ TEST(AidaSumoCli, StudyRunsTheEnvelopeUnderBothBrakingAssumptions) {
   EXPECT_THAT(r.output, HasSubstr("--safety"));
 }
 
+// The training support: each run reports the model cars' car-following steps outside it (summary.json and the
+// study's column); with --outside-support law those steps, and only those, are driven by the law; the setting
+// is part of what a study reuses; a model file without a support is refused with the law, naming the field.
+TEST(AidaSumoCli, StudyCountsAndOptionallyLawDrivesTheStepsOutsideTheTrainingSupport) {
+  testing::TempDir dir;
+  testing::WriteRandomMlpModel(dir / "mlp.json", 3);
+  testing::WriteSupportedModel(dir / "mlp.json", dir / "supported.json", 12.0, 30.0);  // slower cars are outside
+  const std::string args = "study -q -c " + kTraffic + " --share 0.5 --end 90 --safety none --model MLP=" + (dir / "supported.json").string();
+  for (const char* driver : {"model", "law"}) {
+    SCOPED_TRACE(driver);
+    const fs::path out = dir / (std::string("study-") + driver);
+    testing::RunResult r = RunAidaSumo(args + " --outside-support " + driver + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json support = ReadJsonFile(out / "runs/MLP_none_seed1/summary.json")["training_support"];
+    EXPECT_EQ(support["driver"], driver);
+    const nlohmann::json& t = support["by_model"][(dir / "supported.json").string()];
+    ASSERT_TRUE(t["recorded"].get<bool>());
+    const long outside = t["outside_steps"].get<long>(), steps = t["car_following_steps"].get<long>();
+    EXPECT_GT(outside, 0);
+    EXPECT_LT(outside, steps);
+    EXPECT_EQ(t["law_steps"].get<long>(), std::string(driver) == "law" ? outside : 0);
+    EXPECT_GT(t["features"]["speed_mps"]["below_share"].get<double>(), 0.0);
+    EXPECT_EQ(t["features"]["gap_m"]["below_share"].get<double>(), 0.0);
+    const CsvTable table = CsvTable::Read(out / "study.csv");
+    ASSERT_EQ(table.num_rows(), 2u);
+    EXPECT_NEAR(table.Number(1, table.Column("outside_support")), static_cast<double>(outside) / static_cast<double>(steps), 1e-6);  // 6 digits
+    EXPECT_THAT(ReadWholeFile(out / "study.md"), HasSubstr("outside the demonstrations"));
+  }
+  // The same folder with the same driver reuses its runs; with the other one it runs them again.
+  testing::RunResult r = RunAidaSumo(args + " --outside-support law --out " + (dir / "study-law").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("2 runs (0 to do, 2 reused)"));
+  r = RunAidaSumo(args + " --outside-support model --out " + (dir / "study-law").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("2 runs (2 to do, 0 reused)"));
+  r = RunAidaSumo("run -q -c " + kTraffic + " --share 0.5 --end 10 --outside-support law --share-model " + (dir / "mlp.json").string() +
+                  " --out " + (dir / "refused").string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("discretisation.support"));
+  EXPECT_FALSE(fs::exists(dir / "refused/summary.json"));
+}
+
 // Issue 19: `aida sweep`'s SUMO grid (models x shares x an aida-sumo run option) runs aida-sumo run per cell;
 // its table holds every run's own summary, and a rerun reuses them all.
 TEST(AidaSumoCli, SweepRunsTheSumoGridAndTabulatesEachRun) {

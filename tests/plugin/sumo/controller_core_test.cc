@@ -314,24 +314,13 @@ TEST_F(ControllerCore, WithNoLeaderInRangeTheFreeRoadLawDrivesLearnedModels) {
   }
 }
 
-// A model file that records its training support: speed 5..30 m/s, the other features wide.
-void WriteSupportedModel(const std::string& from, const std::filesystem::path& to) {
-  model_io::ModelFile m = model_io::ReadModelFile(from);
-  ASSERT_FALSE(m.discretisation.support.known());
-  m.discretisation.support.quantile = 0.001;
-  m.discretisation.support.low << 0.0, -20.0, -5.0, 5.0;
-  m.discretisation.support.high << 60.0, 20.0, 5.0, 30.0;
-  m.discretisation.id = model_io::DiscretisationId(m.discretisation);
-  model_io::WriteModelFile(to, m);
-}
-
 // The car-following steps outside the training support are counted per model; steps of the free-road law,
 // without a leader within 60 m, and models without a recorded support count nothing. With the
 // outside-support law, those steps (and only those) are driven by IDM behind the leader with the vType's
 // parameters: a = accel [1 - (v / v_des)^4 - (s* / s)^2], s* = minGap + v tau - v dv / (2 sqrt(accel decel));
 // a model file without a support is then refused, naming the field.
 TEST_F(ControllerCore, CountsTheCarFollowingStepsOutsideTheTrainingSupport) {
-  ASSERT_NO_FATAL_FAILURE(WriteSupportedModel(Model("mlp.json"), dir_ / "supported.json"));
+  testing::WriteSupportedModel(Model("mlp.json"), dir_ / "supported.json", 5.0, 30.0);
   for (const bool law : {false, true}) {
     SCOPED_TRACE(law ? "law" : "model");
     FakeTraffic traffic(5000);
