@@ -21,7 +21,9 @@
 // physical bounds), and setSpeed(max(0, v + a dt)) under the configured speed mode; with the envelope on,
 // that speed is first filtered by it (safety_envelope.h; the leader is then looked for as far ahead as the
 // follower's stopping distance, beyond the 60 m of the observation). The realised acceleration (v' - v) / dt of a step is known when the next one reads v', and is
-// reported then (step callback) beside the commanded one. BeforeStep works in phases: read all vehicles
+// reported then (step callback) beside the commanded one. A car-following step whose observation lies
+// outside the training support the model file records is counted per model (SupportTally), and driven by the
+// free-road law's IDM with ControllerOptions::outside_support_law. BeforeStep works in phases: read all vehicles
 // from SUMO, step all agents of each model together (models::FleetObserver: one matrix-matrix product per
 // layer for the BC networks), sample and command all speeds.
 #pragma once
