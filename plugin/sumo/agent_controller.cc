@@ -62,9 +62,10 @@ int AgentController::ModelIndex(const std::string& path, const std::string& cont
     m.path = path;
     m.factory = std::make_unique<model_io::AgentFactory>(model_io::ReadModelFile(path), path);
     m.fleet = m.factory->Make()->MakeFleetObserver();
-    m.free_road_law = options_.free_road_law && m.factory->model().model_type != "idm";
+    const bool learned = m.factory->model().model_type != "idm";  // the laws drive BC and AIDA cars only
+    m.free_road_law = options_.free_road_law && learned;
     m.support.known = m.factory->model().discretisation.support.known();
-    m.outside_support_law = options_.outside_support_law && m.factory->model().model_type != "idm";
+    m.outside_support_law = options_.outside_support_law && learned;
     if (m.outside_support_law && !m.support.known) {
       throw InputError({path, 0, "discretisation.support"},
                        "the outside-support law needs the training support, which this model file does not record (trained before it existed: "
