@@ -204,7 +204,9 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   edit.action_means_mps2.resize(edit.layout.num_actions);
   if (emergency) edit.action_means_mps2[0] = -options.emergency_brake_mps2;
   edit.action_means_mps2.tail(A) = action_means_mps2;
-  const double m_min = edit.action_means_mps2.minCoeff();
+  const double m_min = edit.action_means_mps2.minCoeff(), m_max = edit.action_means_mps2.maxCoeff();
+  const bool accelerate = options.opening && options.opening_response == OpeningResponse::kAccelerate;
+  Require(!accelerate || m_max > 0, "no action accelerates (every action mean is <= 0), so the opening state cannot be left by accelerating");
 
   // The added states' Gaussians: the moments of their regions in the flow's base space. Braking out of
   // one lands in q, the learned states nearest to its region: the danger resolved, the agent is back where
@@ -273,15 +275,21 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
       for (int other : states) out[wide.transition_index(w, d->state, other)] = std::log(kFloor);
       out[wide.transition_index(w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
     }
-    // s_o moves as the mixture q_o of the learned states' edited rows.
-    if (options.opening) {
+    if (!options.opening) continue;
+    const AddedState& o = edit.opening;
+    if (accelerate) {  // s_o is left by accelerating: T[w](s_o, s) = e+_w q_o(s), T[w](s_o, s_o) = 1 - e+_w.
+      const double e_up = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_max);
+      for (int s = 0; s < S; ++s) out[wide.transition_index(w, o.state, s)] = std::log(std::max(e_up * o.escape_target[s], kFloor));
+      for (int other : states) out[wide.transition_index(w, o.state, other)] = std::log(kFloor);
+      out[wide.transition_index(w, o.state, o.state)] = std::log(std::max(1 - e_up, kFloor));
+    } else {  // s_o moves as the mixture q_o of the learned states' edited rows.
       Eigen::VectorXd row = Eigen::VectorXd::Zero(wide.num_states);
       for (int s = 0; s < S; ++s) {
         Eigen::VectorXd logits(wide.num_states);
         for (int to = 0; to < wide.num_states; ++to) logits[to] = out[wide.transition_index(w, s, to)];
-        row += edit.opening.escape_target[s] * (logits.array() - LogSumExp<double>(logits)).exp().matrix();
+        row += o.escape_target[s] * (logits.array() - LogSumExp<double>(logits)).exp().matrix();
       }
-      for (int to = 0; to < wide.num_states; ++to) out[wide.transition_index(w, edit.opening.state, to)] = std::log(std::max(row[to], kFloor));
+      for (int to = 0; to < wide.num_states; ++to) out[wide.transition_index(w, o.state, to)] = std::log(std::max(row[to], kFloor));
     }
   }
   const double least_preferred = theta.segment(layout.preference_offset(), S).minCoeff();
@@ -292,7 +300,9 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
   if (options.opening) {
     const Eigen::ArrayXd learned_preferences = theta.segment(layout.preference_offset(), S).array();
     const double top = learned_preferences.maxCoeff();
-    out[wide.preference_offset() + edit.opening.state] = top + std::log((edit.opening.escape_target.array() * (learned_preferences - top).exp()).sum());
+    out[wide.preference_offset() + edit.opening.state] =
+        accelerate ? least_preferred - options.preference_gap_nats
+                   : top + std::log((edit.opening.escape_target.array() * (learned_preferences - top).exp()).sum());
     WriteGaussian(wide, edit.opening, out);
   }
   return edit;

@@ -53,11 +53,21 @@
 //                 behind a leader pulling away at 9 m/s, braking at the emergency brake for 2 s; 787 such
 //                 episodes over 9 seeds). With the region only mirrored (its TTC boundary kept) the band still
 //                 took leaders pulling away at 6-9 m/s 57-60 m ahead (20 episodes on seed 9; the whole box: 0).
-//                 s_o is no danger state: it behaves as the learned states that explain its region, q_o,
-//                   T[w](s_o, .) = sum_s q_o(s) T[w](s, .)   (the edited rows, entry into every added state included),
-//                   log P~(s_o)   = log sum_s q_o(s) P~(s)    (in logits: a log-sum-exp),
-//                 so its expected free energy is (up to the risk term's non-linearity) theirs and the car drives on
-//                 as they would; entry and prior eps as the others.
+//                 s_o is no danger state. How it responds (`opening_response`):
+//                 accelerate  (the default) it is left by accelerating, the mirror of the near-crash escape:
+//                               T[w](s_o, s) = e+_w q_o(s),  T[w](s_o, s_o) = 1 - e+_w,
+//                               e+_w = max_escape * max(0, m_w / m_max),  m_max = max_w m_w > 0,
+//                             with the near-crash states' preference, so the strongest learned acceleration is
+//                             the best action in s_o: the gap opens, and the car follows as a driver approaching
+//                             the free road (measured on the default data: q_o's own policy, below, brakes at
+//                             -0.52 m/s^2 over the whole opening region, and a standing car behind a queue's
+//                             leader driving off held; the demonstrators at the data's edge, opening at 2-5 m/s,
+//                             accelerated at +0.32-0.36 m/s^2);
+//                 learned     it behaves as the learned states that explain its region, q_o,
+//                               T[w](s_o, .) = sum_s q_o(s) T[w](s, .)   (the edited rows, entry into every added state included),
+//                               log P~(s_o)   = log sum_s q_o(s) P~(s)    (in logits: a log-sum-exp),
+//                             so its expected free energy is (up to the risk term's non-linearity) theirs.
+//                 Entry and prior are eps, as the others'.
 // Everything else (learned transitions, preferences, prior, Gaussians, flow) keeps its learned values;
 // the learned probabilities change only by the renormalisation (factors 1 - eps and the added logit).
 #pragma once
@@ -107,6 +117,9 @@ Eigen::Matrix3Xd OpeningObservations(const NearCrashRegion& region, int n);
 // n x n points.
 Eigen::Matrix3Xd CloseGapObservations(const NearCrashRegion& region, double close_gap_m, int n);
 
+// How the opening state s_o responds (above).
+enum class OpeningResponse { kAccelerate, kLearned };
+
 struct NearCrashEditOptions {
   NearCrashRegion region;
   double entry_probability = 1e-3;  // eps
@@ -118,6 +131,7 @@ struct NearCrashEditOptions {
   double close_gap_m = 0;           // > 0: add the close-gap state s_c for gaps below this
   int near_crash_bands = 3;         // near-crash states, one per band of closing speed (equal in log closing speed)
   bool opening = true;              // add the opening state s_o (a leader pulling away at the region's gaps and speeds)
+  OpeningResponse opening_response = OpeningResponse::kAccelerate;
   void Validate() const;            // throws std::invalid_argument naming the option
 };
 
@@ -152,8 +166,9 @@ struct NearCrashEdit {
 };
 
 // The edit above. `scaling` z-scores physical observations as the model's inputs; `action_means_mps2` are
-// m_a. Requires full or diagonal covariance (a tied covariance has no per-state block to set), obs_dim 3
-// and at least one braking action (m_min < 0); throws std::invalid_argument otherwise.
+// m_a. Requires full or diagonal covariance (a tied covariance has no per-state block to set), obs_dim 3,
+// at least one braking action (m_min < 0) and, for s_o accelerating, one accelerating action (m_max > 0);
+// throws std::invalid_argument otherwise.
 NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& theta, const InputScaling& scaling,
                                const Eigen::VectorXd& action_means_mps2, const NearCrashEditOptions& options);
 

@@ -17,7 +17,7 @@
 //   P~(d)        the added states' preference logits.
 // Entry into the added states (T[a](s, d) = eps for learned s, a) and their prior stay the direct edit's:
 // recognising a near-crash is the observation model's part, the same in both ways. So does the opening state
-// s_o whole (models/aida_edit.h): it is no near-crash state, and moves as the learned states that explain it.
+// s_o whole (models/aida_edit.h, with its --opening-response): it is no near-crash state.
 //
 // Uninformed start: T[w](d, d) = 1 - e0 and T[w](d, s) = e0 q_d(s) for every action alike (q_d the learned
 // states that explain the region, as in the direct edit), P~(d) = the learned states' mean preference logit,

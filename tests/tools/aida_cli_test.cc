@@ -276,12 +276,20 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   EXPECT_EQ(report["learned"]["learned_parameters_changed"], 0);
   EXPECT_GT(report["near_crash_grid"]["harder_braking_points"].get<int>(), 0);
   EXPECT_EQ(report["opening"]["state"], 8);
+  EXPECT_EQ(report["opening"]["response"], "accelerate");
+  EXPECT_GT(report["opening"]["escape_probability_per_action"].back().get<double>(), 0.1);  // the strongest acceleration leaves s_o
+  EXPECT_LT(report["opening"]["escape_probability_per_action"].front().get<double>(), 1e-9);  // braking does not
   EXPECT_GT(report["opening"]["grid_points"].get<int>(), 0);
   EXPECT_THAT(ReadWholeFile(dir / "edited/aida-edited_edit/policy_grid.csv"), HasSubstr(",3,"));  // the opening grid's rows
   r = RunAida("edit --grid 8 --no-opening --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d + "/edited-no-opening/m.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(model_io::ReadModelFile(dir / "edited-no-opening/m.json").hyperparameters["num_states"], 8);
   EXPECT_THAT(r.output, HasSubstr("no opening state (--no-opening)"));
+  r = RunAida("edit --grid 8 --opening-response learned --model " + d + "/aida.json --data " + d + "/ds.aidads --out " + d +
+              "/edited-learned-opening/m.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("opening state 8 (learned)"));
+  EXPECT_EQ(ReadJsonFile(dir / "edited-learned-opening/m_edit/edit.json")["opening"]["response"], "learned");
   EXPECT_TRUE(std::filesystem::exists(dir / "edited/aida-edited_edit/policy_grid.png"));
   EXPECT_THAT(ReadWholeFile(dir / "edited/aida-edited_edit/policy_grid.csv"), HasSubstr("expected_accel_after_mps2"));
   r = RunAida("evaluate online --episodes 4 --data " + d + "/ds.aidads --model " + d + "/edited/aida-edited.json --out " + d + "/eval-edited");
@@ -297,7 +305,7 @@ TEST(AidaCli, TrainsAndInspectsAidaEndToEnd) {
   r = RunAida("edit --max-ttc -1 --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("--max-ttc"));
-  for (const std::string bad : {"--close-gap -1", "--close-gap 2m", "--bands 0"}) {
+  for (const std::string bad : {"--close-gap -1", "--close-gap 2m", "--bands 0", "--opening-response sideways"}) {
     r = RunAida("edit " + bad + " --model " + d + "/aida.json --out " + d + "/edit-bad/x.json");
     EXPECT_NE(r.exit_code, 0) << bad;
     EXPECT_THAT(r.output, HasSubstr(bad.substr(0, bad.find(' ')))) << bad << ": " << r.output;

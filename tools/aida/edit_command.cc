@@ -329,6 +329,15 @@ nlohmann::json ToJson(const DataEffect& d) {
 
 // Per action, the probability of leaving the added states for a learned state, T[w](d, learned) summed,
 // averaged over the added states d: the direct edit's e_w, or what the demonstrations taught.
+// The probability of leaving the opening state s_o for a learned state, per action.
+std::vector<double> OpeningEscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
+  std::vector<double> escape(edit.layout.num_actions, 0.0);
+  for (int w = 0; w < edit.layout.num_actions; ++w) escape[w] = after.transition[w].row(edit.opening.state).head(learned_states).sum();
+  return escape;
+}
+
+const char* OpeningResponseName(models::OpeningResponse r) { return r == models::OpeningResponse::kAccelerate ? "accelerate" : "learned"; }
+
 std::vector<double> EscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
   const std::vector<int> added = edit.added_states();
   std::vector<double> escape(edit.layout.num_actions, 0.0);
@@ -413,6 +422,11 @@ int RunEdit(EditArgs a) {
                      fmt::format("{} m/s^2 is no stronger than the learned strongest brake {:.3g} m/s^2", a.edit.emergency_brake_mps2,
                                  d.mixture.means.minCoeff()));
   }
+  if (a.edit.opening && a.edit.opening_response == models::OpeningResponse::kAccelerate && d.mixture.means.maxCoeff() <= 0) {
+    throw InputError({a.model, 0, "discretisation"},
+                     "no action of the discretisation accelerates, so the opening state cannot be left by accelerating "
+                     "(--opening-response learned, or --no-opening)");
+  }
   const std::optional<preprocess::Dataset> dataset = a.data.empty() ? std::nullopt : std::optional(preprocess::ReadDataset(a.data));
   if (a.close_gap == "auto" && dataset) {
     a.edit.close_gap_m = std::min(TrainingGapQuantile(*dataset, kCloseGapQuantile, a.data), a.edit.region.max_gap_m);
@@ -486,6 +500,9 @@ int RunEdit(EditArgs a) {
                                                               {"mean_belief", grid.close_belief}}},
       {"near_crash_bands", bands},
       {"opening", {{"state", edit.opening.state >= 0 ? nlohmann::json(edit.opening.state) : nlohmann::json()},
+                   {"response", edit.opening.state >= 0 ? nlohmann::json(OpeningResponseName(a.edit.opening_response)) : nlohmann::json()},
+                   {"escape_probability_per_action", edit.opening.state >= 0 ? nlohmann::json(OpeningEscapePerAction(layout.num_states, edit, after))
+                                                                             : nlohmann::json()},
                    {"grid_points", opening.points}, {"hold_steps", kHoldSteps},
                    {"mean_expected_accel_before_mps2", opening.mean_accel_before},
                    {"mean_expected_accel_after_mps2", opening.mean_accel_after},
@@ -550,7 +567,8 @@ int RunEdit(EditArgs a) {
   fmt::print("  opening grid ({} points, leader pulling away, held {} steps): {}expected accel {:.2f} -> {:.2f} m/s^2 "
              "(moved by <= {:.2g}), mean b(near-crash states) {:.2f}\n",
              opening.points, kHoldSteps,
-             edit.opening.state >= 0 ? fmt::format("opening state {}, mean b(s_o) {:.2f}; ", edit.opening.state, opening.mean_opening_belief)
+             edit.opening.state >= 0 ? fmt::format("opening state {} ({}), mean b(s_o) {:.2f}; ", edit.opening.state,
+                                                   OpeningResponseName(a.edit.opening_response), opening.mean_opening_belief)
                                      : std::string("no opening state (--no-opening); "),
              opening.mean_accel_before, opening.mean_accel_after, opening.max_abs_change, opening.mean_danger_belief);
   if (edit.close_gap.state >= 0) {
@@ -621,6 +639,12 @@ CommandRunner RegisterEdit(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-opening{false}", e.opening,
                "no opening state: a leader pulling away fast at close range is then explained by the fastest-closing near-crash state");
+  cmd->add_option("--opening-response", e.opening_response,
+                  "how the opening state responds: accelerate (it is left by the strongest learned acceleration, as a near-crash state "
+                  "by the strongest brake) or learned (it moves as the learned states that explain its region)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, models::OpeningResponse>{
+          {"accelerate", models::OpeningResponse::kAccelerate}, {"learned", models::OpeningResponse::kLearned}}))
+      ->default_str("accelerate");
   cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
   cmd->get_option("--max-ttc")->check(aida::cli_checks::FinitePositive());
   cmd->get_option("--min-closing")->check(aida::cli_checks::FinitePositive());

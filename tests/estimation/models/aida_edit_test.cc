@@ -20,6 +20,7 @@ struct Case {
   int bands = 3;
   double close_gap_m = 0;
   bool opening = true;
+  OpeningResponse opening_response = OpeningResponse::kAccelerate;
 };
 
 class AidaEditTest : public ::testing::TestWithParam<Case> {
@@ -46,6 +47,7 @@ class AidaEditTest : public ::testing::TestWithParam<Case> {
     options_.near_crash_bands = GetParam().bands;
     options_.close_gap_m = GetParam().close_gap_m;
     options_.opening = GetParam().opening;
+    options_.opening_response = GetParam().opening_response;
     edit_ = EditForNearCrash(layout_, theta_, scaling_, means_, options_);
     ComputePlan(layout_, theta_.data(), before_);
     ComputePlan(edit_.layout, edit_.parameters.data(), after_);
@@ -116,19 +118,33 @@ TEST_P(AidaEditTest, TheEditsProbabilitiesAreThoseSpecified) {
       }
     }
   }
-  // s_o moves as the mixture q_o of the learned states' edited rows, under every action (E included), and
-  // its preference is their q_o-mixture.
   if (opening >= 0) {
     const Eigen::VectorXd& q = edit_.opening.escape_target;
     ASSERT_EQ(q.size(), S);
     EXPECT_NEAR(q.sum(), 1.0, 1e-12);
-    for (int w = 0; w < edit_.layout.num_actions; ++w) {
-      const Eigen::MatrixXd& t = after_.transition[w];
-      const Eigen::RowVectorXd mixture = q.transpose() * t.topRows(S);
-      for (int to = 0; to < edit_.layout.num_states; ++to) EXPECT_NEAR(t(opening, to), std::max(mixture[to], 1e-12), 1e-12) << "action " << w;
-    }
-    EXPECT_NEAR(std::exp(after_.log_preference[opening]), q.dot(after_.log_preference.head(S).array().exp().matrix()), 1e-12);
     EXPECT_NEAR(after_.initial[opening], eps, 1e-12);
+    if (GetParam().opening_response == OpeningResponse::kAccelerate) {
+      // s_o is left for q_o in proportion to the acceleration, under every action (E included), never into
+      // another added state; its preference is the near-crash states'.
+      const double m_max = edit_.action_means_mps2.maxCoeff();
+      for (int w = 0; w < edit_.layout.num_actions; ++w) {
+        const Eigen::MatrixXd& t = after_.transition[w];
+        const double e_up = options_.max_escape * std::max(0.0, edit_.action_means_mps2[w] / m_max);
+        EXPECT_NEAR(1 - t(opening, opening), e_up, 1e-9) << "action " << w;
+        for (int s = 0; s < S; ++s) EXPECT_NEAR(t(opening, s), std::max(e_up * q[s], 1e-12), 1e-10) << "action " << w;  // the floors renormalised
+        for (int other : added) EXPECT_LT(t(opening, other), 1e-9);
+      }
+      EXPECT_NEAR(after_.log_preference[opening] - after_.log_preference.head(S).minCoeff(), -options_.preference_gap_nats, 1e-9);
+    } else {
+      // s_o moves as the mixture q_o of the learned states' edited rows, under every action (E included), and
+      // its preference is their q_o-mixture.
+      for (int w = 0; w < edit_.layout.num_actions; ++w) {
+        const Eigen::MatrixXd& t = after_.transition[w];
+        const Eigen::RowVectorXd mixture = q.transpose() * t.topRows(S);
+        for (int to = 0; to < edit_.layout.num_states; ++to) EXPECT_NEAR(t(opening, to), std::max(mixture[to], 1e-12), 1e-12) << "action " << w;
+      }
+      EXPECT_NEAR(std::exp(after_.log_preference[opening]), q.dot(after_.log_preference.head(S).array().exp().matrix()), 1e-12);
+    }
   }
   if (off > 0) {
     EXPECT_DOUBLE_EQ(edit_.action_means_mps2[0], -options_.emergency_brake_mps2);
@@ -210,9 +226,10 @@ TEST_P(AidaEditTest, NearCrashObservationsMakeItBrakeHarderAndLearnedStatesKeepT
   }
 }
 
-// A leader pulling away at the region's gaps and speeds: with s_o
-// the belief stays out of the near-crash states and s_o's policy is that of the belief q_o over the
-// learned states it moves as; without s_o, held on the same grid, the near-crash states take more of it.
+// A leader pulling away at the region's gaps and speeds: with s_o the belief stays out of the near-crash
+// states; without s_o, held on the same grid, the near-crash states take more of it. In s_o the strongest
+// acceleration is (nearly) certain (accelerate), or s_o's policy is that of the belief q_o over the learned
+// states it moves as (learned).
 TEST_P(AidaEditTest, ALeaderPullingAwayFastIsNoNearCrash) {
   const Eigen::Matrix3Xd grid = OpeningObservations(edit_.region, 25);
   ASSERT_GT(grid.cols(), 100);
@@ -222,29 +239,42 @@ TEST_P(AidaEditTest, ALeaderPullingAwayFastIsNoNearCrash) {
   const NearCrashEdit plain = EditForNearCrash(layout_, theta_, scaling_, means_, without);
   AidaPlan plain_plan;
   ComputePlan(plain.layout, plain.parameters.data(), plain_plan);
+  const int o = edit_.opening.state;
   double danger_with = 0, danger_without = 0;
+  int in_opening = 0, accelerating = 0;
   for (Eigen::Index k = 0; k < grid.cols(); ++k) {
     const Eigen::Vector3d z = (grid.col(k) - scaling_.mean).cwiseQuotient(scaling_.sd);
     const auto with_opening = RespondToHeldObservation(edit_.layout, after_, z, 10);
     const auto without_opening = RespondToHeldObservation(plain.layout, plain_plan, z, 10);
     for (int d : edit_.added_states()) danger_with += with_opening.belief[d] / static_cast<double>(grid.cols());
     for (int d : plain.added_states()) danger_without += without_opening.belief[d] / static_cast<double>(grid.cols());
+    if (o >= 0 && with_opening.belief[o] > 0.5) {
+      ++in_opening;
+      accelerating += with_opening.policy.dot(edit_.action_means_mps2) > 0.9 * means_.maxCoeff() ? 1 : 0;
+    }
   }
   if (!GetParam().opening) return;
   EXPECT_LT(danger_with, 0.1);
   EXPECT_GT(danger_without, danger_with);
-  const int S = layout_.num_states, o = edit_.opening.state;
-  Eigen::VectorXd mixed = Eigen::VectorXd::Zero(edit_.layout.num_states);
-  mixed.head(S) = edit_.opening.escape_target;
   const auto softmax = [](Eigen::VectorXd v) {
     v = (v.array() - v.maxCoeff()).exp().matrix();
     return Eigen::VectorXd(v / v.sum());
   };
-  const Eigen::VectorXd own = softmax(after_.q1().row(o).transpose()), of_mixture = softmax(after_.q1().transpose() * mixed);
-  EXPECT_LT((own - of_mixture).cwiseAbs().maxCoeff(), 0.05) << own.transpose() << " vs " << of_mixture.transpose();
+  const Eigen::VectorXd own = softmax(after_.q1().row(o).transpose());
   if (edit_.action_offset > 0) {
     EXPECT_LT(own[0], 1e-3);  // no emergency brake
   }
+  if (GetParam().opening_response == OpeningResponse::kAccelerate) {
+    EXPECT_GT(own[edit_.layout.num_actions - 1], 0.95) << own.transpose();  // the strongest acceleration (actions sorted by mean)
+    ASSERT_GT(in_opening, 0);
+    EXPECT_EQ(accelerating, in_opening);
+    return;
+  }
+  const int S = layout_.num_states;
+  Eigen::VectorXd mixed = Eigen::VectorXd::Zero(edit_.layout.num_states);
+  mixed.head(S) = edit_.opening.escape_target;
+  const Eigen::VectorXd of_mixture = softmax(after_.q1().transpose() * mixed);
+  EXPECT_LT((own - of_mixture).cwiseAbs().maxCoeff(), 0.05) << own.transpose() << " vs " << of_mixture.transpose();
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, AidaEditTest,
@@ -255,13 +285,18 @@ INSTANTIATE_TEST_SUITE_P(Layouts, AidaEditTest,
                                            Case{CovarianceType::kDiagonal, 0, 0.0, NearCrashTrigger::kTimeToCollision, 3, 2.5},
                                            Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kRequiredDeceleration},
                                            Case{CovarianceType::kDiagonal, 0, 7.0, NearCrashTrigger::kRequiredDeceleration},
-                                           Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kTimeToCollision, 3, 2.5, false}),
+                                           Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kTimeToCollision, 3, 2.5, false},
+                                           Case{CovarianceType::kFull, 5, 7.0, NearCrashTrigger::kTimeToCollision, 3, 2.5, true,
+                                                OpeningResponse::kLearned},
+                                           Case{CovarianceType::kDiagonal, 0, 0.0, NearCrashTrigger::kTimeToCollision, 3, 0, true,
+                                                OpeningResponse::kLearned}),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            const Case& c = param_info.param;
                            return std::string(c.covariance == CovarianceType::kFull ? "Full" : "Diagonal") + "Flow" +
                                   std::to_string(c.flow_hidden) + (c.emergency_brake_mps2 > 0 ? "Emergency" : "Learned") +
                                   (c.trigger == NearCrashTrigger::kTimeToCollision ? "Ttc" : "Drac") + std::to_string(c.bands) + "Bands" +
-                                  (c.close_gap_m > 0 ? "CloseGap" : "") + (c.opening ? "" : "NoOpening");
+                                  (c.close_gap_m > 0 ? "CloseGap" : "") + (c.opening ? "" : "NoOpening") +
+                                  (c.opening_response == OpeningResponse::kLearned ? "LearnedOpening" : "");
                          });
 
 TEST(AidaEdit, RefusesWhatItCannotEdit) {
@@ -281,6 +316,16 @@ TEST(AidaEdit, RefusesWhatItCannotEdit) {
   Eigen::VectorXd no_brake(2);
   no_brake << 0.0, 1.0;
   EXPECT_THROW(EditForNearCrash(layout, theta, scaling, no_brake, o), std::invalid_argument);
+  // Without an accelerating action the opening state cannot be left by accelerating; it can still move as
+  // the learned states, or be left out.
+  Eigen::VectorXd no_acceleration(2);
+  no_acceleration << -1.0, 0.0;
+  EXPECT_THROW(EditForNearCrash(layout, theta, scaling, no_acceleration, o), std::invalid_argument);
+  NearCrashEditOptions learned_opening = o, no_opening = o;
+  learned_opening.opening_response = OpeningResponse::kLearned;
+  no_opening.opening = false;
+  EXPECT_NO_THROW(EditForNearCrash(layout, theta, scaling, no_acceleration, learned_opening));
+  EXPECT_NO_THROW(EditForNearCrash(layout, theta, scaling, no_acceleration, no_opening));
   NearCrashEditOptions weak = o;
   weak.emergency_brake_mps2 = 0.5;  // weaker than the learned -1
   EXPECT_THROW(EditForNearCrash(layout, theta, scaling, means, weak), std::invalid_argument);
