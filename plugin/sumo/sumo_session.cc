@@ -329,7 +329,17 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m,
       merge_leaders_.clear();
       const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
       if (!lane.empty()) AddMergeLeaders(vehicle, lane, range_m, merge_leaders_);
-      for (const LeaderReading& r : merge_leaders_) consider(r);
+      for (const LeaderReading& r : merge_leaders_) {
+        // getLeader sees a car on the foe's internal lane too, once it is in the junction, and alongside at a
+        // gap that is no distance along either lane (LaneDrop.ACarInTheJunctionAlongsideIsALeaderInMergeOrder):
+        // its reading in merge order, along the merged lane, replaces that one.
+        if (!r.stop_line && r.id == nearest.id && !std::isfinite(nearest.merge_point_m)) {
+          nearest = r;
+          nearest_sq.reset();
+          continue;
+        }
+        consider(r);
+      }
     }
     return nearest;
   });

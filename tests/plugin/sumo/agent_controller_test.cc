@@ -481,6 +481,26 @@ TEST_F(LaneDrop, TheCarWithTheRightOfWayFollowsACommittedMerger) {
   EXPECT_NEAR(leader.gap_m, libsumo::Vehicle::getLanePosition("merger") - libsumo::Vehicle::getLanePosition("priority") - 5.0, 1e-6);
 }
 
+// A car with the right of way already in the junction, alongside the yielding car at its lane's end, stays a
+// leader in merge order: SUMO's getLeader sees it on the internal lane too, at a gap that is no distance along
+// either lane (measured, merging scenario, seed 8, t = 808.4 s: -0.3 m beside a car 2.2 m ahead), which would
+// bind more than any other reading and was passed to the model as it is.
+TEST_F(LaneDrop, ACarInTheJunctionAlongsideIsALeaderInMergeOrder) {
+  Start({{"yield", 0, 0.0}, {"priority", 1, 0.0}});
+  const double end_m = libsumo::Lane::getLength("e1_0");
+  libsumo::Vehicle::moveTo("yield", "e1_0", end_m - 0.5);
+  libsumo::Vehicle::moveTo("priority", "e1_1", end_m - 0.5);
+  libsumo::Vehicle::setSpeed("priority", 5.0);
+  for (int step = 0; step < 100 && libsumo::Vehicle::getLaneID("priority").rfind(':', 0) != 0; ++step) traffic().Advance();
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("priority").rfind(':', 0), 0u) << libsumo::Vehicle::getLaneID("priority");
+  ASSERT_EQ(libsumo::Vehicle::getLaneID("yield"), "e1_0");
+  const auto sumo = libsumo::Vehicle::getLeader("yield", 100);
+  const LeaderReading leader = traffic().Leader("yield", 100);
+  EXPECT_EQ(leader.id, "priority") << "getLeader: " << sumo.first << " at " << sumo.second;
+  EXPECT_TRUE(std::isfinite(leader.merge_point_m)) << "gap " << leader.gap_m << "; getLeader: " << sumo.first << " at " << sumo.second;
+  EXPECT_GE(BindingGap(leader), 0.0);
+}
+
 // Two cars at 10 m/s on a straight two-lane road with 3 s lane changes (lanechange.duration), held to their
 // speed (speed mode 0, no lane changes of their own): `first` at 100 m on lane 0, `second` on lane 1.
 class LaneChange : public ::testing::Test {
