@@ -268,20 +268,19 @@ NearCrashEdit EditForNearCrash(const AidaLayout& layout, const Eigen::VectorXd& 
         }
       }
     }
-    // Escape: T[w](d, s) = e_w q_d(s), T[w](d, d) = 1 - e_w, none into the other added states.
-    const double e = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min);
-    for (const AddedState* d : danger_models) {
-      for (int s = 0; s < S; ++s) out[wide.transition_index(w, d->state, s)] = std::log(std::max(e * d->escape_target[s], kFloor));
-      for (int other : states) out[wide.transition_index(w, d->state, other)] = std::log(kFloor);
-      out[wide.transition_index(w, d->state, d->state)] = std::log(std::max(1 - e, kFloor));
-    }
+    // Escape from added state d with probability e: T[w](d, s) = e q_d(s), T[w](d, d) = 1 - e, none into the
+    // other added states.
+    const auto write_escape = [&](const AddedState& d, double e) {
+      for (int s = 0; s < S; ++s) out[wide.transition_index(w, d.state, s)] = std::log(std::max(e * d.escape_target[s], kFloor));
+      for (int other : states) out[wide.transition_index(w, d.state, other)] = std::log(kFloor);
+      out[wide.transition_index(w, d.state, d.state)] = std::log(std::max(1 - e, kFloor));
+    };
+    // Braking leaves a near-crash state: e_w = max_escape * max(0, m_w / m_min).
+    for (const AddedState* d : danger_models) write_escape(*d, options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_min));
     if (!options.opening) continue;
     const AddedState& o = edit.opening;
-    if (accelerate) {  // s_o is left by accelerating: T[w](s_o, s) = e+_w q_o(s), T[w](s_o, s_o) = 1 - e+_w.
-      const double e_up = options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_max);
-      for (int s = 0; s < S; ++s) out[wide.transition_index(w, o.state, s)] = std::log(std::max(e_up * o.escape_target[s], kFloor));
-      for (int other : states) out[wide.transition_index(w, o.state, other)] = std::log(kFloor);
-      out[wide.transition_index(w, o.state, o.state)] = std::log(std::max(1 - e_up, kFloor));
+    if (accelerate) {  // accelerating leaves s_o: e+_w = max_escape * max(0, m_w / m_max)
+      write_escape(o, options.max_escape * std::max(0.0, edit.action_means_mps2[w] / m_max));
     } else {  // s_o moves as the mixture q_o of the learned states' edited rows.
       Eigen::VectorXd row = Eigen::VectorXd::Zero(wide.num_states);
       for (int s = 0; s < S; ++s) {

@@ -3,7 +3,8 @@
 //   edit.json         the options, the near-crash state (its mean observation in physical units, its
 //                     escape probability per action), what changed and by how much (learned parameters:
 //                     none; learned probabilities and per-state policies: the largest change), the policy
-//                     over the near-crash grid before/after and, with --data, how often the edited belief
+//                     over the near-crash grid before/after, the opening state (its response, its escape
+//                     probability per action, the policy over its grid) and, with --data, how often the edited belief
 //                     enters the near-crash state on the dataset and the action log-likelihood before/after
 //   policy_grid.csv   per (gap, closing speed): expected acceleration of the policy before/after, b(s*) + b(s_c);
 //                     near_crash is 1 inside the near-crash region, 2 inside the close-gap region; then the
