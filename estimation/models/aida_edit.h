@@ -59,10 +59,10 @@
 //                               e+_w = max_escape * max(0, m_w / m_max),  m_max = max_w m_w > 0,
 //                             with the near-crash states' preference, so the strongest learned acceleration is
 //                             the best action in s_o: the gap opens, and the car follows as a driver approaching
-//                             the free road (measured on the default data: q_o's own policy, below, brakes at
-//                             -0.52 m/s^2 over the whole opening region, and a standing car behind a queue's
-//                             leader driving off held; the demonstrators at the data's edge, opening at 2-5 m/s,
-//                             accelerated at +0.32-0.36 m/s^2);
+//                             the free road (measured on the default data: with `learned`, below, the policy in
+//                             s_o brakes at -0.52 m/s^2 over the whole opening region, and a standing car behind a
+//                             queue's leader driving off held; the demonstrators at the data's edge, opening at
+//                             2-5 m/s, accelerated at +0.32-0.36 m/s^2);
 //                 learned     it behaves as the learned states that explain its region, q_o,
 //                               T[w](s_o, .) = sum_s q_o(s) T[w](s, .)   (the edited rows, entry into every added state included),
 //                               log P~(s_o)   = log sum_s q_o(s) P~(s)    (in logits: a log-sum-exp),

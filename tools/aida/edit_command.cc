@@ -328,8 +328,6 @@ nlohmann::json ToJson(const DataEffect& d) {
           {"share_of_steps_in_near_crash_state", d.danger_share}};
 }
 
-// Per action, the probability of leaving the added states for a learned state, T[w](d, learned) summed,
-// averaged over the added states d: the direct edit's e_w, or what the demonstrations taught.
 // The probability of leaving the opening state s_o for a learned state, per action.
 std::vector<double> OpeningEscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
   std::vector<double> escape(edit.layout.num_actions, 0.0);
@@ -339,6 +337,8 @@ std::vector<double> OpeningEscapePerAction(int learned_states, const models::Nea
 
 const char* OpeningResponseName(models::OpeningResponse r) { return r == models::OpeningResponse::kAccelerate ? "accelerate" : "learned"; }
 
+// Per action, the probability of leaving the added states for a learned state, T[w](d, learned) summed,
+// averaged over the added states d: the direct edit's e_w, or what the demonstrations taught.
 std::vector<double> EscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
   const std::vector<int> added = edit.added_states();
   std::vector<double> escape(edit.layout.num_actions, 0.0);
