@@ -291,7 +291,20 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m)
 // SUMO's step).
 LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m, double min_gap_m) const {
   return GuardVehicle("Vehicle::getLeader", vehicle, [&] {
+    // Each reading only where the simulation can have it (two libsumo lookups per vehicle-step otherwise).
+    const NetworkFeatures& features = Features();
+    merge_leaders_.clear();
+    if (features.yield_merges) {
+      const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
+      if (!lane.empty()) AddMergeLeaders(vehicle, lane, range_m, merge_leaders_);
+    }
+    // getLeader sees a car on the foe's internal lane too, once it is in the junction, and alongside at a gap
+    // that is no distance along either lane (LaneDrop.ACarInTheJunctionAlongsideIsALeaderInMergeOrder): its
+    // reading in merge order, along the merged lane, takes the place of getLeader's.
     LeaderReading nearest = RouteLeader(vehicle, range_m, min_gap_m);
+    if (std::any_of(merge_leaders_.begin(), merge_leaders_.end(), [&](const LeaderReading& r) { return !r.stop_line && r.id == nearest.id; })) {
+      nearest = LeaderReading{};
+    }
     // Of two leaders the one that asks for the lower speed now (BindingSpeedSquared, with the car's own
     // decel). The nearer is not always it: a stop line 24 m ahead binds before a car 2 m ahead at 10 m/s
     // only once the car is about 10 m from the line. Measured (BC-MLP, envelope, seed 8, t = 730-737 s)
@@ -316,8 +329,6 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m,
         nearest_sq = r_sq;
       }
     };
-    // Each reading only where the simulation can have it (two libsumo lookups per vehicle-step otherwise).
-    const NetworkFeatures& features = Features();
     if (features.lane_changes_take_time) {
       const std::vector<Straddler>& straddlers = Straddlers();
       for (const Straddler& s : straddlers) {
@@ -325,22 +336,7 @@ LeaderReading LibsumoTraffic::Leader(const std::string& vehicle, double range_m,
       }
       consider(ChangerIntoLaneLeader(vehicle, straddlers));
     }
-    if (features.yield_merges) {
-      merge_leaders_.clear();
-      const std::string lane = libsumo::Vehicle::getLaneID(vehicle);
-      if (!lane.empty()) AddMergeLeaders(vehicle, lane, range_m, merge_leaders_);
-      for (const LeaderReading& r : merge_leaders_) {
-        // getLeader sees a car on the foe's internal lane too, once it is in the junction, and alongside at a
-        // gap that is no distance along either lane (LaneDrop.ACarInTheJunctionAlongsideIsALeaderInMergeOrder):
-        // its reading in merge order, along the merged lane, replaces that one.
-        if (!r.stop_line && r.id == nearest.id && !std::isfinite(nearest.merge_point_m)) {
-          nearest = r;
-          nearest_sq.reset();
-          continue;
-        }
-        consider(r);
-      }
-    }
+    for (const LeaderReading& r : merge_leaders_) consider(r);
     return nearest;
   });
 }
