@@ -328,22 +328,27 @@ nlohmann::json ToJson(const DataEffect& d) {
           {"share_of_steps_in_near_crash_state", d.danger_share}};
 }
 
-// The probability of leaving the opening state s_o for a learned state, per action.
-std::vector<double> OpeningEscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
-  std::vector<double> escape(edit.layout.num_actions, 0.0);
-  for (int w = 0; w < edit.layout.num_actions; ++w) escape[w] = after.transition[w].row(edit.opening.state).head(learned_states).sum();
-  return escape;
+// The --opening-response names.
+const std::map<std::string, models::OpeningResponse>& OpeningResponses() {
+  static const std::map<std::string, models::OpeningResponse> names{{"accelerate", models::OpeningResponse::kAccelerate},
+                                                                     {"learned", models::OpeningResponse::kLearned}};
+  return names;
 }
 
-const char* OpeningResponseName(models::OpeningResponse r) { return r == models::OpeningResponse::kAccelerate ? "accelerate" : "learned"; }
+std::string OpeningResponseName(models::OpeningResponse r) {
+  for (const auto& [name, response] : OpeningResponses()) {
+    if (response == r) return name;
+  }
+  return "?";
+}
 
-// Per action, the probability of leaving the added states for a learned state, T[w](d, learned) summed,
-// averaged over the added states d: the direct edit's e_w, or what the demonstrations taught.
-std::vector<double> EscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after) {
-  const std::vector<int> added = edit.added_states();
+// Per action, the probability of leaving `states` for a learned state, T[w](d, learned) summed, averaged
+// over the states d: for the near-crash states the direct edit's e_w, or what the demonstrations taught.
+std::vector<double> EscapePerAction(int learned_states, const models::NearCrashEdit& edit, const models::AidaPlan& after,
+                                    const std::vector<int>& states) {
   std::vector<double> escape(edit.layout.num_actions, 0.0);
   for (int w = 0; w < edit.layout.num_actions; ++w) {
-    for (int d : added) escape[w] += after.transition[w].row(d).head(learned_states).sum() / static_cast<double>(added.size());
+    for (int d : states) escape[w] += after.transition[w].row(d).head(learned_states).sum() / static_cast<double>(states.size());
   }
   return escape;
 }
@@ -502,8 +507,8 @@ int RunEdit(EditArgs a) {
       {"near_crash_bands", bands},
       {"opening", {{"state", edit.opening.state >= 0 ? nlohmann::json(edit.opening.state) : nlohmann::json()},
                    {"response", edit.opening.state >= 0 ? nlohmann::json(OpeningResponseName(a.edit.opening_response)) : nlohmann::json()},
-                   {"escape_probability_per_action", edit.opening.state >= 0 ? nlohmann::json(OpeningEscapePerAction(layout.num_states, edit, after))
-                                                                             : nlohmann::json()},
+                   {"escape_probability_per_action",
+                    edit.opening.state >= 0 ? nlohmann::json(EscapePerAction(layout.num_states, edit, after, {edit.opening.state})) : nlohmann::json()},
                    {"grid_points", opening.points}, {"hold_steps", kHoldSteps},
                    {"mean_expected_accel_before_mps2", opening.mean_accel_before},
                    {"mean_expected_accel_after_mps2", opening.mean_accel_after},
@@ -512,7 +517,7 @@ int RunEdit(EditArgs a) {
                    {"mean_near_crash_belief", opening.mean_danger_belief}}},
       {"method", a.method},
       {"demonstration", demonstration_report},
-      {"escape_probability_per_action", EscapePerAction(layout.num_states, edit, after)},
+      {"escape_probability_per_action", EscapePerAction(layout.num_states, edit, after, edit.added_states())},
       {"action_means_mps2", std::vector<double>(edit.action_means_mps2.data(), edit.action_means_mps2.data() + edit.action_means_mps2.size())},
       {"emergency_brake_action", edit.action_offset > 0 ? nlohmann::json(0) : nlohmann::json()},
       {"added_parameters", edit.layout.num_parameters() - layout.num_parameters()},
@@ -643,8 +648,7 @@ CommandRunner RegisterEdit(CLI::App& app) {
   cmd->add_option("--opening-response", e.opening_response,
                   "how the opening state responds: accelerate (it is left by the strongest learned acceleration, as a near-crash state "
                   "by the strongest brake) or learned (it moves as the learned states that explain its region)")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, models::OpeningResponse>{
-          {"accelerate", models::OpeningResponse::kAccelerate}, {"learned", models::OpeningResponse::kLearned}}))
+      ->transform(CLI::CheckedTransformer(OpeningResponses()))
       ->default_str("accelerate");
   cmd->add_option("--grid", a->grid, "points per axis of the before/after policy grid")->capture_default_str();
   cmd->get_option("--max-ttc")->check(aida::cli_checks::FinitePositive());
