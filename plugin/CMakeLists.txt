@@ -1,15 +1,19 @@
 # Closed loop and SUMO side: the libsumo bridge (sumo/sumo_session.cc, the only code that includes
-# <libsumo/...>; libsumo linked PRIVATE), the scenario
+# <libsumo/...>, and sumo/gui_event_loop.cc, the only one that includes FOX; both linked PRIVATE), the scenario
 # recorder behind `aida generate`, and (later) the Frenet simulator, controller and DDS publisher.
 
 find_library(SUMOCPP_LIBRARY NAMES sumocpp REQUIRED)
 find_path(SUMOCPP_INCLUDE_DIR NAMES libsumo/libsumo.h REQUIRED)
+# FOX, the toolkit of sumo-gui (which libsumo runs in-process): only to stop its event loop at close.
+find_path(FOX_INCLUDE_DIR NAMES fx.h PATH_SUFFIXES fox-1.6 REQUIRED)
+find_library(FOX_LIBRARY NAMES FOX-1.6 REQUIRED)
 
-add_library(aida_sumo_bridge sumo/sumo_session.cc)
+add_library(aida_sumo_bridge sumo/sumo_session.cc sumo/select_waker.cc sumo/gui_event_loop.cc)
 add_library(aida::sumo_bridge ALIAS aida_sumo_bridge)
 target_include_directories(aida_sumo_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(aida_sumo_bridge SYSTEM PRIVATE ${SUMOCPP_INCLUDE_DIR})
-target_link_libraries(aida_sumo_bridge PUBLIC aida::geometry PRIVATE aida::core ${SUMOCPP_LIBRARY} aida::compile_options)
+target_include_directories(aida_sumo_bridge SYSTEM PRIVATE ${SUMOCPP_INCLUDE_DIR} ${FOX_INCLUDE_DIR})
+target_link_libraries(aida_sumo_bridge PUBLIC aida::geometry PRIVATE aida::core ${SUMOCPP_LIBRARY} ${FOX_LIBRARY}
+                                       aida::compile_options)
 
 # lanelet2 map -> SUMO network through netconvert (an external program; no libsumo here).
 add_library(aida_sumo_network sumo/lanelet_to_sumo.cc sumo/netconvert.cc sumo/straight_network.cc)

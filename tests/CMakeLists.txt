@@ -48,6 +48,7 @@ aida_add_test(evaluation_test SOURCES estimation/evaluation/statistics_test.cc e
               LIBS aida::evaluation)
 aida_add_test(frenet_sim_test SOURCES plugin/frenet_sim/frenet_simulator_test.cc LIBS aida::frenet_sim aida::preprocess aida::test_util)
 
+aida_add_test(sumo_select_waker_test SOURCES plugin/sumo/select_waker_test.cc LIBS aida::sumo_bridge)
 aida_add_test(sumo_safety_test SOURCES plugin/sumo/safety_test.cc LIBS aida::sumo_safety aida::core)
 aida_add_test(sumo_core_test SOURCES plugin/sumo/controller_core_test.cc LIBS aida::sumo_core aida::test_util GTest::gmock)
 aida_add_test(sumo_controller_test SOURCES plugin/sumo/agent_controller_test.cc LIBS aida::sumo_controller aida::test_util fmt::fmt

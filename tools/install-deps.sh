@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libceres-dev
-  sumo
+  sumo libfox-1.6-dev
   cyclonedds-dev cyclonedds-tools libcycloneddsidl0
   libpugixml-dev libproj-dev proj-data
   libcli11-dev nlohmann-json3-dev libboost-math-dev libfmt-dev

@@ -10,8 +10,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 #include "core/error.h"
+#include "sumo/gui_event_loop.h"
+#include "sumo/select_waker.h"
 
 namespace aida::sumo {
 namespace {
@@ -95,10 +98,12 @@ SumoSession::SumoSession(const std::vector<std::string>& arguments, bool gui) {
     } else {
       command.insert(command.end(), {"--window-size", kGuiWindowSize});
     }
+    const std::vector<pid_t> before = ThreadIds();
     Guard("start sumo-gui", [&] {
       libsumo::Simulation::start(command);
       return 0;
     });
+    gui_threads_ = NewThreads(before, ThreadIds());
     return;
   }
   Guard("start", [&] {
@@ -108,6 +113,12 @@ SumoSession::SumoSession(const std::vector<std::string>& arguments, bool gui) {
 }
 
 SumoSession::~SumoSession() {
+  // sumo-gui's close can wait forever on a GUI thread blocked in a new event loop (select_waker.h). While
+  // it runs, a GUI thread found blocked in select() has its loop stopped again and is woken.
+  std::optional<SelectWaker> wake_gui;
+  if (!gui_threads_.empty()) {
+    wake_gui.emplace(gui_threads_, std::chrono::milliseconds(20), std::chrono::milliseconds(20), StopGuiEventLoop);
+  }
   try {
     libsumo::Simulation::close();
   } catch (...) {

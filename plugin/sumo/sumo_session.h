@@ -3,6 +3,8 @@
 // server. Positions from SUMO are front bumpers; angles are degrees clockwise from north.)
 #pragma once
 
+#include <sys/types.h>
+
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -131,7 +133,8 @@ class LibsumoTraffic final : public Traffic {
 // An in-process SUMO simulation; destroying it closes the simulation. Throws InputError (field "sumo")
 // when SUMO refuses to start (bad config, missing file); libsumo errors never escape unconverted.
 // With `gui`, sumo-gui opens in this process (Debian's libsumo links the GUI; no TraCI socket), started
-// and closed with the run (--start --quit-on-end); it needs a display (xvfb-run without one).
+// and closed with the run (--start --quit-on-end); it needs a display (xvfb-run without one). Its close
+// keeps SUMO's GUI close from hanging (select_waker.h says how).
 class SumoSession {
  public:
   explicit SumoSession(const std::vector<std::string>& arguments, bool gui = false);
@@ -171,6 +174,7 @@ class SumoSession {
 
  private:
   LibsumoTraffic traffic_;
+  std::vector<pid_t> gui_threads_;  // the threads sumo-gui's start created (none without the GUI)
 };
 
 }  // namespace aida::sumo
