@@ -23,6 +23,7 @@
 #include "test_util/model_files.h"
 #include "test_util/run_program.h"
 #include "test_util/synthetic_road.h"
+#include "test_util/virtual_display.h"
 
 namespace aida {
 namespace {
@@ -319,7 +320,9 @@ TEST(AidaSumoCli, GuiRunDrivesAsHeadlessAndShowsModelCars) {
   const std::string first = ReadWholeFile(dir / "headless/controlled_fcd.csv");
   const std::size_t row = first.find('\n') + 1, comma = first.find(',', row) + 1;
   const std::string vehicle = first.substr(comma, first.find(',', comma) - comma);
-  r = testing::RunProgram("xvfb-run", "-a -s '-screen 0 1280x1024x24' " + std::string(AIDA_SUMO_BINARY) + " " + common + "--out " +
+  const testing::VirtualDisplay x_server;
+  ASSERT_FALSE(x_server.display().empty()) << "Xvfb did not start";
+  r = testing::RunProgram("DISPLAY=" + x_server.display() + " " + AIDA_SUMO_BINARY, common + "--out " +
                                           (dir / "gui").string() + " --gui --gui-track " + vehicle +
                                           " --gui-zoom 3000 --screenshot-every 10 --screenshot-format bmp --screenshot-dir " + (dir / "shots").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -379,7 +382,9 @@ TEST(AidaSumoCli, ReplaysRecordedLeadsInSumo) {
   }
   // The same replay watched in sumo-gui (one GUI simulation for every group): each group gets its episodes,
   // the leads replay as exactly, and the deterministic parts agree with the headless run.
-  r = testing::RunProgram("xvfb-run", "-a -s '-screen 0 1280x1024x24' " + std::string(AIDA_SUMO_BINARY) + " replay --gui --data " + d +
+  const testing::VirtualDisplay x_server;
+  ASSERT_FALSE(x_server.display().empty()) << "Xvfb did not start";
+  r = testing::RunProgram("DISPLAY=" + x_server.display() + " " + AIDA_SUMO_BINARY, "replay --gui --data " + d +
                                           "/ds.aidads --model " + d + "/idm.json --episodes 4 --out " + d + "/replay-gui");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json gui = ReadJsonFile(dir / "replay-gui/replay.json");
