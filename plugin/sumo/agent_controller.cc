@@ -114,6 +114,10 @@ void AgentController::Attach(const std::string& id) {
   v.tau_s = limits.tau_s;
   v.limits.emergency_decel_mps2 = std::max(v.decel_mps2, limits.emergency_decel_mps2);
   v.limits.decel_mps2 = options_.envelope_assumes_emergency ? v.limits.emergency_decel_mps2 : v.decel_mps2;
+  auto& types = models_[model].types;
+  const auto type = std::find_if(types.begin(), types.end(), [&](const auto& t) { return t.first == limits.type_id; });
+  v.type = static_cast<std::size_t>(type - types.begin());
+  if (type == types.end()) types.push_back({limits.type_id, {v.limits.decel_mps2, 0, 0}});
   traffic_.SetModes(id, options_.speed_mode, options_.lane_change_mode);
   index_[id] = vehicles_.size();
   vehicles_.push_back(std::move(v));
@@ -127,6 +131,8 @@ const ControllerSummary& AgentController::summary() const {
     summary_.interventions_by_model[m.path] = m.interventions;
     summary_.free_road_steps_by_model[m.path] = m.free_road_steps;
     summary_.support_by_model[m.path] = m.support;
+    auto& by_type = summary_.by_model_and_type[m.path];
+    for (const auto& [type_id, tally] : m.types) by_type[type_id] = tally;
   }
   return summary_;
 }
@@ -167,6 +173,7 @@ void AgentController::Report(Vehicle& v, double speed_after_mps) {
   ++summary_.agent_steps;
   Model& m = models_[v.model];
   ++m.agent_steps;
+  ++m.types[v.type].second.agent_steps;
   m.free_road_steps += v.free_road;
   if (m.support.known && v.following) m.support.Count(v.support_bits, v.outside_support);
   summary_.clipped_steps += std::abs(realised_mps2 - v.commanded_accel_mps2) > 1e-6;
@@ -240,7 +247,9 @@ void AgentController::Command(Vehicle& v, double accel_mps2, double time_s) {
                                                  v.commanded_mps);
     if (d.intervened) {
       v.intervened = true;
-      ++models_[v.model].interventions;
+      Model& m = models_[v.model];
+      ++m.interventions;
+      ++m.types[v.type].second.interventions;
       Notify(ControllerEvent::Kind::kIntervention, v.id, v.leader,
              fmt::format("model {:.3f} m/s; applied {:.3f} m/s; gap {:.2f} m; leader {:.2f} m/s", v.commanded_mps, d.speed_mps, v.leader_gap_m,
                          v.leader_speed_mps));

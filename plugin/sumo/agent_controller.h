@@ -134,6 +134,14 @@ struct ControllerEvent {
   std::string detail;
 };
 
+// One vType's share of a model's steps. The envelope judges a car by the braking its vType allows (its
+// decel, or emergencyDecel with --envelope-braking emergency), which the model does not see: the same model
+// can need the envelope more often in one vType than in another.
+struct TypeTally {
+  double envelope_braking_mps2 = 0;  // b_f of the envelope's condition for this vType
+  long agent_steps = 0, interventions = 0;
+};
+
 struct ControllerSummary {
   std::map<std::string, long> vehicles_by_model;  // vehicles that got an agent
   long agent_steps = 0;
@@ -147,6 +155,7 @@ struct ControllerSummary {
   // Per model file: agent steps, envelope interventions and steps driven by the free-road law.
   std::map<std::string, long> agent_steps_by_model, interventions_by_model, free_road_steps_by_model;
   std::map<std::string, SupportTally> support_by_model;
+  std::map<std::string, std::map<std::string, TypeTally>> by_model_and_type;  // model file -> vType id -> tally
 };
 
 // Wall time the controller spent by phase, summed over steps, in seconds (`aida-sumo bench` reports it per
@@ -199,10 +208,12 @@ class AgentController {
     bool outside_support_law = false;  // the law drives its steps outside the training support (not for IDM)
     long agent_steps = 0, interventions = 0, free_road_steps = 0;  // per model; copied into the summary when it is read
     SupportTally support;
+    std::vector<std::pair<std::string, TypeTally>> types;  // by vType id, in order of first attach
   };
   struct Vehicle {
     std::string id;
     int model = -1;
+    std::size_t type = 0;                  // its vType's slot in models_[model].types
     std::unique_ptr<models::DriverAgent> agent;
     std::unique_ptr<std::mt19937_64> rng;  // on the heap: the hot per-vehicle data stays small
     double max_accel_mps2 = 0;             // the vType's accel

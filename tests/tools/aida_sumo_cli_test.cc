@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -104,6 +105,28 @@ TEST(AidaSumoCli, StudyTabulatesEveryModelWithAndWithoutTheEnvelope) {
     EXPECT_EQ(table.Number(i, table.Column("contacts")), summary["collisions"].get<double>());
     if (table.Text(i, safety) == "none") {
       EXPECT_EQ(table.Number(i, rate), 0.0);
+      continue;
+    }
+    // The rate per vType: each model's tallies by vType add up to its own, and the CSV lists them pooled.
+    std::map<std::string, std::pair<long, long>> by_type;
+    for (const auto& [file, m] : summary["envelope"]["by_model"].items()) {
+      long steps = 0, interventions = 0;
+      for (const auto& [type_id, t] : m["by_vtype"].items()) {
+        steps += t["agent_steps"].get<long>();
+        interventions += t["interventions"].get<long>();
+        by_type[type_id].first += t["agent_steps"].get<long>();
+        by_type[type_id].second += t["interventions"].get<long>();
+      }
+      EXPECT_EQ(steps, m["agent_steps"].get<long>()) << file;
+      EXPECT_EQ(interventions, m["interventions"].get<long>()) << file;
+    }
+    EXPECT_FALSE(by_type.empty()) << table.Text(i, model);
+    std::istringstream listed(table.Text(i, table.Column("intervention_rate_by_vtype")));
+    std::map<std::string, double> rates;
+    for (std::string pair; listed >> pair;) rates[pair.substr(0, pair.find('='))] = std::stod(pair.substr(pair.find('=') + 1));
+    ASSERT_EQ(rates.size(), by_type.size()) << listed.str();
+    for (const auto& [type_id, t] : by_type) {
+      EXPECT_NEAR(rates[type_id], static_cast<double>(t.second) / static_cast<double>(t.first), 1e-5) << type_id;  // 6 digits
     }
   }
   EXPECT_EQ(table.Text(0, model), "none");

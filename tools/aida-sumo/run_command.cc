@@ -236,9 +236,17 @@ int RunScenario(const RunArgs& a) {
   for (const auto& [model, file] : controller.models()) support_by_model[model] = SupportJson(s.support_by_model.at(model), file->discretisation.support);
   for (const auto& [model, model_steps] : s.agent_steps_by_model) {
     const long n = s.interventions_by_model.at(model);  // the summary lists every model in both maps
+    nlohmann::json by_vtype = nlohmann::json::object();
+    for (const auto& [type_id, t] : s.by_model_and_type.at(model)) {
+      by_vtype[type_id] = {{"envelope_braking_mps2", t.envelope_braking_mps2},
+                           {"agent_steps", t.agent_steps},
+                           {"interventions", t.interventions},
+                           {"rate", t.agent_steps > 0 ? static_cast<double>(t.interventions) / static_cast<double>(t.agent_steps) : 0.0}};
+    }
     interventions_by_model[model] = {{"agent_steps", model_steps},
                                      {"interventions", n},
-                                     {"rate", model_steps > 0 ? static_cast<double>(n) / static_cast<double>(model_steps) : 0.0}};
+                                     {"rate", model_steps > 0 ? static_cast<double>(n) / static_cast<double>(model_steps) : 0.0},
+                                     {"by_vtype", by_vtype}};
     const long f = s.free_road_steps_by_model.at(model);
     free_road_by_model[model] = {{"agent_steps", model_steps},
                                  {"free_road_steps", f},
@@ -318,6 +326,10 @@ int RunScenario(const RunArgs& a) {
     for (const auto& [model, e] : interventions_by_model.items()) {
       fmt::print("  envelope on {}: {} interventions in {} agent-steps ({:.3f} %)\n", model, e["interventions"].get<long>(),
                  e["agent_steps"].get<long>(), 100.0 * e["rate"].get<double>());
+      for (const auto& [type_id, t] : e["by_vtype"].items()) {
+        fmt::print("    in vType {} (the envelope assumes {:g} m/s^2 braking): {:.3f} % of {} agent-steps\n", type_id,
+                   t["envelope_braking_mps2"].get<double>(), 100.0 * t["rate"].get<double>(), t["agent_steps"].get<long>());
+      }
     }
   }
   fmt::print("  envelope's condition ({} braking, 1 Hz sample): it would replace the driver's own speed on {:.2f} % of model-driven and "

@@ -28,6 +28,18 @@ namespace {
 
 namespace fs = std::filesystem;
 using cli::ReadRunSummary;
+
+// Interventions per agent-step by vType, from (agent steps, interventions): "car_idm 2.98 %, car_krauss
+// 0.68 %" for the table, "car_idm=0.0298 car_krauss=0.00677" for the CSV.
+std::string RatesByType(const std::map<std::string, std::pair<long, long>>& by_type, bool percent) {
+  std::string text;
+  for (const auto& [type_id, t] : by_type) {
+    const double rate = t.first > 0 ? static_cast<double>(t.second) / static_cast<double>(t.first) : 0.0;
+    if (!text.empty()) text += percent ? ", " : " ";
+    text += percent ? fmt::format("{} {:.2f} %", type_id, 100 * rate) : fmt::format("{}={:.6g}", type_id, rate);
+  }
+  return text;
+}
 using Row = cli::RunSummary;
 
 struct StudyArgs {
@@ -121,7 +133,8 @@ int RunStudy(const StudyArgs& a) {
   std::ostringstream csv;
   csv << "model,safety,seed,share,contacts,primary,secondary,cut_in,sumo,contacts_per_million_vehicle_km,primary_per_million_vehicle_km,"
          "intervention_rate,throughput_veh_per_h,throughput_vs_baseline,mean_speed_mps,model_headway_p10_s,model_headway_p50_s,"
-         "model_headway_p90_s,sumo_headway_p50_s,bounded_share,free_road_share,above_envelope_model,above_envelope_sumo,outside_support\n";
+         "model_headway_p90_s,sumo_headway_p50_s,bounded_share,free_road_share,above_envelope_model,above_envelope_sumo,outside_support,"
+         "intervention_rate_by_vtype\n";
   std::map<std::pair<std::string, std::string>, std::vector<std::pair<Row, double>>> groups;
   std::vector<std::pair<std::string, std::string>> order;
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -131,11 +144,11 @@ int RunStudy(const StudyArgs& a) {
     const double relative = baseline > 0 ? r.throughput / baseline : std::nan("");  // no arrivals yet: undefined
     // Undefined values (no arrivals, no model cars with a leader) are empty fields.
     const auto f = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); };
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.safety, c.seed, c.file.empty() ? 0.0 : a.share,
                        f(r.contacts), f(r.primary), f(r.secondary), f(r.cut_in), f(r.sumo), f(r.per_mvkm), f(r.per_mvkm_primary),
                        f(r.intervention_rate), f(r.throughput), f(relative), f(r.speed), f(r.headway_p10), f(r.headway_p50), f(r.headway_p90),
                        f(r.sumo_headway_p50), f(r.bounded), f(c.file.empty() ? std::nan("") : r.free_road_share), f(r.above_envelope_model),
-                       f(r.above_envelope_sumo), f(r.outside_support_share));
+                       f(r.above_envelope_sumo), f(r.outside_support_share), c.safety == "none" ? std::string() : RatesByType(r.envelope_by_vtype, false));
     const auto key = std::make_pair(c.name, c.safety);
     if (!groups.count(key)) order.push_back(key);
     groups[key].emplace_back(r, relative);
@@ -144,7 +157,7 @@ int RunStudy(const StudyArgs& a) {
   md << fmt::format("Mixed traffic on `{}`: {} s, {:.0f} % of the passenger cars model-driven, {} seed(s) from {} (means over seeds; throughput against the no-model run of each seed with its range over seeds). "
                     "Contacts by class (plugin/sumo/contacts.h): primary = a model car ran into its leader; secondary = a SUMO driver "
                     "struck a model car that braked harder than its decel; cut-in = a lane change or merge put them into contact (the struck vehicle was faster, or came in ahead of a model car inside its minGap or in the contact's step); "
-                    "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}). Above the envelope: the share of the drivers' own next speeds (1 Hz sample, with or without the envelope) above the envelope's safe speed (with the row's braking assumption, --envelope-braking {} but emergencyDecel for envelope-emergency; model-driven cars / SUMO's drivers): what the same condition would have replaced. Outside the demonstrations: the share of the model cars' car-following steps (a leader within 60 m, not the free-road law's) with a feature outside the training steps' 0.1-99.9 % range (each run's summary.json has it per feature); there the {} drove (--outside-support; IDM cars always drive themselves).\n\n",
+                    "sumo = the rest. Time headways (gap / speed, 1 Hz, moving cars with a leader within 60 m: car following as the training data define it): model-driven cars, p10/p50/p90; SUMO's drivers' median beside. Free-road law: the share of the model cars' steps with no leader within 60 m, driven by IDM's free-road term (--free-road {}). Envelope interventions: per agent-step, with the rate in each vType beside (the envelope assumes the vType's braking). Above the envelope: the share of the drivers' own next speeds (1 Hz sample, with or without the envelope) above the envelope's safe speed (with the row's braking assumption, --envelope-braking {} but emergencyDecel for envelope-emergency; model-driven cars / SUMO's drivers): what the same condition would have replaced. Outside the demonstrations: the share of the model cars' car-following steps (a leader within 60 m, not the free-road law's) with a feature outside the training steps' 0.1-99.9 % range (each run's summary.json has it per feature); there the {} drove (--outside-support; IDM cars always drive themselves).\n\n",
                     a.config, a.end_s, 100 * a.share, a.seeds, a.first_seed, a.free_road, a.envelope_braking,
                     a.outside_support == "law" ? "free-road law (IDM behind the leader)" : "model");
   md << "| model | safety | contacts | primary | secondary | cut-in | sumo | per 10^6 veh-km | envelope interventions | throughput veh/h "
@@ -165,12 +178,21 @@ int RunStudy(const StudyArgs& a) {
       lowest = std::min(lowest, rel);
       highest = std::max(highest, rel);
     }
+    // The envelope judges each car by its vType's braking, so its rate is given per vType too (pooled over seeds).
+    std::map<std::string, std::pair<long, long>> by_type;
+    for (const auto& [r, rel] : g) {
+      for (const auto& [type_id, t] : r.envelope_by_vtype) {
+        by_type[type_id].first += t.first;
+        by_type[type_id].second += t.second;
+      }
+    }
     const std::string relative_text =
         Number(100 * relative, 1) + " %" + (g.size() > 1 ? " (" + Number(100 * lowest, 1) + "-" + Number(100 * highest, 1) + ")" : std::string());
     md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}/{}/{} | {} | {} | {} / {} | {} |\n", key.first, key.first == "none" ? "-" : key.second,
                       Number(mean(&Row::contacts), 1), Number(mean(&Row::primary), 1), Number(mean(&Row::secondary), 1), Number(mean(&Row::cut_in), 1),
                       Number(mean(&Row::sumo), 1), Number(mean(&Row::per_mvkm), 0),
-                      key.second != "none" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" : std::string("-"),
+                      key.second != "none" ? Number(100 * mean(&Row::intervention_rate), 2) + " %" + (by_type.size() > 1 ? " (" + RatesByType(by_type, true) + ")" : "")
+                                           : std::string("-"),
                       Number(mean(&Row::throughput), 0), relative_text, Number(mean(&Row::speed), 2),
                       Number(mean(&Row::headway_p10), 2), Number(mean(&Row::headway_p50), 2), Number(mean(&Row::headway_p90), 2),
                       Number(mean(&Row::sumo_headway_p50), 2),

@@ -36,6 +36,11 @@ RunSummary SummaryOf(const nlohmann::json& s) {
   for (const auto& [model, e] : s.at("envelope").at("by_model").items()) {
     steps += e.at("agent_steps").get<long>();
     interventions += e.at("interventions").get<long>();
+    for (const auto& [type_id, t] : Member(e, "by_vtype").items()) {
+      std::pair<long, long>& tally = r.envelope_by_vtype[type_id];
+      tally.first += t.at("agent_steps").get<long>();
+      tally.second += t.at("interventions").get<long>();
+    }
   }
   r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;
   const nlohmann::json& free_road = s.at("free_road");

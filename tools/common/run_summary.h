@@ -2,7 +2,9 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
+#include <utility>
 
 namespace aida::cli {
 
@@ -18,6 +20,9 @@ struct RunSummary {
   // The model cars' car-following steps outside their training support (sumo::SupportTally); NaN when no
   // model file records its support or there were no such steps.
   double outside_support_share = 0;
+  // Envelope interventions by the model cars' vType, all models pooled: vType id -> (agent steps,
+  // interventions). Empty for summaries written before the tally.
+  std::map<std::string, std::pair<long, long>> envelope_by_vtype;
   std::string free_road;       // who drove with no leader: "law" or "model"
   std::string outside_support_driver = "model";  // who drove outside the training support (summaries before it: "model")
   std::string code_version;    // of the aida-sumo that ran it

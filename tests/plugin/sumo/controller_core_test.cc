@@ -1,13 +1,15 @@
 // The controller core without SUMO: AgentController on a scripted one-lane road (FakeTraffic) checks
 // attach, release on arrival and on vanishing, a model-driven leader read from the controller's own table,
-// the physical bounds, the steps outside the training support, contacts counted once, and the fleet path (all agents of a model observed together)
-// against one agent at a time; and the envelope audit of every driver's own speeds.
+// the physical bounds, the steps outside the training support, contacts counted once, the envelope's tallies
+// by vType, and the fleet path (all agents of a model observed together) against one agent at a time; and the
+// envelope audit of every driver's own speeds.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "model_io/agent_factory.h"
 #include "model_io/model_file.h"
@@ -275,6 +277,41 @@ TEST_F(ControllerCore, CommandsAreBoundedByTheVehicleType) {
   EXPECT_NEAR(*std::min_element(commanded.begin(), commanded.end()), -3.0, 1e-9);
   EXPECT_NEAR(*std::max_element(commanded.begin(), commanded.end()), 0.5, 1e-9);
   EXPECT_GT(controller.summary().bounded_steps, 0);
+}
+
+// The same model in two vTypes, each car 60 m behind a standing car at 15 m/s: the envelope judges each by
+// its vType's decel (1.5 m/s^2 needs 75 m to stop from 15 m/s, 4.5 m/s^2 needs 25 m), so the softer vType
+// needs it more; the tallies per vType add up to the model's, and say which braking was assumed.
+TEST_F(ControllerCore, EnvelopeInterventionsAreTalliedByVehicleTypeWithTheBrakingAssumed) {
+  for (const bool emergency : {false, true}) {
+    FakeTraffic traffic(5000);
+    traffic.AddType("soft", Model("idm.json"), /*accel=*/2.6, /*decel=*/1.5);
+    traffic.AddType("firm", Model("idm.json"), /*accel=*/2.6, /*decel=*/4.5);
+    traffic.AddType("wall", "");
+    ControllerOptions options;
+    options.envelope_margin_m = 0.5;
+    options.envelope_assumes_emergency = emergency;
+    AgentController controller(traffic, options);
+    for (const auto& [car, type, front_m] : {std::tuple{"s1", "soft", 0.0}, {"s2", "soft", 1000.0}, {"f1", "firm", 2000.0}}) {
+      traffic.Depart(std::string(car) + "-wall", "wall", front_m + 60 + 4.5, 0);
+      traffic.Depart(car, type, front_m, 15);
+    }
+    for (int step = 0; step < 200; ++step) controller.Step();
+    const ControllerSummary& s = controller.summary();
+    const std::map<std::string, TypeTally>& by_type = s.by_model_and_type.at(Model("idm.json"));
+    ASSERT_EQ(by_type.size(), 2u);
+    const TypeTally &soft = by_type.at("soft"), &firm = by_type.at("firm");
+    EXPECT_EQ(soft.envelope_braking_mps2, emergency ? 9.0 : 1.5);
+    EXPECT_EQ(firm.envelope_braking_mps2, emergency ? 9.0 : 4.5);
+    EXPECT_EQ(soft.agent_steps + firm.agent_steps, s.agent_steps_by_model.at(Model("idm.json")));
+    EXPECT_EQ(soft.interventions + firm.interventions, s.interventions_by_model.at(Model("idm.json")));
+    EXPECT_EQ(soft.agent_steps, 2 * firm.agent_steps);  // two soft cars, one firm, all driving throughout
+    if (!emergency) {
+      EXPECT_GT(soft.interventions, 2 * firm.interventions) << soft.interventions << " vs " << firm.interventions;
+    } else {
+      EXPECT_EQ(soft.interventions, 2 * firm.interventions);  // the same braking assumed: alike
+    }
+  }
 }
 
 // With no leader within 60 m a BC car is driven by IDM's free-road term with its vType's accel and the
