@@ -124,6 +124,38 @@ std::string ReadWholeFile(const std::filesystem::path& path) {
 
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) { return path.string() + ".tmp." + std::to_string(::getpid()); }
 
+namespace {
+
+// Whether process `pid` may still write its temporary file: it exists, and it is neither a zombie nor on its
+// way out. A job killed with its parent (PR_SET_PDEATHSIG) outlives it briefly: with SIGKILL pending until it
+// next runs, then exiting (PF_EXITING), then a zombie until it is reaped. A rerun started at once saw such a
+// job alive and kept its file (CI, AidaCli.PaperKilledMidwayResumesWithTheSameResults). Without /proc, or for
+// another user's process, it counts as alive.
+bool MayStillWrite(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  const std::string proc = "/proc/" + std::to_string(pid);
+  std::ifstream stat(proc + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  // proc(5): pid (comm) state ppid pgrp session tty_nr tpgid flags ...; comm may hold spaces and parentheses.
+  std::istringstream fields(line.substr(line.rfind(')') + 1));
+  char state = 0;
+  long ignored = 0;
+  unsigned long flags = 0;
+  fields >> state >> ignored >> ignored >> ignored >> ignored >> ignored >> flags;
+  constexpr unsigned long kPfExiting = 0x4;  // include/linux/sched.h
+  if (state == 'Z' || state == 'X' || (fields && (flags & kPfExiting) != 0)) return false;
+  std::ifstream status(proc + "/status");
+  for (std::string entry; std::getline(status, entry);) {
+    if (entry.rfind("SigPnd:", 0) != 0 && entry.rfind("ShdPnd:", 0) != 0) continue;
+    const unsigned long long pending = std::stoull(entry.substr(7), nullptr, 16);
+    if ((pending >> (SIGKILL - 1)) & 1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::vector<fs::path> removed;
@@ -138,7 +170,7 @@ std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesyst
     const std::string digits = name.substr(at + 5);
     if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
     const auto pid = static_cast<pid_t>(std::stol(digits));
-    if (pid <= 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to ask): kept
+    if (pid <= 0 || MayStillWrite(pid)) continue;  // a live writer's (or not ours to ask): kept
     if (fs::remove(it->path(), ec)) removed.push_back(it->path());
   }
   return removed;

@@ -50,7 +50,8 @@ std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
 
 // Removes, under `dir` (recursively), the temporary files "<name>.tmp.<pid>" of writers whose process no
 // longer exists: what a run killed by SIGKILL (or a power cut) left behind; otherwise the writers remove
-// them themselves as an error or a SIGINT/SIGTERM unwinds the stack, which SIGKILL never does. Pids are
+// them themselves as an error or a SIGINT/SIGTERM unwinds the stack, which SIGKILL never does. A writer that is
+// a zombie, exiting, or has SIGKILL pending counts as gone (a killed run's jobs die just after it). Pids are
 // this machine's (and PID namespace's): not for an output folder shared with writers on other hosts. Files of live processes are kept (a concurrent writer's, or a reused
 // pid's: left alone, which is harmless). Returns the files removed.
 std::vector<std::filesystem::path> RemoveStaleTemporaryFiles(const std::filesystem::path& dir);

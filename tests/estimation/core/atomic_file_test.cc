@@ -1,9 +1,11 @@
 #include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -89,24 +91,42 @@ TEST_F(AtomicFile, MissingFileNamesThePath) {
   }
 }
 
-// What a SIGKILLed writer leaves (its pid is gone) is removed; a live writer's and other files are not.
+// What a SIGKILLed writer leaves (its pid is gone, or it is a zombie not yet reaped) is removed; a live
+// writer's (this process, or a sleeping child) and other files are not.
 TEST_F(AtomicFile, StaleTemporaryFilesOfDeadWritersAreRemoved) {
   const pid_t dead = ::fork();
   ASSERT_GE(dead, 0);
   if (dead == 0) ::_exit(0);
   ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+  const pid_t zombie = ::fork();
+  ASSERT_GE(zombie, 0);
+  if (zombie == 0) ::_exit(0);
+  siginfo_t exited{};
+  ASSERT_EQ(::waitid(P_PID, static_cast<id_t>(zombie), &exited, WEXITED | WNOWAIT), 0);  // exited, not reaped
+  const pid_t sleeper = ::fork();
+  ASSERT_GE(sleeper, 0);
+  if (sleeper == 0) {
+    ::pause();
+    ::_exit(0);
+  }
   const auto touch = [](const fs::path& p) {
     fs::create_directories(p.parent_path());
     std::ofstream(p) << "partial";
   };
   const fs::path stale = dir_ / "runs" / "a" / ("model.json.tmp." + std::to_string(dead));
+  const fs::path unreaped = dir_ / "runs" / "b" / ("online.csv.tmp." + std::to_string(zombie));
   const fs::path live = dir_ / ("report.md.tmp." + std::to_string(::getpid()));
+  const fs::path sleeping = dir_ / ("seeds.csv.tmp." + std::to_string(sleeper));
   const fs::path other = dir_ / "notes.tmp.draft", whole = dir_ / "runs" / "a" / "model.json";
-  for (const fs::path& p : {stale, live, other, whole}) touch(p);
-  EXPECT_EQ(RemoveStaleTemporaryFiles(dir_), std::vector<fs::path>{stale});
-  EXPECT_FALSE(fs::exists(stale));
-  for (const fs::path& p : {live, other, whole}) EXPECT_TRUE(fs::exists(p)) << p;
+  for (const fs::path& p : {stale, unreaped, live, sleeping, other, whole}) touch(p);
+  std::vector<fs::path> removed = RemoveStaleTemporaryFiles(dir_);
+  std::sort(removed.begin(), removed.end());
+  EXPECT_EQ(removed, (std::vector<fs::path>{stale, unreaped}));
+  for (const fs::path& p : {live, sleeping, other, whole}) EXPECT_TRUE(fs::exists(p)) << p;
   EXPECT_TRUE(RemoveStaleTemporaryFiles(dir_ / "missing").empty());
+  ::kill(sleeper, SIGKILL);
+  ::waitpid(sleeper, nullptr, 0);
+  ::waitpid(zombie, nullptr, 0);
 }
 
 // Published FNV-1a 64 test vectors.
