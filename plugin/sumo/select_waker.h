@@ -4,9 +4,9 @@
 //
 // Why: libsumo::GUI::close stops the GUI thread's FOX event loop (FXApp::stop marks the running loop done)
 // and then tells the thread to quit (GUIRunThread::prepareDestruction) and joins it. The thread runs
-// `while (!quit) app->run();`. If it sees the stop before the quit (it checks after every event, and the
-// update pass after a step is a stream of them), it starts a new loop that nobody stops, blocks in select()
-// with no event or timer to come, and close waits forever. Measured: 2 of 21 GUI replays hung under xvfb;
+// `while (!quit) app->run();`. If it sees the stop before the quit (its loop checks for a stop after every
+// event it handles), it starts a new loop that nobody stops, blocks in select() with no event or timer to
+// come, and close waits forever. Measured: 2 of 21 GUI replays hung under xvfb;
 // in the hung process the thread's quit flag is set and its loop is a new one, not marked done (gdb).
 // What ends it: stop the loop again while the thread is blocked, then interrupt the select (FOX's event
 // wait returns on EINTR and the loop sees the stop); once the quit flag is set the thread then exits.
