@@ -28,19 +28,18 @@ namespace {
 
 namespace fs = std::filesystem;
 using cli::ReadRunSummary;
+using Row = cli::RunSummary;
 
-// Interventions per agent-step by vType, from (agent steps, interventions): "car_idm 2.98 %, car_krauss
-// 0.68 %" for the table, "car_idm=0.0298 car_krauss=0.00677" for the CSV.
-std::string RatesByType(const std::map<std::string, std::pair<long, long>>& by_type, bool percent) {
+// Interventions per agent-step by vType: "car_idm 2.98 %, car_krauss 0.68 %" for the table,
+// "car_idm=0.0298 car_krauss=0.00677" for the CSV.
+std::string RatesByType(const std::map<std::string, cli::InterventionTally>& by_type, bool percent) {
   std::string text;
   for (const auto& [type_id, t] : by_type) {
-    const double rate = t.first > 0 ? static_cast<double>(t.second) / static_cast<double>(t.first) : 0.0;
     if (!text.empty()) text += percent ? ", " : " ";
-    text += percent ? fmt::format("{} {:.2f} %", type_id, 100 * rate) : fmt::format("{}={:.6g}", type_id, rate);
+    text += percent ? fmt::format("{} {:.2f} %", type_id, 100 * t.rate()) : fmt::format("{}={:.6g}", type_id, t.rate());
   }
   return text;
 }
-using Row = cli::RunSummary;
 
 struct StudyArgs {
   std::string config, out;
@@ -179,12 +178,9 @@ int RunStudy(const StudyArgs& a) {
       highest = std::max(highest, rel);
     }
     // The envelope judges each car by its vType's braking, so its rate is given per vType too (pooled over seeds).
-    std::map<std::string, std::pair<long, long>> by_type;
+    std::map<std::string, cli::InterventionTally> by_type;
     for (const auto& [r, rel] : g) {
-      for (const auto& [type_id, t] : r.envelope_by_vtype) {
-        by_type[type_id].first += t.first;
-        by_type[type_id].second += t.second;
-      }
+      for (const auto& [type_id, t] : r.envelope_by_vtype) by_type[type_id] += t;
     }
     const std::string relative_text =
         Number(100 * relative, 1) + " %" + (g.size() > 1 ? " (" + Number(100 * lowest, 1) + "-" + Number(100 * highest, 1) + ")" : std::string());

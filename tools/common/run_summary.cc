@@ -37,9 +37,7 @@ RunSummary SummaryOf(const nlohmann::json& s) {
     steps += e.at("agent_steps").get<long>();
     interventions += e.at("interventions").get<long>();
     for (const auto& [type_id, t] : Member(e, "by_vtype").items()) {
-      std::pair<long, long>& tally = r.envelope_by_vtype[type_id];
-      tally.first += t.at("agent_steps").get<long>();
-      tally.second += t.at("interventions").get<long>();
+      r.envelope_by_vtype[type_id] += {t.at("agent_steps").get<long>(), t.at("interventions").get<long>()};
     }
   }
   r.intervention_rate = steps > 0 ? static_cast<double>(interventions) / static_cast<double>(steps) : 0.0;

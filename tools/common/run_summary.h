@@ -4,9 +4,19 @@
 #include <filesystem>
 #include <map>
 #include <string>
-#include <utility>
 
 namespace aida::cli {
+
+// Envelope interventions among some agent-steps.
+struct InterventionTally {
+  long agent_steps = 0, interventions = 0;
+  double rate() const { return agent_steps > 0 ? static_cast<double>(interventions) / static_cast<double>(agent_steps) : 0.0; }
+  InterventionTally& operator+=(const InterventionTally& o) {
+    agent_steps += o.agent_steps;
+    interventions += o.interventions;
+    return *this;
+  }
+};
 
 // Counts, rates and headways of one run; NaN where the summary has no such value (e.g. no controlled
 // headways in a run without model cars).
@@ -20,9 +30,9 @@ struct RunSummary {
   // The model cars' car-following steps outside their training support (sumo::SupportTally); NaN when no
   // model file records its support or there were no such steps.
   double outside_support_share = 0;
-  // Envelope interventions by the model cars' vType, all models pooled: vType id -> (agent steps,
-  // interventions). Empty for summaries written before the tally.
-  std::map<std::string, std::pair<long, long>> envelope_by_vtype;
+  // Envelope interventions by the model cars' vType, all models pooled. Empty for summaries written before
+  // the tally.
+  std::map<std::string, InterventionTally> envelope_by_vtype;
   std::string free_road;       // who drove with no leader: "law" or "model"
   std::string outside_support_driver = "model";  // who drove outside the training support (summaries before it: "model")
   std::string code_version;    // of the aida-sumo that ran it
