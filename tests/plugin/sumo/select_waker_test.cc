@@ -112,7 +112,8 @@ TEST(SelectWaker, ABlockedSelectHasTheHookCalledAndFailsWithEintr) {
   {
     const SelectWaker waker({selecting.id.get_future().get()}, milliseconds(10), milliseconds(10), [&] { ++hook_calls; });
     selecting.thread.join();
-    EXPECT_GE(waker.wakes(), 1);
+    // The select returns as the signal arrives, which can be before the waker has counted it.
+    EXPECT_TRUE(Eventually([&] { return waker.wakes() >= 1; }));
     EXPECT_EQ(hook_calls.load(), waker.wakes());  // the hook runs before every wake
   }
   EXPECT_EQ(selecting.result, -1);
